@@ -1,0 +1,218 @@
+#include "mpi/communicator.hpp"
+
+#include <mpi.h>
+
+#include <atomic>
+#include <climits>
+#include <cstring>
+
+#include "mpi/errors.hpp"
+
+namespace cl::mpi {
+
+struct Communicator::Impl {
+  MPI_Comm comm = MPI_COMM_NULL;
+  bool owned = false;
+  int rank = 0;
+  int size = 1;
+  mutable std::atomic<std::uint64_t> bytesSent{0};
+
+  ~Impl() {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (owned && !finalized) MPI_Comm_free(&comm);
+  }
+};
+
+namespace {
+
+void check(int code, const char* call) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw InternalError(std::string(call) + " failed: " + std::string(text, length));
+}
+
+int toInt(std::size_t bytes, const char* call) {
+  // MPI counts are int; images beyond 2 GiB per message would need MPI 4's large counts.
+  if (bytes > static_cast<std::size_t>(INT_MAX))
+    throw InternalError(std::string(call) + ": message of " + std::to_string(bytes) +
+                        " bytes exceeds the MPI count limit");
+  return static_cast<int>(bytes);
+}
+
+MPI_Datatype datatype(detail::Type type) {
+  switch (type) {
+    case detail::Type::kByte:
+      return MPI_BYTE;
+    case detail::Type::kInt32:
+      return MPI_INT32_T;
+    case detail::Type::kInt64:
+      return MPI_INT64_T;
+    case detail::Type::kUInt64:
+      return MPI_UINT64_T;
+    case detail::Type::kFloat:
+      return MPI_FLOAT;
+    case detail::Type::kDouble:
+      return MPI_DOUBLE;
+  }
+  return MPI_BYTE;
+}
+
+std::size_t sizeOf(detail::Type type) {
+  switch (type) {
+    case detail::Type::kByte:
+      return 1;
+    case detail::Type::kInt32:
+    case detail::Type::kFloat:
+      return 4;
+    case detail::Type::kInt64:
+    case detail::Type::kUInt64:
+    case detail::Type::kDouble:
+      return 8;
+  }
+  return 1;
+}
+
+MPI_Op reduceOp(ReduceOp op) {
+  switch (op) {
+    case ReduceOp::kMin:
+      return MPI_MIN;
+    case ReduceOp::kMax:
+      return MPI_MAX;
+    case ReduceOp::kSum:
+      return MPI_SUM;
+  }
+  return MPI_SUM;
+}
+
+}  // namespace
+
+Communicator Communicator::world() {
+  auto impl = std::make_shared<Impl>();
+  impl->comm = MPI_COMM_WORLD;
+  check(MPI_Comm_rank(impl->comm, &impl->rank), "MPI_Comm_rank");
+  check(MPI_Comm_size(impl->comm, &impl->size), "MPI_Comm_size");
+  return Communicator(std::move(impl));
+}
+
+const Communicator::Impl& Communicator::impl() const {
+  if (!impl_) throw InternalError("operation on a null communicator");
+  return *impl_;
+}
+
+int Communicator::rank() const {
+  return impl().rank;
+}
+int Communicator::size() const {
+  return impl().size;
+}
+
+Communicator Communicator::split(int color, int key) const {
+  MPI_Comm out = MPI_COMM_NULL;
+  check(MPI_Comm_split(impl().comm, color < 0 ? MPI_UNDEFINED : color, key, &out),
+        "MPI_Comm_split");
+  if (out == MPI_COMM_NULL) return {};
+  auto impl = std::make_shared<Impl>();
+  impl->comm = out;
+  impl->owned = true;
+  MPI_Comm_set_errhandler(out, MPI_ERRORS_RETURN);
+  check(MPI_Comm_rank(out, &impl->rank), "MPI_Comm_rank");
+  check(MPI_Comm_size(out, &impl->size), "MPI_Comm_size");
+  return Communicator(std::move(impl));
+}
+
+Communicator Communicator::splitShared() const {
+  MPI_Comm out = MPI_COMM_NULL;
+  check(MPI_Comm_split_type(impl().comm, MPI_COMM_TYPE_SHARED, impl().rank, MPI_INFO_NULL, &out),
+        "MPI_Comm_split_type");
+  auto impl = std::make_shared<Impl>();
+  impl->comm = out;
+  impl->owned = true;
+  MPI_Comm_set_errhandler(out, MPI_ERRORS_RETURN);
+  check(MPI_Comm_rank(out, &impl->rank), "MPI_Comm_rank");
+  check(MPI_Comm_size(out, &impl->size), "MPI_Comm_size");
+  return Communicator(std::move(impl));
+}
+
+void Communicator::barrier() const {
+  check(MPI_Barrier(impl().comm), "MPI_Barrier");
+}
+
+void Communicator::sendRaw(const void* data, std::size_t bytes, int dest, int tag) const {
+  check(MPI_Send(data, toInt(bytes, "MPI_Send"), MPI_BYTE, dest, tag, impl().comm), "MPI_Send");
+  impl().bytesSent += bytes;
+}
+
+void Communicator::recvRaw(void* data, std::size_t bytes, int source, int tag) const {
+  MPI_Status status;
+  check(MPI_Recv(data, toInt(bytes, "MPI_Recv"), MPI_BYTE, source, tag, impl().comm, &status),
+        "MPI_Recv");
+  int received = 0;
+  check(MPI_Get_count(&status, MPI_BYTE, &received), "MPI_Get_count");
+  if (static_cast<std::size_t>(received) != bytes)
+    throw InternalError("MPI_Recv: expected " + std::to_string(bytes) + " bytes from rank " +
+                        std::to_string(source) + ", got " + std::to_string(received));
+}
+
+void Communicator::allreduceRaw(void* data, std::size_t count, detail::Type type,
+                                ReduceOp op) const {
+  check(MPI_Allreduce(MPI_IN_PLACE, data, toInt(count, "MPI_Allreduce"), datatype(type),
+                      reduceOp(op), impl().comm),
+        "MPI_Allreduce");
+  impl().bytesSent += count * sizeOf(type);
+}
+
+void Communicator::broadcastRaw(void* data, std::size_t bytes, int root) const {
+  check(MPI_Bcast(data, toInt(bytes, "MPI_Bcast"), MPI_BYTE, root, impl().comm), "MPI_Bcast");
+  if (impl().rank == root) impl().bytesSent += bytes;
+}
+
+std::string Communicator::broadcast(const std::string& text, int root) const {
+  std::uint64_t length = text.size();
+  broadcast(std::span<std::uint64_t>(&length, 1), root);
+  std::string out = rank() == root ? text : std::string(length, '\0');
+  broadcastRaw(out.data(), out.size(), root);
+  return out;
+}
+
+std::vector<std::vector<std::byte>> Communicator::gather(std::span<const std::byte> block,
+                                                         int root) const {
+  const Impl& c = impl();
+  int mine = toInt(block.size(), "MPI_Gatherv");
+  std::vector<int> counts(c.rank == root ? c.size : 0);
+  check(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, root, c.comm), "MPI_Gather");
+  std::vector<int> displs(counts.size());
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    displs[i] = toInt(total, "MPI_Gatherv");
+    total += static_cast<std::size_t>(counts[i]);
+  }
+  std::vector<std::byte> all(total);
+  check(MPI_Gatherv(block.data(), mine, MPI_BYTE, all.data(), counts.data(), displs.data(),
+                    MPI_BYTE, root, c.comm),
+        "MPI_Gatherv");
+  if (c.rank != root) {
+    c.bytesSent += block.size();
+    return {};
+  }
+  std::vector<std::vector<std::byte>> out(c.size);
+  for (int i = 0; i < c.size; ++i)
+    out[i].assign(all.begin() + displs[i], all.begin() + displs[i] + counts[i]);
+  return out;
+}
+
+std::vector<std::string> Communicator::gather(const std::string& text, int root) const {
+  auto blocks = gather(std::as_bytes(std::span(text.data(), text.size())), root);
+  std::vector<std::string> out;
+  out.reserve(blocks.size());
+  for (const auto& b : blocks) out.emplace_back(reinterpret_cast<const char*>(b.data()), b.size());
+  return out;
+}
+
+std::uint64_t Communicator::bytesSent() const {
+  return impl().bytesSent.load();
+}
+
+}  // namespace cl::mpi

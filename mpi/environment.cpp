@@ -1,0 +1,29 @@
+#include "mpi/environment.hpp"
+
+#include <mpi.h>
+
+#include "mpi/errors.hpp"
+
+namespace cl::mpi {
+
+Environment::Environment(int& argc, char**& argv) {
+  if (MPI_Init(&argc, &argv) != MPI_SUCCESS) throw InternalError("MPI_Init failed");
+  // Return codes instead of the default abort, so every failed call reaches our error policy
+  // with its message (CONVENTIONS.md, lane 3).
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+}
+
+Environment::~Environment() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+bool Environment::active() {
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
+  MPI_Finalized(&finalized);
+  return initialized && !finalized;
+}
+
+}  // namespace cl::mpi

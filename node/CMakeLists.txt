@@ -1,0 +1,40 @@
+# The rank's renderer: GL context and objects, scene and config, passes, the frame, the CLI.
+add_library(clusterlight_node STATIC
+  cli.cpp
+  frame.cpp
+  gpu_scene.cpp
+  logging.cpp
+  output.cpp
+  renderer.cpp
+  stats.cpp
+  gl/egl_context.cpp
+  gl/program.cpp
+  gl/readback.cpp
+  gl/shader_source.cpp
+  passes/gbuffer_pass.cpp
+  passes/lighting_pass.cpp
+  passes/shadow_pass.cpp
+  scene/camera.cpp
+  scene/config.cpp
+  scene/config_reader.cpp
+  scene/mesh.cpp
+  scene/mesh_import.cpp
+  scene/procedural.cpp
+  scene/scene.cpp)
+target_link_libraries(clusterlight_node
+  PUBLIC clusterlight_compositor clusterlight_mpi PkgConfig::EPOXY PkgConfig::EGL glm::glm
+         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog
+  PRIVATE CLI11::CLI11 OpenImageIO::OpenImageIO assimp::assimp OpenVDB::openvdb
+          clusterlight_warnings)
+
+file(GLOB CLUSTERLIGHT_SHADERS CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag
+  ${PROJECT_SOURCE_DIR}/shaders/*.comp ${PROJECT_SOURCE_DIR}/shaders/*/*.glsl)
+clusterlight_embed(TARGET clusterlight_node NAMESPACE cl FUNCTION embeddedShaders
+  BASE ${PROJECT_SOURCE_DIR}/shaders FILES ${CLUSTERLIGHT_SHADERS})
+clusterlight_embed(TARGET clusterlight_node NAMESPACE cl FUNCTION embeddedConfigs
+  BASE ${PROJECT_SOURCE_DIR}/configs FILES ${PROJECT_SOURCE_DIR}/configs/default.toml)
+
+add_executable(clusterlight main.cpp)
+target_link_libraries(clusterlight PRIVATE clusterlight_node clusterlight_warnings)
+set_target_properties(clusterlight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

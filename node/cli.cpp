@@ -1,0 +1,203 @@
+#include "node/cli.hpp"
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "mpi/error_policy.hpp"
+#include "node/frame.hpp"
+#include "node/gl/egl_context.hpp"
+#include "node/logging.hpp"
+#include "node/output.hpp"
+#include "node/renderer.hpp"
+#include "node/scene/config.hpp"
+#include "node/scene/scene.hpp"
+#include "node/stats.hpp"
+
+namespace cl {
+
+namespace {
+
+struct Options {
+  std::string config;
+  std::string output;
+  std::vector<std::string> sets;
+  std::string mode;
+  std::string stats;
+  bool quiet = false;
+  bool verbose = false;
+};
+
+std::string readFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": config file not found");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a folder, not a config file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read config file");
+  return text.str();
+}
+
+int localRankOf(const mpi::Communicator& world) {
+  return world.splitShared().rank();
+}
+
+int runInfo(const mpi::Communicator& world) {
+  const int local = localRankOf(world);
+  const std::string line = mpi::collectively(world, [&] {
+    gl::EglContext context({local, false});
+    const auto& i = context.info();
+    char buffer[1024];
+    std::snprintf(buffer, sizeof buffer,
+                  "rank %d/%d  local rank %d  EGL %s%s  GL vendor: %s | renderer: %s | version: %s",
+                  world.rank(), world.size(), local, i.platform.c_str(),
+                  i.deviceIndex >= 0 ? (" device " + std::to_string(i.deviceIndex) + "/" +
+                                        std::to_string(i.deviceCount))
+                                           .c_str()
+                                     : "",
+                  i.vendor.c_str(), i.renderer.c_str(), i.version.c_str());
+    return std::string(buffer);
+  });
+  const auto lines = world.gather(line, 0);
+  for (const auto& l : lines) std::cout << l << "\n";
+  std::cout.flush();
+  return kExitOk;
+}
+
+int runRender(const mpi::Communicator& world, Options options) {
+  const auto start = std::chrono::steady_clock::now();
+  const bool isRoot = world.rank() == 0;
+
+  // Phase 1: the root reads the config and checks the output path; every rank gets the text.
+  const std::string configName = options.config.empty() ? kDefaultConfigName : options.config;
+  if (options.output.empty()) {
+    const std::string stem =
+        options.config.empty() ? "default" : std::filesystem::path(options.config).stem().string();
+    options.output = "out/" + stem + ".exr";
+  }
+  const OutputFiles files{options.output, pngPathFor(options.output)};
+  std::string text = mpi::collectively(world, [&] {
+    if (!isRoot) return std::string();
+    checkOutputPath(files.exr);
+    if (!options.stats.empty()) {
+      const std::filesystem::path dir = std::filesystem::path(options.stats).parent_path();
+      if (!dir.empty() && !std::filesystem::is_directory(dir))
+        throw InputError(options.stats + ": the stats folder '" + dir.string() +
+                         "' does not exist");
+    }
+    return options.config.empty() ? defaultConfigText() : readFile(options.config);
+  });
+  text = world.broadcast(text, 0);
+
+  // Phase 2: every rank parses the same text and builds the scene (same errors everywhere).
+  if (!options.mode.empty()) options.sets.push_back("render.mode=" + options.mode);
+  const Config config =
+      mpi::collectively(world, [&] { return parseConfig(text, configName, options.sets); });
+  const Scene scene = mpi::collectively(world, [&] { return buildScene(config); });
+  spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}", configName,
+               config.image.width, config.image.height, config.objects.size(),
+               scene.triangleCount(), world.size(), config.render.mode);
+
+  // Phase 3: GL context and programs on every rank.
+  const int local = localRankOf(world);
+  std::unique_ptr<gl::EglContext> context;
+  std::unique_ptr<Renderer> renderer;
+  mpi::collectively(world, [&] {
+    context = std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose});
+    renderer = std::make_unique<Renderer>(config, scene);
+  });
+  spdlog::info("GL: {} ({}, EGL {})", context->info().renderer, context->info().version,
+               context->info().platform);
+
+  // Phase 4: the frame. A failure here may be one rank's alone: it aborts the job (main).
+  const FrameResult frame = renderFrame(world, *renderer, config);
+
+  const double totalMs =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const nlohmann::json stats = gatherStats(world, rankStats(world, local, context->info(), frame),
+                                           config, scene.triangleCount(), totalMs);
+
+  // Phase 5: the root writes the files; every rank learns whether it worked.
+  mpi::collectively(world, [&] {
+    if (!isRoot) return;
+    const std::vector<std::pair<std::string, std::string>> attributes = {
+        {"clusterlight/config", config.resolved.dump()},
+        {"clusterlight/ranks", std::to_string(world.size())},
+        {"clusterlight/mode", config.render.mode}};
+    writeImages(frame.image, files, config.tonemap.exposure, attributes);
+    if (!options.stats.empty()) writeTextFile(options.stats, stats.dump(2) + "\n");
+  });
+
+  if (isRoot && !options.quiet) {
+    std::printf("wrote %s and %s (%d×%d, %d rank%s, %s mode)\n", files.exr.c_str(),
+                files.png.c_str(), config.image.width, config.image.height, world.size(),
+                world.size() == 1 ? "" : "s", config.render.mode.c_str());
+    // The slowest rank sets each pass's time.
+    std::printf("%-10s %12s\n", "pass", "max ms");
+    for (const auto& [name, ms] : [&] {
+           std::vector<std::pair<std::string, double>> rows;
+           for (const PassTime& p : frame.passes) {
+             double worst = 0.0;
+             for (const auto& r : stats["per_rank"])
+               worst = std::max(worst, r["passes_ms"][p.name].get<double>());
+             rows.emplace_back(p.name, worst);
+           }
+           return rows;
+         }())
+      std::printf("%-10s %12.2f\n", name.c_str(), ms);
+    std::printf("%-10s %12.2f  (launch to written files, on rank 0)\n", "total", totalMs);
+    if (!options.stats.empty()) std::printf("stats: %s\n", options.stats.c_str());
+    std::fflush(stdout);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int runCli(const mpi::Communicator& world, int argc, char** argv) {
+  Options options;
+  CLI::App app{
+      "clusterlight: a distributed renderer of real-time global-illumination approximations"};
+  app.require_subcommand(1);
+  auto* render = app.add_subcommand("render", "Render a scene to OUT.exr and OUT.png");
+  render->add_option("config", options.config,
+                     "Scene config (TOML); the embedded configs/default.toml if left out");
+  render->add_option("-o,--output", options.output, "Output EXR (default out/<config name>.exr)");
+  render->add_option("--set", options.sets, "Override a config value: key=value (repeatable)")
+      ->take_all();
+  render->add_option("--mode", options.mode, "Decomposition: tiles");
+  render->add_option("--stats", options.stats, "Write per-rank timings and bytes as JSON");
+  render->add_flag("-q,--quiet", options.quiet, "Only warnings and errors");
+  render->add_flag("-v,--verbose", options.verbose, "Debug logs on every rank, GL debug output");
+  auto* info = app.add_subcommand("info", "Print each rank's MPI place and GL renderer");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    if (world.rank() == 0) std::cout << app.help();
+    return kExitOk;
+  } catch (const CLI::CallForAllHelp&) {
+    if (world.rank() == 0) std::cout << app.help("", CLI::AppFormatMode::All);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    // Every rank parses the same arguments and fails the same way; rank 0 reports.
+    mpi::agree(world, mpi::Failure{kExitBadInput, std::string("command line: ") + e.what() +
+                                                      " (run with --help for usage)"});
+  }
+  setupLogging(world.rank(), options.quiet     ? Verbosity::kQuiet
+                             : options.verbose ? Verbosity::kVerbose
+                                               : Verbosity::kNormal);
+  if (info->parsed()) return runInfo(world);
+  return runRender(world, options);
+}
+
+}  // namespace cl

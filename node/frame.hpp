@@ -1,0 +1,24 @@
+#pragma once
+// One frame across the ranks of a communicator, tile mode: each rank renders its tile of the image
+// (mpi/tile_grid) and the root gathers the tiles (compositor/gather).
+#include <cstdint>
+#include <vector>
+
+#include "compositor/image.hpp"
+#include "mpi/communicator.hpp"
+#include "mpi/region.hpp"
+#include "node/renderer.hpp"
+
+namespace cl {
+
+struct FrameResult {
+  compositor::Image image;       // the whole frame, on the root only
+  Region region;                 // the tile this rank rendered
+  std::vector<PassTime> passes;  // this rank's, "gather" included
+  std::uint64_t bytesSent = 0;   // by this rank during the frame
+};
+
+[[nodiscard]] FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer,
+                                      const Config& config, int root = 0);
+
+}  // namespace cl

@@ -1,0 +1,50 @@
+#include "node/passes/gbuffer_pass.hpp"
+
+#include "mpi/errors.hpp"
+#include "node/gl/egl_context.hpp"
+
+namespace cl {
+
+GBufferPass::GBufferPass(int width, int height)
+    : width_(width),
+      height_(height),
+      viewDepth_(gl::makeTexture2D(GL_R32F, width, height)),
+      normal_(gl::makeTexture2D(GL_RGBA16F, width, height)),
+      albedo_(gl::makeTexture2D(GL_RGBA16F, width, height)),
+      depthBuffer_(gl::makeTexture2D(GL_DEPTH_COMPONENT32F, width, height)),
+      framebuffer_(gl::Framebuffer::create()),
+      program_(gl::Program::graphics("gbuffer.vert", "gbuffer.frag")) {
+  const GLuint fb = framebuffer_.id();
+  glNamedFramebufferTexture(fb, GL_COLOR_ATTACHMENT0, viewDepth_.id(), 0);
+  glNamedFramebufferTexture(fb, GL_COLOR_ATTACHMENT1, normal_.id(), 0);
+  glNamedFramebufferTexture(fb, GL_COLOR_ATTACHMENT2, albedo_.id(), 0);
+  glNamedFramebufferTexture(fb, GL_DEPTH_ATTACHMENT, depthBuffer_.id(), 0);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glNamedFramebufferDrawBuffers(fb, 3, buffers);
+  if (glCheckNamedFramebufferStatus(fb, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw InternalError("G-buffer framebuffer is incomplete");
+  gl::checkGl("creating the G-buffer pass");
+}
+
+void GBufferPass::render(const GpuScene& scene, const Region& glRegion) {
+  const GLuint fb = framebuffer_.id();
+  glBindFramebuffer(GL_FRAMEBUFFER, fb);
+  glViewport(0, 0, width_, height_);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(glRegion.x, glRegion.y, glRegion.width, glRegion.height);
+  glDisable(GL_CULL_FACE);  // thin occluders are two-sided
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  const float zero[4] = {0, 0, 0, 0};
+  const float one = 1.0f;
+  for (int i = 0; i < 3; ++i) glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);
+  glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
+  program_.use();
+  scene.draw();
+  glDisable(GL_SCISSOR_TEST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::checkGl("G-buffer pass");
+}
+
+}  // namespace cl

@@ -1,0 +1,30 @@
+#pragma once
+// Pass 2: the G-buffer of the rank's geometry — view depth (R32F, 0 where nothing was hit),
+// world normal and albedo (RGBA16F) — at the full image size. Only the scissor region is
+// rasterised: every rank uses the one full-frame projection, so a pixel's values do not depend
+// on which rank renders it (the tile-mode invariant, bit for bit).
+#include "mpi/region.hpp"
+#include "node/gl/objects.hpp"
+#include "node/gl/program.hpp"
+#include "node/gpu_scene.hpp"
+
+namespace cl {
+
+class GBufferPass {
+ public:
+  GBufferPass(int width, int height);
+  // `glRegion` in GL window coordinates (origin bottom-left).
+  void render(const GpuScene& scene, const Region& glRegion);
+
+  [[nodiscard]] GLuint viewDepth() const { return viewDepth_.id(); }
+  [[nodiscard]] GLuint normal() const { return normal_.id(); }
+  [[nodiscard]] GLuint albedo() const { return albedo_.id(); }
+
+ private:
+  int width_, height_;
+  gl::Texture viewDepth_, normal_, albedo_, depthBuffer_;
+  gl::Framebuffer framebuffer_;
+  gl::Program program_;
+};
+
+}  // namespace cl

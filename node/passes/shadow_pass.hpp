@@ -1,0 +1,30 @@
+#pragma once
+// Pass 1: the sun's shadow map — depth of the scene in an orthographic projection along the sun
+// direction, fitted to the scene's bounding sphere.
+#include <glm/mat4x4.hpp>
+
+#include "node/gl/objects.hpp"
+#include "node/gl/program.hpp"
+#include "node/gpu_scene.hpp"
+#include "node/scene/mesh.hpp"
+
+namespace cl {
+
+// World → light clip space for a sun towards `sunDirection` over the sphere around `bounds`.
+[[nodiscard]] glm::mat4 sunViewProjection(const glm::vec3& sunDirection, const Bounds& bounds);
+
+class ShadowPass {
+ public:
+  explicit ShadowPass(int size);
+  void render(const GpuScene& scene);
+  [[nodiscard]] GLuint depthTexture() const { return depth_.id(); }
+  [[nodiscard]] int size() const { return size_; }
+
+ private:
+  int size_;
+  gl::Texture depth_;
+  gl::Framebuffer framebuffer_;
+  gl::Program program_;
+};
+
+}  // namespace cl

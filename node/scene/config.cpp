@@ -1,0 +1,174 @@
+#include "node/scene/config.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <filesystem>
+#include <limits>
+
+#include "mpi/errors.hpp"
+#include "node/embedded_file.hpp"
+#include "node/scene/config_reader.hpp"
+
+namespace cl {
+
+namespace {
+
+constexpr float kBig = 1.0e6f;
+constexpr int kMaxImageSize = 16384;
+
+ImageSettings readImage(ConfigReader& r) {
+  ImageSettings s;
+  s.width = static_cast<int>(r.integer("image.width", s.width, 1, kMaxImageSize));
+  s.height = static_cast<int>(r.integer("image.height", s.height, 1, kMaxImageSize));
+  return s;
+}
+
+CameraSettings readCamera(ConfigReader& r) {
+  CameraSettings s;
+  s.position = r.vec3("camera.position", s.position, -kBig, kBig);
+  s.lookAt = r.vec3("camera.look_at", s.lookAt, -kBig, kBig);
+  s.up = r.vec3("camera.up", s.up, -kBig, kBig);
+  s.fovYDegrees = static_cast<float>(r.real("camera.fov_y", s.fovYDegrees, 0.0, 179.0, true));
+  s.nearPlane = static_cast<float>(r.real("camera.near", s.nearPlane, 0.0, kBig, true));
+  s.farPlane = static_cast<float>(r.real("camera.far", s.farPlane, 0.0, kBig, true));
+  const glm::vec3 forward = s.lookAt - s.position;
+  if (glm::length(forward) < 1e-6f) r.fail("camera.look_at", "must differ from camera.position");
+  if (glm::length(s.up) < 1e-6f) r.fail("camera.up", "must not be zero");
+  if (glm::length(glm::cross(glm::normalize(forward), glm::normalize(s.up))) < 1e-4f)
+    r.fail("camera.up", "must not be parallel to the view direction");
+  if (s.farPlane <= s.nearPlane) r.fail("camera.far", "must be greater than camera.near");
+  return s;
+}
+
+SunSettings readSun(ConfigReader& r) {
+  SunSettings s;
+  s.direction = r.vec3("sun.direction", s.direction, -kBig, kBig);
+  if (glm::length(s.direction) < 1e-6f) r.fail("sun.direction", "must not be zero");
+  s.direction = glm::normalize(s.direction);
+  s.irradiance = r.vec3("sun.color", s.irradiance, 0.0f, kBig);
+  s.shadowMapSize = static_cast<int>(r.integer("sun.shadow_map_size", s.shadowMapSize, 16, 16384));
+  return s;
+}
+
+Transform readTransform(ConfigReader& r, const std::string& p) {
+  Transform t;
+  t.translate = r.vec3(p + ".translate", t.translate, -kBig, kBig);
+  t.rotateDegrees = r.vec3(p + ".rotate", t.rotateDegrees, -3600.0f, 3600.0f);
+  t.scale = r.scalarOrVec3(p + ".scale", t.scale, 0.0f, kBig);
+  return t;
+}
+
+float positive(ConfigReader& r, const std::string& key, float fallback) {
+  return static_cast<float>(r.real(key, fallback, 0.0, kBig, true));
+}
+
+Shape readShape(ConfigReader& r, const std::string& p, const std::string& type,
+                const std::filesystem::path& baseDir) {
+  if (type == "box") {
+    BoxShape s;
+    s.size = r.vec3(p + ".size", s.size, 0.0f, kBig);
+    for (int i = 0; i < 3; ++i)
+      if (s.size[i] <= 0.0f) r.fail(p + ".size", "every extent must be > 0");
+    return s;
+  }
+  if (type == "plane") {
+    PlaneShape s;
+    s.width = positive(r, p + ".width", s.width);
+    s.depth = positive(r, p + ".depth", s.depth);
+    return s;
+  }
+  if (type == "sphere") {
+    SphereShape s;
+    s.radius = positive(r, p + ".radius", s.radius);
+    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 4, 1024));
+    return s;
+  }
+  if (type == "cylinder") {
+    CylinderShape s;
+    s.radius = positive(r, p + ".radius", s.radius);
+    s.height = positive(r, p + ".height", s.height);
+    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 3, 1024));
+    return s;
+  }
+  if (type == "arch") {
+    ArchShape s;
+    s.width = positive(r, p + ".width", s.width);
+    s.height = positive(r, p + ".height", s.height);
+    s.thickness = positive(r, p + ".thickness", s.thickness);
+    s.span = positive(r, p + ".span", s.span);
+    s.spring = static_cast<float>(r.real(p + ".spring", s.spring, 0.0, kBig));
+    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 2, 1024));
+    if (s.span >= s.width) r.fail(p + ".span", "must be less than the arch's width");
+    if (s.spring + 0.5f * s.span >= s.height)
+      r.fail(p + ".spring", "spring + span/2 must be below the arch's height");
+    return s;
+  }
+  if (type == "stairs") {
+    StairsShape s;
+    s.steps = static_cast<int>(r.integer(p + ".steps", s.steps, 1, 10000));
+    s.width = positive(r, p + ".width", s.width);
+    s.rise = positive(r, p + ".rise", s.rise);
+    s.run = positive(r, p + ".run", s.run);
+    return s;
+  }
+  MeshFile m;
+  const std::string file = r.string(p + ".file", std::nullopt);
+  if (file.empty()) r.fail(p + ".file", "must not be empty");
+  const std::filesystem::path path(file);
+  m.path = (path.is_absolute() ? path : baseDir / path).lexically_normal().string();
+  return m;
+}
+
+}  // namespace
+
+Config parseConfig(const std::string& text, const std::string& file,
+                   const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError::at(file, static_cast<int>(e.source().begin.line),
+                         static_cast<int>(e.source().begin.column), "",
+                         "TOML syntax error: " + std::string(e.description()));
+  }
+  for (const std::string& assignment : overrides) applyOverride(root, assignment);
+
+  ConfigReader r(root, file);
+  Config c;
+  c.file = file;
+  c.image = readImage(r);
+  c.camera = readCamera(r);
+  c.sun = readSun(r);
+  c.skyRadiance = r.vec3("sky.color", c.skyRadiance, 0.0f, kBig);
+  c.tonemap.exposure =
+      static_cast<float>(r.real("tonemap.exposure", c.tonemap.exposure, 0.0, kBig, true));
+  c.render.mode = r.string("render.mode", c.render.mode, {"tiles"});
+
+  const std::filesystem::path baseDir = file == kDefaultConfigName
+                                            ? std::filesystem::current_path()
+                                            : std::filesystem::absolute(file).parent_path();
+  const std::size_t count = r.tableCount("object");
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string p = "object[" + std::to_string(i) + "]";
+    ObjectSettings o;
+    o.where = r.location(p) + ": " + p;
+    const std::string type =
+        r.string(p + ".type", std::nullopt,
+                 {"box", "plane", "sphere", "cylinder", "arch", "stairs", "mesh"});
+    o.shape = readShape(r, p, type, baseDir);
+    o.albedo = r.vec3(p + ".albedo", o.albedo, 0.0f, 1.0f);
+    o.transform = readTransform(r, p);
+    c.objects.push_back(std::move(o));
+  }
+  r.rejectUnknownKeys();
+  c.resolved = r.resolved();
+  return c;
+}
+
+std::string defaultConfigText() {
+  for (const EmbeddedFile& f : embeddedConfigs())
+    if (f.path == "default.toml") return std::string(f.text);
+  throw InternalError("configs/default.toml is not embedded");
+}
+
+}  // namespace cl

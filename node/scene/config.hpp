@@ -1,0 +1,116 @@
+#pragma once
+// The render configuration: the schema of configs/README.md, validated on load.
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace cl {
+
+struct ImageSettings {
+  int width = 800;
+  int height = 450;
+};
+
+struct CameraSettings {
+  glm::vec3 position{0.0f, 1.6f, 8.0f};
+  glm::vec3 lookAt{0.0f, 1.0f, 0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovYDegrees = 50.0f;
+  float nearPlane = 0.05f;
+  float farPlane = 500.0f;
+};
+
+struct SunSettings {
+  glm::vec3 direction{0.4f, 0.8f, 0.3f};  // towards the sun, normalised on load
+  glm::vec3 irradiance{3.0f};             // at normal incidence, per channel
+  int shadowMapSize = 2048;
+};
+
+struct TonemapSettings {
+  float exposure = 1.0f;
+};
+
+struct RenderSettings {
+  std::string mode = "tiles";
+};
+
+struct Transform {
+  glm::vec3 translate{0.0f};
+  glm::vec3 rotateDegrees{0.0f};  // about x, then y, then z
+  glm::vec3 scale{1.0f};
+};
+
+// Procedural primitives in their local frame (y up), before the transform.
+struct BoxShape {
+  glm::vec3 size{1.0f};  // centred on the origin
+};
+struct PlaneShape {
+  float width = 10.0f;  // along x, centred; normal +y
+  float depth = 10.0f;  // along z
+};
+struct SphereShape {
+  float radius = 0.5f;
+  int segments = 32;
+};
+struct CylinderShape {
+  float radius = 0.25f;
+  float height = 3.0f;  // from y = 0 up
+  int segments = 32;
+};
+// A wall with a round-headed opening: outer width × height, the opening `span` wide, its
+// semicircle springing at height `spring`; `thickness` along z.
+struct ArchShape {
+  float width = 3.0f;
+  float height = 3.5f;
+  float thickness = 0.5f;
+  float span = 2.0f;
+  float spring = 1.8f;
+  int segments = 24;
+};
+// `steps` steps rising along +z from y = 0, each `rise` high and `run` deep, `width` along x.
+struct StairsShape {
+  int steps = 5;
+  float width = 3.0f;
+  float rise = 0.18f;
+  float run = 0.3f;
+};
+struct MeshFile {
+  std::string path;  // resolved against the config file's folder
+};
+
+using Shape = std::variant<BoxShape, PlaneShape, SphereShape, CylinderShape, ArchShape, StairsShape,
+                           MeshFile>;
+
+struct ObjectSettings {
+  std::string where;  // "file:line: object[3]", for messages about this object
+  Shape shape;
+  glm::vec3 albedo{0.7f};
+  Transform transform;
+};
+
+struct Config {
+  std::string file;  // where it came from ("<embedded default.toml>" for the default)
+  ImageSettings image;
+  CameraSettings camera;
+  SunSettings sun;
+  glm::vec3 skyRadiance{0.25f, 0.3f, 0.4f};
+  TonemapSettings tonemap;
+  RenderSettings render;
+  std::vector<ObjectSettings> objects;
+  nlohmann::json resolved;  // every setting with its value, defaults included
+};
+
+// Parses and validates TOML text. `file` names it in messages and anchors relative mesh paths;
+// `overrides` are "key=value" assignments applied before validation (the --set option).
+// Throws InputError.
+[[nodiscard]] Config parseConfig(const std::string& text, const std::string& file,
+                                 const std::vector<std::string>& overrides = {});
+
+// The embedded configs/default.toml.
+[[nodiscard]] std::string defaultConfigText();
+inline constexpr const char* kDefaultConfigName = "<embedded configs/default.toml>";
+
+}  // namespace cl

@@ -1,0 +1,45 @@
+#version 450 core
+// Deferred lighting on the rank's region: Lambert sun with a PCF shadow-map test, plus a
+// constant sky term. L = a/π · E · max(0, n·s) · V + a · L_sky; the sky where nothing was hit.
+#include "common/frame.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(binding = 0) uniform sampler2D viewDepth;
+layout(binding = 1) uniform sampler2D worldNormal;
+layout(binding = 2) uniform sampler2D albedoTex;
+layout(binding = 3) uniform sampler2DShadow shadowMap;
+layout(binding = 0, rgba32f) uniform writeonly image2D outColor;
+
+// x, y: the region's origin in GL window coordinates; z, w: its size.
+layout(location = 0) uniform ivec4 region;
+
+float sunVisibility(vec3 world, vec3 n) {
+  vec3 p = world + n * frame.shadowParams.y;
+  vec3 uvz = (frame.lightViewProjection * vec4(p, 1.0)).xyz * 0.5 + 0.5;
+  if (any(lessThan(uvz, vec3(0.0))) || any(greaterThan(uvz, vec3(1.0)))) return 1.0;
+  float sum = 0.0;
+  for (int j = -1; j <= 1; ++j)
+    for (int i = -1; i <= 1; ++i) {
+      vec2 uv = uvz.xy + vec2(i, j) * frame.shadowParams.z;
+      sum += texture(shadowMap, vec3(uv, uvz.z - frame.shadowParams.x));
+    }
+  return sum / 9.0;
+}
+
+void main() {
+  ivec2 local = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(local, region.zw))) return;
+  ivec2 pixel = region.xy + local;
+  float d = texelFetch(viewDepth, pixel, 0).r;
+  vec3 color = frame.skyRadiance.rgb;
+  if (d > 0.0) {
+    vec3 n = normalize(texelFetch(worldNormal, pixel, 0).xyz);
+    vec3 a = texelFetch(albedoTex, pixel, 0).rgb;
+    vec3 world = (frame.inverseView * vec4(viewPosition(pixel, d), 1.0)).xyz;
+    float cosTheta = max(dot(n, frame.sunDirection.xyz), 0.0);
+    float v = cosTheta > 0.0 ? sunVisibility(world, n) : 0.0;
+    color = a / kPi * frame.sunIrradiance.rgb * cosTheta * v + a * frame.skyRadiance.rgb;
+  }
+  imageStore(outColor, local, vec4(color, 1.0));
+}
