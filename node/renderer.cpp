@@ -58,7 +58,8 @@ const std::vector<std::string>& frameChannels() {
 }
 
 Renderer::Renderer(const Config& config, const Scene& scene)
-    : config_(config),
+    : width_(config.image.width),
+      height_(config.image.height),
       constants_(makeConstants(config, scene)),
       constantsBuffer_(gl::Buffer::create()),
       scene_(scene),
@@ -70,7 +71,7 @@ Renderer::Renderer(const Config& config, const Scene& scene)
 
 RegionResult Renderer::render(const Region& region) {
   RegionResult result;
-  const int height = config_.image.height;
+  const int height = height_;
   result.image = compositor::Image(region.width, region.height, frameChannels());
   if (region.empty()) return result;
   const Region glRegion{region.x, height - region.y - region.height, region.width, region.height};

@@ -39,7 +39,7 @@ class Renderer {
   [[nodiscard]] RegionResult render(const Region& region);
 
  private:
-  const Config& config_;
+  int width_, height_;
   FrameConstants constants_;
   gl::Buffer constantsBuffer_;
   GpuScene scene_;

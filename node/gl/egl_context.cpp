@@ -190,6 +190,11 @@ EglContext::~EglContext() {
   eglTerminate(display_);
 }
 
+void EglContext::makeCurrent() const {
+  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+    throw InternalError(eglErrorText("eglMakeCurrent"));
+}
+
 void checkGl(const char* where) {
   GLenum error = glGetError();
   if (error == GL_NO_ERROR) return;

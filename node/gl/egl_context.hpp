@@ -29,6 +29,8 @@ class EglContext {
   EglContext& operator=(const EglContext&) = delete;
 
   [[nodiscard]] const ContextInfo& info() const { return info_; }
+  // Makes this context current on the calling thread again (after another one was).
+  void makeCurrent() const;
 
  private:
   void* display_ = nullptr;

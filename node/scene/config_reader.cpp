@@ -83,9 +83,12 @@ ConfigReader::ConfigReader(const toml::table& root, std::string file)
 
 const toml::node* ConfigReader::find(std::string_view path) const {
   const toml::node* node = &root_;
+  std::string walked;
   for (const Segment& s : splitPath(path)) {
     const toml::table* table = node->as_table();
-    if (table == nullptr) return nullptr;
+    if (table == nullptr) fail(walked, "expected a table, got " + typeName(*node));
+    walked += (walked.empty() ? "" : ".") + s.key;
+    if (s.index) walked += "[" + std::to_string(*s.index) + "]";
     node = table->get(s.key);
     if (node == nullptr) return nullptr;
     if (s.index) {
@@ -102,13 +105,18 @@ bool ConfigReader::has(std::string_view path) const {
 }
 
 std::string ConfigReader::location(std::string_view path) const {
-  // The key itself, or the closest parent that exists.
-  std::string probe(path);
-  const toml::node* node = find(probe);
-  while (node == nullptr && !probe.empty()) {
-    const std::size_t cut = probe.find_last_of(".[");
-    probe = cut == std::string::npos ? std::string() : probe.substr(0, cut);
-    node = probe.empty() ? nullptr : find(probe);
+  // The key itself, or the deepest part of its path that exists.
+  const toml::node* node = nullptr;
+  const toml::node* at = &root_;
+  for (const Segment& s : splitPath(path)) {
+    const toml::table* table = at->as_table();
+    at = table ? table->get(s.key) : nullptr;
+    if (at != nullptr && s.index) {
+      const toml::array* array = at->as_array();
+      at = array && *s.index < array->size() ? array->get(*s.index) : nullptr;
+    }
+    if (at == nullptr) break;
+    node = at;
   }
   if (node == nullptr || !node->source().path) return file_;
   const auto& src = node->source();
@@ -277,11 +285,20 @@ std::size_t ConfigReader::tableCount(std::string_view path) {
 }
 
 void ConfigReader::checkUnknown(const toml::node& node, const std::string& path) const {
-  if (!path.empty() && !used_.contains(path)) fail(path, "unknown key");
   if (const toml::table* t = node.as_table()) {
-    for (const auto& [key, child] : *t)
-      checkUnknown(child,
-                   path.empty() ? std::string(key.str()) : path + "." + std::string(key.str()));
+    for (const auto& [key, child] : *t) {
+      const std::string childPath =
+          path.empty() ? std::string(key.str()) : path + "." + std::string(key.str());
+      if (!used_.contains(childPath)) {
+        // Point at the key itself (the value's position is where type errors point).
+        const auto& src = key.source();
+        if (src.path && src.path->rfind("--set", 0) != 0)
+          throw InputError::at(*src.path, static_cast<int>(src.begin.line),
+                               static_cast<int>(src.begin.column), childPath, "unknown key");
+        fail(childPath, "unknown key");
+      }
+      checkUnknown(child, childPath);
+    }
   } else if (const toml::array* a = node.as_array(); a != nullptr && a->is_array_of_tables()) {
     for (std::size_t i = 0; i < a->size(); ++i)
       checkUnknown(*a->get(i), path + "[" + std::to_string(i) + "]");
@@ -296,8 +313,14 @@ void applyOverride(toml::table& root, std::string_view assignment) {
   const std::string origin = "--set " + std::string(assignment);
   const std::size_t eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0) throw InputError(origin + ": expected key=value");
-  const std::string_view path = assignment.substr(0, eq);
-  const std::string text(assignment.substr(eq + 1));
+  auto trim = [](std::string_view v) {
+    const auto first = v.find_first_not_of(" \t");
+    if (first == std::string_view::npos) return std::string_view();
+    return v.substr(first, v.find_last_not_of(" \t") - first + 1);
+  };
+  const std::string_view path = trim(assignment.substr(0, eq));
+  const std::string text(trim(assignment.substr(eq + 1)));
+  if (path.empty()) throw InputError(origin + ": expected key=value");
   if (text.empty()) throw InputError(origin + ": empty value");
 
   // The value as TOML; a bare word that is not TOML is taken as a string (file names).

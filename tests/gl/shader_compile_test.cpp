@@ -1,0 +1,38 @@
+// Every embedded program compiles and links on this driver, and a compile error in an included
+// file is reported at that file's line (the driver's real log format, mapped by #line).
+#include <gtest/gtest.h>
+
+#include "mpi/errors.hpp"
+#include "node/gl/program.hpp"
+#include "tests/gl/gl_environment.hpp"
+
+namespace cl {
+namespace {
+
+TEST(Shaders, AllProgramsBuild) {
+  EXPECT_NO_THROW((void)gl::Program::graphics("shadow.vert", ""));
+  EXPECT_NO_THROW((void)gl::Program::graphics("gbuffer.vert", "gbuffer.frag"));
+  EXPECT_NO_THROW((void)gl::Program::compute("lighting.comp"));
+}
+
+TEST(Shaders, ErrorInIncludedFileNamesItsLine) {
+  // The layout loadShader produces: file 0 includes file 1 at its line 2.
+  const std::string source =
+      "#version 450 core\n#line 1 1\nfloat f() { return 1.0; }\nfloat g() { return undeclared; }\n"
+      "#line 3 0\nvoid main() {}\n";
+  GLuint shader = glCreateShader(GL_FRAGMENT_SHADER);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_TRUE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  ASSERT_EQ(ok, GL_FALSE);
+  char log[4096] = {};
+  glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+  glDeleteShader(shader);
+  const std::string mapped = gl::annotateShaderLog(log, {"main.frag", "common/inc.glsl"});
+  EXPECT_NE(mapped.find("shaders/common/inc.glsl:2:"), std::string::npos) << log << "\n" << mapped;
+}
+
+}  // namespace
+}  // namespace cl

@@ -1,0 +1,162 @@
+// Config parsing: the default scene, every error lane of bad input, and --set overrides.
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <cmath>
+
+#include "mpi/errors.hpp"
+#include "node/scene/config.hpp"
+
+namespace cl {
+namespace {
+
+// The message of the InputError that parsing throws ("" if it does not throw).
+std::string errorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    (void)parseConfig(text, "scene.toml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, EmbeddedDefaultParsesWithObjects) {
+  const Config c = parseConfig(defaultConfigText(), kDefaultConfigName);
+  EXPECT_EQ(c.image.width, 800);
+  EXPECT_EQ(c.image.height, 450);
+  EXPECT_GT(c.objects.size(), 10u);
+  EXPECT_NEAR(glm::length(c.sun.direction), 1.0f, 1e-6f);
+  // The resolved config holds defaults too (camera.near is not in the file).
+  EXPECT_TRUE(c.resolved["camera"].contains("near"));
+}
+
+TEST(Config, EmptyDocumentGivesDefaults) {
+  const Config c = parseConfig("", "empty.toml");
+  EXPECT_EQ(c.image.width, 800);
+  EXPECT_TRUE(c.objects.empty());
+}
+
+TEST(Config, SyntaxErrorNamesFileAndLine) {
+  const std::string e = errorOf("[image]\nwidth = 320\nheight = = 2\n");
+  EXPECT_NE(e.find("scene.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("syntax"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownKeyNamesLineAndKeyPath) {
+  const std::string e = errorOf("[image]\nwidth = 320\nwidht = 2\n");
+  EXPECT_NE(e.find("scene.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("image.widht: unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownSectionAndObjectKey) {
+  EXPECT_NE(errorOf("[imgae]\nwidth = 3\n").find("imgae: unknown key"), std::string::npos);
+  const std::string e = errorOf("[[object]]\ntype = \"sphere\"\nradius = 1.0\ncolour = 1\n");
+  EXPECT_NE(e.find("object[0].colour: unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("scene.toml:4:"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeNamesKeyAndTypes) {
+  const std::string e = errorOf("[image]\nwidth = \"wide\"\n");
+  EXPECT_NE(e.find("scene.toml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("image.width: expected an integer, got a string"), std::string::npos) << e;
+  EXPECT_NE(
+      errorOf("[camera]\nposition = [1, 2]\n").find("camera.position: expected an array of 3"),
+      std::string::npos);
+  EXPECT_NE(errorOf("image = 3\n").find("image"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeAndNonFinite) {
+  EXPECT_NE(errorOf("[image]\nwidth = 0\n").find("image.width: 0 is out of range [1, 16384]"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[image]\nheight = 100000\n").find("out of range"), std::string::npos);
+  EXPECT_NE(errorOf("[camera]\nfov_y = 180.0\n").find("camera.fov_y"), std::string::npos);
+  EXPECT_NE(errorOf("[camera]\nfov_y = nan\n").find("camera.fov_y: expected a finite number"),
+            std::string::npos);
+  EXPECT_NE(
+      errorOf("[sun]\ncolor = [1.0, inf, 1.0]\n").find("sun.color: element 1 is not a finite"),
+      std::string::npos);
+  EXPECT_NE(errorOf("[sun]\ncolor = [1.0, -1.0, 1.0]\n").find("sun.color: element 1"),
+            std::string::npos);
+}
+
+TEST(Config, GeometricConsistency) {
+  EXPECT_NE(errorOf("[camera]\nposition = [0, 1, 0]\nlook_at = [0, 1, 0]\n").find("camera.look_at"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[camera]\nposition = [0, 5, 0]\nlook_at = [0, 0, 0]\nup = [0, 1, 0]\n")
+                .find("camera.up: must not be parallel"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[sun]\ndirection = [0, 0, 0]\n").find("sun.direction: must not be zero"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[camera]\nnear = 2.0\nfar = 1.0\n").find("camera.far"), std::string::npos);
+  EXPECT_NE(
+      errorOf("[[object]]\ntype = \"arch\"\nwidth = 2.0\nspan = 2.5\n").find("object[0].span"),
+      std::string::npos);
+}
+
+TEST(Config, ObjectsNeedAKnownType) {
+  EXPECT_NE(errorOf("[[object]]\nradius = 1.0\n").find("object[0].type: missing required key"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[[object]]\ntype = \"teapot\"\n").find("'teapot' is not one of"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[[object]]\ntype = \"mesh\"\n").find("object[0].file: missing required key"),
+            std::string::npos);
+  EXPECT_NE(errorOf("object = 5\n").find("expected an array of tables"), std::string::npos);
+}
+
+TEST(Config, KeysOfOtherShapesAreUnknown) {
+  // A sphere has no `size`: reading only the keys of the object's own type catches typos.
+  EXPECT_NE(errorOf("[[object]]\ntype = \"sphere\"\nsize = [1, 1, 1]\n")
+                .find("object[0].size: unknown key"),
+            std::string::npos);
+}
+
+TEST(Config, ScaleTakesANumberOrThree) {
+  const Config c = parseConfig(
+      "[[object]]\ntype = \"box\"\nscale = 2.0\n[[object]]\ntype = "
+      "\"box\"\nscale = [1, 2, 3]\n",
+      "s.toml");
+  EXPECT_EQ(c.objects[0].transform.scale, glm::vec3(2.0f));
+  EXPECT_EQ(c.objects[1].transform.scale, glm::vec3(1, 2, 3));
+  EXPECT_NE(errorOf("[[object]]\ntype = \"box\"\nscale = 0\n").find("object[0].scale"),
+            std::string::npos);
+}
+
+TEST(Config, OverridesReplaceAndAdd) {
+  const Config c = parseConfig("[image]\nwidth = 320\n[[object]]\ntype = \"sphere\"\n", "s.toml",
+                               {"image.width=64", "image.height=48", "camera.fov_y=30",
+                                "object[0].albedo=[1, 0, 0]", "sky.color = [0, 0, 0]"});
+  EXPECT_EQ(c.image.width, 64);
+  EXPECT_EQ(c.image.height, 48);
+  EXPECT_FLOAT_EQ(c.camera.fovYDegrees, 30.0f);
+  EXPECT_EQ(c.objects[0].albedo, glm::vec3(1, 0, 0));
+  EXPECT_EQ(c.resolved["image"]["width"], 64);
+}
+
+TEST(Config, BadOverridesNameTheOption) {
+  EXPECT_NE(errorOf("", {"image.width=abc"}).find("--set image.width=abc"), std::string::npos);
+  EXPECT_NE(errorOf("", {"image.width=abc"}).find("expected an integer, got a string"),
+            std::string::npos);
+  EXPECT_NE(errorOf("", {"image.width"}).find("expected key=value"), std::string::npos);
+  EXPECT_NE(errorOf("", {"object[3].albedo=[1,1,1]"}).find("object[3] does not exist"),
+            std::string::npos);
+  EXPECT_NE(errorOf("", {"camera.position=[1, 2"}).find("invalid TOML value"), std::string::npos);
+  EXPECT_NE(errorOf("", {"image.depth=3"}).find("image.depth: unknown key"), std::string::npos);
+}
+
+TEST(Config, MeshPathsAreRelativeToTheConfigFile) {
+  const Config c = parseConfig("[[object]]\ntype = \"mesh\"\nfile = \"meshes/bunny.obj\"\n",
+                               "/data/scenes/a.toml");
+  ASSERT_TRUE(std::holds_alternative<MeshFile>(c.objects[0].shape));
+  EXPECT_EQ(std::get<MeshFile>(c.objects[0].shape).path, "/data/scenes/meshes/bunny.obj");
+  EXPECT_NE(c.objects[0].where.find("/data/scenes/a.toml:1:1: object[0]"), std::string::npos)
+      << c.objects[0].where;
+}
+
+TEST(Config, ModeIsValidated) {
+  EXPECT_NE(errorOf("", {"render.mode=bricks"}).find("render.mode: 'bricks' is not one of 'tiles'"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace cl
