@@ -1,1 +1,3 @@
-
+# Benchmarks print figures; they are not tests.
+add_executable(frame_bench frame_bench.cpp)
+target_link_libraries(frame_bench PRIVATE clusterlight_node clusterlight_warnings)

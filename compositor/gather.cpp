@@ -9,7 +9,8 @@ namespace cl::compositor {
 
 namespace {
 
-// On the wire: x, y, width, height, then the region's floats.
+constexpr int kTileTag = 4101;
+
 struct Header {
   std::int32_t x, y, width, height;
 };
@@ -19,32 +20,32 @@ struct Header {
 Image gatherRegions(const mpi::Communicator& comm, const Image& tile, const Region& region,
                     int width, int height, int root) {
   CL_CHECK_EQ(static_cast<std::size_t>(tile.width()) * tile.height(), region.area());
+  // Every rank's region to the root (16 bytes each), then each tile goes straight into its place
+  // in the root's frame: one copy per byte, no staging buffer.
   const Header header{region.x, region.y, region.width, region.height};
-  const auto pixels = std::as_bytes(tile.data());
-  std::vector<std::byte> block(sizeof(Header) + pixels.size());
-  std::memcpy(block.data(), &header, sizeof(Header));
-  if (!pixels.empty()) std::memcpy(block.data() + sizeof(Header), pixels.data(), pixels.size());
-
-  auto blocks = comm.gather(block, root);
-  if (comm.rank() != root) return {};
+  const auto headers = comm.gather(std::as_bytes(std::span(&header, 1)), root);
+  if (comm.rank() != root) {
+    if (!region.empty()) comm.send(tile.data(), root, kTileTag);
+    return {};
+  }
 
   Image frame(width, height, tile.channels());
+  const std::size_t pixelBytes = tile.channels().size() * sizeof(float);
   std::size_t covered = 0;
-  for (const auto& b : blocks) {
-    CL_CHECK_GE(b.size(), sizeof(Header));
+  for (int r = 0; r < comm.size(); ++r) {
+    CL_CHECK_EQ(headers[r].size(), sizeof(Header));
     Header h;
-    std::memcpy(&h, b.data(), sizeof(Header));
-    const Region r{h.x, h.y, h.width, h.height};
-    if (r.empty()) continue;
-    CL_CHECK(r.x >= 0 && r.y >= 0 && r.x + r.width <= width && r.y + r.height <= height);
-    const std::size_t rowFloats = static_cast<std::size_t>(r.width) * tile.channelCount();
-    CL_CHECK_EQ(b.size(), sizeof(Header) + r.area() * tile.channelCount() * sizeof(float));
-    for (int y = 0; y < r.height; ++y) {
-      std::memcpy(frame.row(r.y + y).data() + static_cast<std::size_t>(r.x) * tile.channelCount(),
-                  b.data() + sizeof(Header) + y * rowFloats * sizeof(float),
-                  rowFloats * sizeof(float));
+    std::memcpy(&h, headers[r].data(), sizeof(Header));
+    const Region rr{h.x, h.y, h.width, h.height};
+    if (rr.empty()) continue;
+    CL_CHECK(rr.x >= 0 && rr.y >= 0 && rr.x + rr.width <= width && rr.y + rr.height <= height);
+    covered += rr.area();
+    if (r == root) {
+      frame.paste(tile, rr.x, rr.y);
+      continue;
     }
-    covered += r.area();
+    auto* first = reinterpret_cast<std::byte*>(frame.row(rr.y).data()) + rr.x * pixelBytes;
+    comm.recvRows(first, rr.height, rr.width * pixelBytes, width * pixelBytes, r, kTileTag);
   }
   CL_CHECK_EQ(covered, static_cast<std::size_t>(width) * height);
   return frame;

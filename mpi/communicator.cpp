@@ -156,6 +156,25 @@ void Communicator::recvRaw(void* data, std::size_t bytes, int source, int tag) c
                         std::to_string(source) + ", got " + std::to_string(received));
 }
 
+void Communicator::recvRows(std::byte* first, int rows, std::size_t rowBytes,
+                            std::size_t strideBytes, int source, int tag) const {
+  if (rows <= 0 || rowBytes == 0) return;
+  MPI_Datatype rowType = MPI_DATATYPE_NULL;
+  check(MPI_Type_vector(rows, toInt(rowBytes, "MPI_Type_vector"),
+                        toInt(strideBytes, "MPI_Type_vector"), MPI_BYTE, &rowType),
+        "MPI_Type_vector");
+  check(MPI_Type_commit(&rowType), "MPI_Type_commit");
+  MPI_Status status;
+  const int code = MPI_Recv(first, 1, rowType, source, tag, impl().comm, &status);
+  int received = 0;
+  if (code == MPI_SUCCESS) MPI_Get_count(&status, rowType, &received);
+  MPI_Type_free(&rowType);
+  check(code, "MPI_Recv");
+  if (received != 1)
+    throw InternalError("MPI_Recv: rank " + std::to_string(source) + " sent fewer than " +
+                        std::to_string(rows) + " rows");
+}
+
 void Communicator::allreduceRaw(void* data, std::size_t count, detail::Type type,
                                 ReduceOp op) const {
   check(MPI_Allreduce(MPI_IN_PLACE, data, toInt(count, "MPI_Allreduce"), datatype(type),

@@ -60,6 +60,11 @@ class Communicator {
     recvRaw(data.data(), data.size() * sizeof(T), source, tag);
   }
 
+  // Receives `rows` rows of `rowBytes` bytes into memory `strideBytes` apart, starting at `first`
+  // (a region of a larger image, received in place with no staging copy).
+  void recvRows(std::byte* first, int rows, std::size_t rowBytes, std::size_t strideBytes,
+                int source, int tag) const;
+
   template <class T>
   void allreduce(std::span<T> inout, ReduceOp op) const {
     static_assert(detail::typeOf<T>() != detail::Type::kByte, "reduce needs a numeric type");

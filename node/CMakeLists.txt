@@ -4,6 +4,7 @@ add_library(clusterlight_node STATIC
   frame.cpp
   gpu_scene.cpp
   logging.cpp
+  memory.cpp
   output.cpp
   renderer.cpp
   stats.cpp

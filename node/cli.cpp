@@ -24,6 +24,13 @@ namespace cl {
 
 namespace {
 
+// Debug builds get a GL debug context whose messages go to the log.
+#ifdef NDEBUG
+constexpr bool kDebugBuild = false;
+#else
+constexpr bool kDebugBuild = true;
+#endif
+
 struct Options {
   std::string config;
   std::string output;
@@ -112,7 +119,8 @@ int runRender(const mpi::Communicator& world, Options options) {
   std::unique_ptr<gl::EglContext> context;
   std::unique_ptr<Renderer> renderer;
   mpi::collectively(world, [&] {
-    context = std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose});
+    context =
+        std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose || kDebugBuild});
     renderer = std::make_unique<Renderer>(config, scene);
   });
   spdlog::info("GL: {} ({}, EGL {})", context->info().renderer, context->info().version,
@@ -123,8 +131,9 @@ int runRender(const mpi::Communicator& world, Options options) {
 
   const double totalMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::json stats = gatherStats(world, rankStats(world, local, context->info(), frame),
-                                           config, scene.triangleCount(), totalMs);
+  const nlohmann::ordered_json stats =
+      gatherStats(world, rankStats(world, local, context->info(), frame), config,
+                  scene.triangleCount(), totalMs);
 
   // Phase 5: the root writes the files; every rank learns whether it worked.
   mpi::collectively(world, [&] {
@@ -143,16 +152,7 @@ int runRender(const mpi::Communicator& world, Options options) {
                 world.size() == 1 ? "" : "s", config.render.mode.c_str());
     // The slowest rank sets each pass's time.
     std::printf("%-10s %12s\n", "pass", "max ms");
-    for (const auto& [name, ms] : [&] {
-           std::vector<std::pair<std::string, double>> rows;
-           for (const PassTime& p : frame.passes) {
-             double worst = 0.0;
-             for (const auto& r : stats["per_rank"])
-               worst = std::max(worst, r["passes_ms"][p.name].get<double>());
-             rows.emplace_back(p.name, worst);
-           }
-           return rows;
-         }())
+    for (const auto& [name, ms] : slowestPasses(stats))
       std::printf("%-10s %12.2f\n", name.c_str(), ms);
     std::printf("%-10s %12.2f  (launch to written files, on rank 0)\n", "total", totalMs);
     if (!options.stats.empty()) std::printf("stats: %s\n", options.stats.c_str());

@@ -16,11 +16,17 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   RegionResult tile = renderer.render(out.region);
   out.passes = std::move(tile.passes);
 
-  const auto start = std::chrono::steady_clock::now();
+  // "wait" is load imbalance (time until the slowest rank is done), "gather" the transfer itself.
+  auto lap = [start = std::chrono::steady_clock::now()]() mutable {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - start).count();
+    start = now;
+    return ms;
+  };
+  comm.barrier();
+  out.passes.push_back({"wait", lap()});
   out.image = compositor::gatherRegions(comm, tile.image, out.region, width, height, root);
-  out.passes.push_back(
-      {"gather", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                     .count()});
+  out.passes.push_back({"gather", lap()});
   out.bytesSent = comm.bytesSent() - sentBefore;
   return out;
 }

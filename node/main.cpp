@@ -5,8 +5,10 @@
 #include "mpi/environment.hpp"
 #include "mpi/error_policy.hpp"
 #include "node/cli.hpp"
+#include "node/memory.hpp"
 
 int main(int argc, char** argv) {
+  cl::retainFreedMemory();
   cl::mpi::Environment environment(argc, argv);
   const cl::mpi::Communicator world = cl::mpi::Communicator::world();
   try {

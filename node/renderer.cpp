@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 
+#include "mpi/check.hpp"
 #include "node/gl/egl_context.hpp"
 #include "node/gl/readback.hpp"
 #include "node/scene/camera.hpp"
@@ -92,21 +93,25 @@ RegionResult Renderer::render(const Region& region) {
                                       {gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},
                                       {gbuffer_.albedo(), glRegion, 4}};
-  const auto planes = gl::readTextures(requests);
-  // Interleave into the frame's channels, flipping GL's bottom-up rows.
+  // Interleave into the frame's channels straight from the mapped buffer, flipping GL's
+  // bottom-up rows.
   compositor::Image& img = result.image;
+  CL_CHECK_EQ(img.channelCount(), 11);
   const float inf = std::numeric_limits<float>::infinity();
-  for (int y = 0; y < region.height; ++y) {
-    const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-    for (int x = 0; x < region.width; ++x) {
-      const std::size_t i = glRow + x;
-      for (int c = 0; c < 4; ++c) img.at(x, y, c) = planes[0][4 * i + c];
-      const float depth = planes[1][i];
-      img.at(x, y, 4) = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
-      for (int c = 0; c < 3; ++c) img.at(x, y, 5 + c) = planes[2][4 * i + c];
-      for (int c = 0; c < 3; ++c) img.at(x, y, 8 + c) = planes[3][4 * i + c];
+  reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
+    for (int y = 0; y < region.height; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
+      float* out = img.row(y).data();
+      for (int x = 0; x < region.width; ++x, out += 11) {
+        const std::size_t i = glRow + x;
+        for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * i + c];
+        const float depth = planes[1][i];
+        out[4] = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
+        for (int c = 0; c < 3; ++c) out[5 + c] = planes[2][4 * i + c];
+        for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
+      }
     }
-  }
+  });
   timer.lap("readback");
   return result;
 }

@@ -9,6 +9,7 @@
 #include "mpi/region.hpp"
 #include "node/frame_constants.hpp"
 #include "node/gl/objects.hpp"
+#include "node/gl/readback.hpp"
 #include "node/gpu_scene.hpp"
 #include "node/passes/gbuffer_pass.hpp"
 #include "node/passes/lighting_pass.hpp"
@@ -46,6 +47,7 @@ class Renderer {
   ShadowPass shadow_;
   GBufferPass gbuffer_;
   LightingPass lighting_;
+  gl::PixelReader reader_;
 };
 
 }  // namespace cl

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <climits>
 
 namespace cl {
@@ -14,9 +15,9 @@ std::string hostName() {
 }
 }  // namespace
 
-nlohmann::json rankStats(const mpi::Communicator& world, int localRank, const gl::ContextInfo& gl,
-                         const FrameResult& frame) {
-  nlohmann::json passes = nlohmann::json::object();
+nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
+                                 const gl::ContextInfo& gl, const FrameResult& frame) {
+  nlohmann::ordered_json passes = nlohmann::ordered_json::object();
   double total = 0.0;
   for (const PassTime& p : frame.passes) {
     passes[p.name] = p.milliseconds;
@@ -41,12 +42,13 @@ nlohmann::json rankStats(const mpi::Communicator& world, int localRank, const gl
           {"bytes_sent", frame.bytesSent}};
 }
 
-nlohmann::json gatherStats(const mpi::Communicator& world, const nlohmann::json& mine,
-                           const Config& config, std::size_t triangles, double totalMilliseconds) {
+nlohmann::ordered_json gatherStats(const mpi::Communicator& world,
+                                   const nlohmann::ordered_json& mine, const Config& config,
+                                   std::size_t triangles, double totalMilliseconds) {
   const auto all = world.gather(mine.dump(), 0);
   if (world.rank() != 0) return nullptr;
-  nlohmann::json ranks = nlohmann::json::array();
-  for (const std::string& text : all) ranks.push_back(nlohmann::json::parse(text));
+  nlohmann::ordered_json ranks = nlohmann::ordered_json::array();
+  for (const std::string& text : all) ranks.push_back(nlohmann::ordered_json::parse(text));
   return {{"clusterlight", "0.1.0"},
           {"ranks", world.size()},
           {"mode", config.render.mode},
@@ -54,8 +56,22 @@ nlohmann::json gatherStats(const mpi::Communicator& world, const nlohmann::json&
           {"image", {{"width", config.image.width}, {"height", config.image.height}}},
           {"triangles", triangles},
           {"total_ms", totalMilliseconds},
-          {"config", config.resolved},
+          {"config", nlohmann::ordered_json::parse(config.resolved.dump())},
           {"per_rank", ranks}};
+}
+
+std::vector<std::pair<std::string, double>> slowestPasses(const nlohmann::ordered_json& stats) {
+  std::vector<std::pair<std::string, double>> rows;
+  for (const auto& rank : stats["per_rank"])
+    for (const auto& [name, ms] : rank["passes_ms"].items()) {
+      auto row =
+          std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.first == name; });
+      if (row == rows.end())
+        rows.emplace_back(name, ms.get<double>());
+      else
+        row->second = std::max(row->second, ms.get<double>());
+    }
+  return rows;
 }
 
 }  // namespace cl

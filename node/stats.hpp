@@ -3,6 +3,10 @@
 // and the resolved config.
 #include <nlohmann/json.hpp>
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "mpi/communicator.hpp"
 #include "node/frame.hpp"
 #include "node/gl/egl_context.hpp"
@@ -10,12 +14,17 @@
 namespace cl {
 
 // This rank's entry.
-[[nodiscard]] nlohmann::json rankStats(const mpi::Communicator& world, int localRank,
-                                       const gl::ContextInfo& gl, const FrameResult& frame);
+[[nodiscard]] nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
+                                               const gl::ContextInfo& gl, const FrameResult& frame);
 
 // Collective: gathers every rank's entry; the root gets the whole document, the others null.
-[[nodiscard]] nlohmann::json gatherStats(const mpi::Communicator& world, const nlohmann::json& mine,
-                                         const Config& config, std::size_t triangles,
-                                         double totalMilliseconds);
+[[nodiscard]] nlohmann::ordered_json gatherStats(const mpi::Communicator& world,
+                                                 const nlohmann::ordered_json& mine,
+                                                 const Config& config, std::size_t triangles,
+                                                 double totalMilliseconds);
+
+// From a gathered document: every pass (in the order ranks ran them) with its slowest rank's time.
+[[nodiscard]] std::vector<std::pair<std::string, double>> slowestPasses(
+    const nlohmann::ordered_json& stats);
 
 }  // namespace cl

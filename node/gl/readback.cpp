@@ -1,14 +1,13 @@
 #include "node/gl/readback.hpp"
 
-#include <cstring>
-
 #include "mpi/check.hpp"
 #include "node/gl/egl_context.hpp"
-#include "node/gl/objects.hpp"
 
 namespace cl::gl {
 
-std::vector<std::vector<float>> readTextures(std::span<const ReadRequest> requests) {
+void PixelReader::read(
+    std::span<const ReadRequest> requests,
+    const std::function<void(std::span<const std::span<const float>>)>& consume) {
   std::vector<std::size_t> offsets;
   std::size_t total = 0;
   for (const ReadRequest& r : requests) {
@@ -16,12 +15,17 @@ std::vector<std::vector<float>> readTextures(std::span<const ReadRequest> reques
     offsets.push_back(total);
     total += r.glRegion.area() * r.components * sizeof(float);
   }
-  std::vector<std::vector<float>> out(requests.size());
-  if (total == 0) return out;
-
-  Buffer pbo = Buffer::create();
-  glNamedBufferStorage(pbo.id(), static_cast<GLsizeiptr>(total), nullptr, GL_MAP_READ_BIT);
-  glBindBuffer(GL_PIXEL_PACK_BUFFER, pbo.id());
+  if (total == 0) {
+    std::vector<std::span<const float>> empty(requests.size());
+    consume(empty);
+    return;
+  }
+  if (total > capacity_) {
+    buffer_ = Buffer::create();
+    glNamedBufferStorage(buffer_.id(), static_cast<GLsizeiptr>(total), nullptr, GL_MAP_READ_BIT);
+    capacity_ = total;
+  }
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer_.id());
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
   for (std::size_t i = 0; i < requests.size(); ++i) {
     const ReadRequest& r = requests[i];
@@ -38,17 +42,20 @@ std::vector<std::vector<float>> readTextures(std::span<const ReadRequest> reques
   glDeleteSync(fence);
   CL_CHECK(waited == GL_ALREADY_SIGNALED || waited == GL_CONDITION_SATISFIED);
   const auto* mapped = static_cast<const std::byte*>(
-      glMapNamedBufferRange(pbo.id(), 0, static_cast<GLsizeiptr>(total), GL_MAP_READ_BIT));
+      glMapNamedBufferRange(buffer_.id(), 0, static_cast<GLsizeiptr>(total), GL_MAP_READ_BIT));
   CL_CHECK(mapped != nullptr);
-  for (std::size_t i = 0; i < requests.size(); ++i) {
-    const ReadRequest& r = requests[i];
-    out[i].resize(r.glRegion.area() * r.components);
-    if (!out[i].empty())
-      std::memcpy(out[i].data(), mapped + offsets[i], out[i].size() * sizeof(float));
+  std::vector<std::span<const float>> planes;
+  for (std::size_t i = 0; i < requests.size(); ++i)
+    planes.emplace_back(reinterpret_cast<const float*>(mapped + offsets[i]),
+                        requests[i].glRegion.area() * requests[i].components);
+  try {
+    consume(planes);
+  } catch (...) {
+    glUnmapNamedBuffer(buffer_.id());
+    throw;
   }
-  glUnmapNamedBuffer(pbo.id());
+  glUnmapNamedBuffer(buffer_.id());
   checkGl("reading textures back");
-  return out;
 }
 
 }  // namespace cl::gl

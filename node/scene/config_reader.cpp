@@ -230,7 +230,7 @@ std::string ConfigReader::string(std::string_view path, std::optional<std::strin
 glm::vec3 ConfigReader::vec3(std::string_view path, std::optional<glm::vec3> fallback, float lo,
                              float hi) {
   markUsed(path);
-  glm::vec3 value(0.0f);
+  glm::dvec3 value(0.0);
   if (const toml::node* n = find(path)) {
     const toml::array* a = n->as_array();
     if (a == nullptr || a->size() != 3)
@@ -241,10 +241,10 @@ glm::vec3 ConfigReader::vec3(std::string_view path, std::optional<glm::vec3> fal
       if (!number)
         fail(path, "element " + std::to_string(i) + " is " + typeName(*a->get(i)) +
                        ", expected a number");
-      value[static_cast<int>(i)] = static_cast<float>(*number);
+      value[static_cast<int>(i)] = *number;
     }
   } else if (fallback) {
-    value = *fallback;
+    value = glm::dvec3(*fallback);
   } else {
     fail(path, "missing required key");
   }
@@ -256,7 +256,7 @@ glm::vec3 ConfigReader::vec3(std::string_view path, std::optional<glm::vec3> fal
                      " is out of range [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
   }
   record(path, {value.x, value.y, value.z});
-  return value;
+  return glm::vec3(value);
 }
 
 glm::vec3 ConfigReader::scalarOrVec3(std::string_view path, glm::vec3 fallback, float lo,

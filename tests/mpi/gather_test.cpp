@@ -44,7 +44,7 @@ TEST(Gather, TilesReassembleExactly) {
         EXPECT_EQ(differing, 0u) << n << " ranks, " << w << "x" << h;
       } else {
         EXPECT_TRUE(got.empty());
-        // A non-root sends its tile and a 16-byte header.
+        // A non-root sends its 16-byte region header and its tile.
         EXPECT_EQ(comm.bytesSent() - before, tile.data().size() * sizeof(float) + 16);
       }
     }

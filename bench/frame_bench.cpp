@@ -1,0 +1,97 @@
+// bench/frame_bench: the default scene's frame at several image sizes on every rank of the job, per
+// pass (median of the repetitions, slowest rank), and the gather beside the bound that the same run
+// measures: MPI point-to-point bandwidth between rank 1 and rank 0 for a message of the same size.
+//   mpirun -n 2 build/bench/frame_bench [repetitions]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <vector>
+
+#include "mpi/communicator.hpp"
+#include "mpi/environment.hpp"
+#include "node/frame.hpp"
+#include "node/gl/egl_context.hpp"
+#include "node/memory.hpp"
+#include "node/scene/scene.hpp"
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Seconds for one `bytes` message from rank 1 to rank 0 (median of 5), 0 with one rank.
+double pointToPointSeconds(const cl::mpi::Communicator& world, std::size_t bytes) {
+  if (world.size() < 2) return 0.0;
+  std::vector<std::byte> buffer(bytes);
+  std::vector<double> times;
+  for (int i = 0; i < 5; ++i) {
+    world.barrier();
+    const auto start = std::chrono::steady_clock::now();
+    if (world.rank() == 1) world.send<std::byte>(buffer, 0, 7);
+    if (world.rank() == 0) world.recv<std::byte>(buffer, 1, 7);
+    times.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return median(times);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cl::retainFreedMemory();
+  cl::mpi::Environment environment(argc, argv);
+  const cl::mpi::Communicator world = cl::mpi::Communicator::world();
+  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  cl::gl::EglContext context({world.splitShared().rank(), false});
+  if (world.rank() == 0)
+    std::printf("frame_bench: %d rank(s), GL %s, %d repetitions, median of the slowest rank\n\n",
+                world.size(), context.info().renderer.c_str(), repetitions);
+
+  const std::pair<int, int> sizes[] = {{320, 180}, {800, 450}, {1920, 1080}};
+  bool header = false;
+  for (auto [w, h] : sizes) {
+    const cl::Config config =
+        cl::parseConfig(cl::defaultConfigText(), cl::kDefaultConfigName,
+                        {"image.width=" + std::to_string(w), "image.height=" + std::to_string(h)});
+    const cl::Scene scene = cl::buildScene(config);
+    cl::Renderer renderer(config, scene);
+    std::map<std::string, std::vector<double>> times;
+    std::vector<std::string> order;
+    std::uint64_t bytes = 0;
+    (void)cl::renderFrame(world, renderer, config);  // warm-up: shader JIT, first-touch memory
+    for (int r = 0; r < repetitions; ++r) {
+      world.barrier();
+      const cl::FrameResult frame = cl::renderFrame(world, renderer, config);
+      bytes = frame.bytesSent;
+      for (const auto& p : frame.passes) {
+        if (!times.count(p.name)) order.push_back(p.name);
+        times[p.name].push_back(world.allreduce(p.milliseconds, cl::mpi::ReduceOp::kMax));
+      }
+    }
+    const std::uint64_t gatherBytes = world.allreduce(bytes, cl::mpi::ReduceOp::kMax);
+    const double bound = pointToPointSeconds(world, gatherBytes) * 1e3;
+    if (world.rank() != 0) continue;
+    if (!header) {
+      std::printf("| image | ");
+      for (const auto& n : order) std::printf("%s ms | ", n.c_str());
+      std::printf("frame ms | bytes sent by a rank | p2p ms for those bytes |\n|---|");
+      for (std::size_t i = 0; i < order.size() + 3; ++i) std::printf("---|");
+      std::printf("\n");
+      header = true;
+    }
+    double total = 0.0;
+    std::printf("| %d×%d | ", w, h);
+    for (const auto& n : order) {
+      const double m = median(times[n]);
+      total += m;
+      std::printf("%.1f | ", m);
+    }
+    std::printf("%.1f | %llu | %.1f |\n", total, static_cast<unsigned long long>(gatherBytes),
+                bound);
+  }
+  return 0;
+}
