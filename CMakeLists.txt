@@ -21,6 +21,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(glm REQUIRED)
+find_package(Imath REQUIRED)
 find_package(OpenImageIO REQUIRED)
 # Debian 12's OpenImageIO target lists /usr/include/opencv4 (OpenCV is optional and not installed);
 # drop include folders that do not exist so that the target is usable without OpenCV.

@@ -1,6 +1,11 @@
-# Image fragments and their exchange between ranks. Links mpi (through the communicator
-# interface), never GL.
+# Image fragments, compositing operators and strategies, active-pixel encoding, gather. Links mpi
+# (through the communicator interface), never GL.
 add_library(clusterlight_compositor STATIC
+  fragment.cpp
+  gather.cpp
   image.cpp
-  gather.cpp)
-target_link_libraries(clusterlight_compositor PUBLIC clusterlight_mpi PRIVATE clusterlight_warnings)
+  operators.cpp
+  pixel_layout.cpp
+  run_length.cpp
+  strategy.cpp)
+target_link_libraries(clusterlight_compositor PUBLIC clusterlight_mpi PRIVATE Imath::Imath clusterlight_warnings)

@@ -5,6 +5,7 @@ add_library(clusterlight_mpi STATIC
   error_policy.cpp
   errors.cpp
   check.cpp
+  requests.cpp
   tile_grid.cpp)
 target_include_directories(clusterlight_mpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clusterlight_mpi PRIVATE MPI::MPI_C clusterlight_warnings)

@@ -7,40 +7,14 @@
 #include <cstring>
 
 #include "mpi/errors.hpp"
+#include "mpi/communicator_impl.hpp"
 
 namespace cl::mpi {
 
-struct Communicator::Impl {
-  MPI_Comm comm = MPI_COMM_NULL;
-  bool owned = false;
-  int rank = 0;
-  int size = 1;
-  mutable std::atomic<std::uint64_t> bytesSent{0};
-
-  ~Impl() {
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (owned && !finalized) MPI_Comm_free(&comm);
-  }
-};
+using detail::check;
+using detail::toInt;
 
 namespace {
-
-void check(int code, const char* call) {
-  if (code == MPI_SUCCESS) return;
-  char text[MPI_MAX_ERROR_STRING];
-  int length = 0;
-  MPI_Error_string(code, text, &length);
-  throw InternalError(std::string(call) + " failed: " + std::string(text, length));
-}
-
-int toInt(std::size_t bytes, const char* call) {
-  // MPI counts are int; images beyond 2 GiB per message would need MPI 4's large counts.
-  if (bytes > static_cast<std::size_t>(INT_MAX))
-    throw InternalError(std::string(call) + ": message of " + std::to_string(bytes) +
-                        " bytes exceeds the MPI count limit");
-  return static_cast<int>(bytes);
-}
 
 MPI_Datatype datatype(detail::Type type) {
   switch (type) {

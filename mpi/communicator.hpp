@@ -91,6 +91,7 @@ class Communicator {
   [[nodiscard]] std::uint64_t bytesSent() const;
 
  private:
+  friend class RequestSet;
   struct Impl;
   explicit Communicator(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
   void sendRaw(const void* data, std::size_t bytes, int dest, int tag) const;

@@ -8,6 +8,7 @@ set(CLUSTERLIGHT_TEST_ENV
 
 # --- unit tests: no GL, no MPI -------------------------------------------------------------------
 add_executable(unit_tests
+  unit/compositor_test.cpp
   unit/config_test.cpp
   unit/image_test.cpp
   unit/mesh_import_test.cpp
@@ -30,10 +31,11 @@ gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 ENVIRO
 # --- MPI tests: the same gtest binary under mpirun at several rank counts --------------------------
 add_executable(mpi_tests
   mpi/mpi_main.cpp
+  mpi/composite_test.cpp
   mpi/error_policy_test.cpp
   mpi/gather_test.cpp
   mpi/tile_invariance_test.cpp)
-target_link_libraries(mpi_tests PRIVATE clusterlight_node GTest::gtest clusterlight_warnings)
+target_link_libraries(mpi_tests PRIVATE clusterlight_node GTest::gtest Imath::Imath clusterlight_warnings)
 
 function(clusterlight_mpi_test name ranks filter timeout)
   add_test(NAME ${name}
@@ -45,6 +47,9 @@ endfunction()
 foreach(n 1 2 3 4)
   clusterlight_mpi_test(mpi.error_policy.n${n} ${n} "ErrorPolicy.*" 60)
   clusterlight_mpi_test(mpi.gather.n${n} ${n} "Gather.*" 60)
+endforeach()
+foreach(n 1 2 3 4 5 7 8)
+  clusterlight_mpi_test(mpi.composite.n${n} ${n} "Composite.*" 300)
 endforeach()
 # One launch on 4 ranks renders with sub-communicators of 1, 2, 3 and 4 ranks.
 clusterlight_mpi_test(mpi.tile_invariance.n4 4 "TileInvariance.*" 300)

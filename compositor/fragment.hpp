@@ -1,0 +1,42 @@
+#pragma once
+// One rank's contribution to a frame (or a region of it): width × height pixels of a layout.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "compositor/pixel_layout.hpp"
+#include "mpi/region.hpp"
+
+namespace cl::compositor {
+
+class Fragment {
+ public:
+  Fragment() = default;
+  // Every pixel starts as the layout's identity (transparent black, depth +inf).
+  Fragment(int width, int height, PixelLayout layout);
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] const PixelLayout& layout() const { return layout_; }
+  [[nodiscard]] std::size_t pixelCount() const {
+    return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
+  }
+  [[nodiscard]] std::byte* pixel(int x, int y) {
+    return data_.data() + (static_cast<std::size_t>(y) * width_ + x) * layout_.pixelBytes();
+  }
+  [[nodiscard]] const std::byte* pixel(int x, int y) const {
+    return data_.data() + (static_cast<std::size_t>(y) * width_ + x) * layout_.pixelBytes();
+  }
+  [[nodiscard]] std::span<std::byte> bytes() { return data_; }
+  [[nodiscard]] std::span<const std::byte> bytes() const { return data_; }
+  [[nodiscard]] float get(int x, int y, int channel) const { return layout_.get(pixel(x, y), channel); }
+  void set(int x, int y, int channel, float v) { layout_.set(pixel(x, y), channel, v); }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  PixelLayout layout_;
+  std::vector<std::byte> data_;
+};
+
+}  // namespace cl::compositor

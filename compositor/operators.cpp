@@ -1,0 +1,123 @@
+#include "compositor/operators.hpp"
+
+#include <cstring>
+
+#include "mpi/check.hpp"
+
+namespace cl::compositor {
+
+namespace {
+
+bool allFloat(const PixelLayout& layout) {
+  for (const auto& c : layout.channels())
+    if (c.type != ChannelType::kFloat32) return false;
+  return true;
+}
+
+// Offsets of R, G, B, A in the pixel.
+struct Rgba {
+  int channel[4];
+};
+
+Rgba rgbaOf(const PixelLayout& layout) {
+  return {{layout.index("R"), layout.index("G"), layout.index("B"), layout.index("A")}};
+}
+
+}  // namespace
+
+std::string operatorName(Operator op) {
+  switch (op) {
+    case Operator::kDepthNearest: return "depth";
+    case Operator::kOver: return "over";
+    case Operator::kSum: return "sum";
+  }
+  return "?";
+}
+
+void checkLayoutFor(Operator op, const PixelLayout& layout) {
+  if (op == Operator::kDepthNearest && layout.depth() < 0)
+    throw InternalError("depth compositing needs a Z channel");
+  if (op == Operator::kOver) {
+    const Rgba c = rgbaOf(layout);
+    for (int i = 0; i < 4; ++i)
+      if (c.channel[i] < 0) throw InternalError("over compositing needs R, G, B and A channels");
+    if (layout.count() != 4) throw InternalError("over compositing carries only R, G, B, A");
+    for (int i = 1; i < 4; ++i)
+      if (layout.channels()[c.channel[i]].type != layout.channels()[c.channel[0]].type)
+        throw InternalError("over compositing needs R, G, B, A of one type");
+  }
+}
+
+void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, const std::byte* back,
+                     std::size_t pixels) {
+  const std::size_t stride = layout.pixelBytes();
+  switch (op) {
+    case Operator::kDepthNearest: {
+      const std::size_t z = layout.offset(layout.depth());
+      for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride) {
+        float za, zb;
+        std::memcpy(&za, acc + z, 4);
+        std::memcpy(&zb, back + z, 4);
+        if (zb < za) std::memcpy(acc, back, stride);
+      }
+      return;
+    }
+    case Operator::kOver: {
+      const Rgba c = rgbaOf(layout);
+      if (allFloat(layout)) {
+        std::size_t off[4];
+        for (int k = 0; k < 4; ++k) off[k] = layout.offset(c.channel[k]);
+        for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride) {
+          float a[4], b[4];
+          for (int k = 0; k < 4; ++k) {
+            std::memcpy(&a[k], acc + off[k], 4);
+            std::memcpy(&b[k], back + off[k], 4);
+          }
+          const float t = 1.0f - a[3];
+          for (int k = 0; k < 4; ++k) {
+            const float v = a[k] + b[k] * t;
+            std::memcpy(acc + off[k], &v, 4);
+          }
+        }
+      } else {
+        for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride) {
+          const float t = 1.0f - layout.get(acc, c.channel[3]);
+          for (int k = 0; k < 4; ++k)
+            layout.set(acc, c.channel[k],
+                       layout.get(acc, c.channel[k]) + layout.get(back, c.channel[k]) * t);
+        }
+      }
+      return;
+    }
+    case Operator::kSum: {
+      if (allFloat(layout)) {
+        const std::size_t floats = pixels * layout.count();
+        for (std::size_t i = 0; i < floats; ++i) {
+          float a, b;
+          std::memcpy(&a, acc + 4 * i, 4);
+          std::memcpy(&b, back + 4 * i, 4);
+          a += b;
+          std::memcpy(acc + 4 * i, &a, 4);
+        }
+      } else {
+        for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride)
+          for (int k = 0; k < layout.count(); ++k)
+            layout.set(acc, k, layout.get(acc, k) + layout.get(back, k));
+      }
+      return;
+    }
+  }
+}
+
+void blendBackground(const PixelLayout& layout, std::byte* pixels, std::size_t count,
+                     const float background[4]) {
+  const Rgba c = rgbaOf(layout);
+  for (int k = 0; k < 4; ++k) CL_CHECK_GE(c.channel[k], 0);
+  for (std::size_t i = 0; i < count; ++i, pixels += layout.pixelBytes()) {
+    const float t = 1.0f - layout.get(pixels, c.channel[3]);
+    for (int k = 0; k < 4; ++k)
+      layout.set(pixels, c.channel[k], layout.get(pixels, c.channel[k]) + background[k] * t);
+  }
+}
+
+}  // namespace cl::compositor

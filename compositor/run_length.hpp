@@ -1,0 +1,28 @@
+#pragma once
+// Active-pixel run-length encoding for the wire. A pixel is inactive when it equals the layout's
+// identity (depth +inf, every other channel 0 — what a rank writes where it rendered nothing);
+// compositing an inactive pixel changes nothing, so only active pixels are sent.
+// Format: u32 run count n, then n pairs (u32 inactive, u32 active), then the active pixels' bytes.
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "compositor/operators.hpp"
+#include "compositor/pixel_layout.hpp"
+
+namespace cl::compositor {
+
+// Appends the encoding of `count` pixels to `out`.
+void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_t count,
+                  std::vector<std::byte>& out);
+
+// Writes the `count` decoded pixels to dst (inactive ones as the identity). Throws InternalError
+// for an encoding that does not describe exactly `count` pixels.
+void decodeActive(const PixelLayout& layout, std::span<const std::byte> encoded, std::byte* dst,
+                  std::size_t count);
+
+// Composites the encoded pixels behind acc; inactive runs are skipped. Same checks as decode.
+void compositeEncodedBehind(Operator op, const PixelLayout& layout, std::byte* acc,
+                            std::size_t count, std::span<const std::byte> encoded);
+
+}  // namespace cl::compositor

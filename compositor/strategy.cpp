@@ -1,0 +1,293 @@
+#include "compositor/strategy.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <numeric>
+#include <sstream>
+
+#include "compositor/gather.hpp"
+#include "compositor/run_length.hpp"
+#include "mpi/check.hpp"
+#include "mpi/requests.hpp"
+
+namespace cl::compositor {
+
+namespace {
+
+constexpr int kTagBase = 5200;
+
+// Rows [y0, y1) split k ways: part j.
+std::pair<int, int> partRows(int y0, int y1, int k, int j) {
+  const long n = y1 - y0;
+  return {y0 + static_cast<int>(n * j / k), y0 + static_cast<int>(n * (j + 1) / k)};
+}
+
+std::vector<int> smallFactors(int n) {
+  std::vector<int> primes;
+  for (int p = 2; p * p <= n; ++p)
+    while (n % p == 0) primes.push_back(p), n /= p;
+  if (n > 1) primes.push_back(n);
+  // Combine primes greedily into factors of at most 8, largest first.
+  std::sort(primes.rbegin(), primes.rend());
+  std::vector<int> out;
+  for (int p : primes) {
+    auto fit = std::find_if(out.begin(), out.end(), [&](int f) { return f * p <= 8; });
+    if (fit != out.end()) *fit *= p;
+    else out.push_back(p);
+  }
+  if (out.empty()) out.push_back(1);
+  return out;
+}
+
+std::string describe(const Plan& p) {
+  std::ostringstream s;
+  s << strategyName(p.strategy);
+  if (p.fold > 0) s << " fold " << p.fold << " +";
+  s << ' ';
+  for (std::size_t i = 0; i < p.factors.size(); ++i) s << (i ? "x" : "") << p.factors[i];
+  return s.str();
+}
+
+// A band of rows of the frame held by this rank, as raw bytes (rows y0..y1, full width).
+struct Band {
+  int y0 = 0, y1 = 0;
+  std::vector<std::byte> own;     // when this rank holds a copy
+  const std::byte* data = nullptr;  // rows y0..y1
+};
+
+}  // namespace
+
+std::string strategyName(Strategy s) {
+  switch (s) {
+    case Strategy::kAuto: return "auto";
+    case Strategy::kDirectSend: return "direct-send";
+    case Strategy::kBinarySwap: return "binary-swap";
+    case Strategy::kRadixK: return "radix-k";
+  }
+  return "?";
+}
+
+Strategy strategyFromName(const std::string& name) {
+  for (Strategy s : {Strategy::kAuto, Strategy::kDirectSend, Strategy::kBinarySwap, Strategy::kRadixK})
+    if (strategyName(s) == name) return s;
+  throw InternalError("unknown compositing strategy '" + name + "'");
+}
+
+double modelSeconds(const Plan& plan, std::size_t bytes) {
+  constexpr double alpha = 50e-6, beta = 5e9, gamma = 0.5e-9;
+  double t = 0.0, b = static_cast<double>(bytes);
+  if (plan.fold > 0) t += alpha + b / beta + b * gamma;
+  for (int k : plan.factors) {
+    if (k <= 1) continue;
+    const double piece = b / k;
+    t += (k - 1) * (alpha + piece / beta + piece * gamma);
+    b = piece;
+  }
+  return t;
+}
+
+Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes) {
+  CL_CHECK_GE(ranks, 1);
+  auto directSend = [&] { return Plan{Strategy::kDirectSend, 0, {ranks}}; };
+  auto binarySwap = [&] {
+    int pow2 = 1;
+    while (pow2 * 2 <= ranks) pow2 *= 2;
+    Plan p{Strategy::kBinarySwap, ranks - pow2, {}};
+    for (int n = pow2; n > 1; n /= 2) p.factors.push_back(2);
+    if (p.factors.empty()) p.factors.push_back(1);
+    return p;
+  };
+  auto radixK = [&] {
+    Plan p{Strategy::kRadixK, 0, settings.radixFactors.empty() ? smallFactors(ranks) : settings.radixFactors};
+    const long product = std::accumulate(p.factors.begin(), p.factors.end(), 1L, std::multiplies<>());
+    for (int k : p.factors)
+      if (k < 1) throw InputError("compositor.radix_factors: factors must be ≥ 1");
+    if (product != ranks)
+      throw InputError("compositor.radix_factors: the factors multiply to " + std::to_string(product) +
+                       ", not the rank count " + std::to_string(ranks));
+    return p;
+  };
+  switch (settings.strategy) {
+    case Strategy::kDirectSend: return directSend();
+    case Strategy::kBinarySwap: return binarySwap();
+    case Strategy::kRadixK: return radixK();
+    case Strategy::kAuto: break;
+  }
+  Plan best = binarySwap();
+  for (const Plan& p : {directSend(), Plan{Strategy::kRadixK, 0, smallFactors(ranks)}})
+    if (modelSeconds(p, bytes) < modelSeconds(best, bytes)) best = p;
+  return best;
+}
+
+Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operator op,
+                     const std::vector<int>& order, const CompositeSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint64_t sentBefore = comm.bytesSent();
+  const PixelLayout& layout = mine.layout();
+  checkLayoutFor(op, layout);
+  const int P = comm.size(), W = mine.width(), H = mine.height();
+  const std::size_t rowBytes = static_cast<std::size_t>(W) * layout.pixelBytes();
+
+  // Virtual index = position in the front-to-back order.
+  std::vector<int> rankAt(P);
+  std::iota(rankAt.begin(), rankAt.end(), 0);
+  if (!order.empty()) {
+    CL_CHECK_EQ(static_cast<int>(order.size()), P);
+    rankAt = order;
+    std::vector<int> sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    for (int i = 0; i < P; ++i) CL_CHECK_EQ(sorted[i], i);
+  }
+  const int v = static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
+  const Plan plan = planComposite(P, settings, mine.pixelCount() * layout.pixelBytes());
+
+  Band band{0, H, {}, mine.bytes().data()};
+  auto ownCopy = [&](Band& b) {
+    if (b.own.empty() && b.y1 > b.y0) {
+      b.own.assign(b.data, b.data + static_cast<std::size_t>(b.y1 - b.y0) * rowBytes);
+      b.data = b.own.data();
+    }
+  };
+  // Sends rows [r0, r1) of the band (raw or encoded) into `wire`'s storage; returns the bytes.
+  std::vector<std::vector<std::byte>> outgoing;
+  auto payload = [&](const Band& b, int r0, int r1) -> std::span<const std::byte> {
+    const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes;
+    const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes;
+    if (!settings.compress) return {first, bytes};
+    outgoing.emplace_back();
+    encodeActive(layout, first, static_cast<std::size_t>(r1 - r0) * W, outgoing.back());
+    return outgoing.back();
+  };
+  // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j): sizes first when
+  // compressed. Returns the received buffers.
+  auto exchange = [&](const std::vector<int>& partners, const std::vector<std::pair<int, int>>& sendRows,
+                      std::size_t receiveBytes, int tag) {
+    std::vector<std::span<const std::byte>> sends;
+    for (std::size_t j = 0; j < partners.size(); ++j)
+      sends.push_back(payload(band, sendRows[j].first, sendRows[j].second));
+    std::vector<std::uint64_t> sizes(partners.size(), receiveBytes);
+    if (settings.compress) {
+      std::vector<std::uint64_t> mySizes(partners.size());
+      mpi::RequestSet sizeExchange(comm);
+      for (std::size_t j = 0; j < partners.size(); ++j) {
+        mySizes[j] = sends[j].size();
+        sizeExchange.send(std::as_bytes(std::span(&mySizes[j], 1)), partners[j], tag);
+        sizeExchange.recv(std::as_writable_bytes(std::span(&sizes[j], 1)), partners[j], tag);
+      }
+      sizeExchange.waitAll();
+    }
+    std::vector<std::vector<std::byte>> received(partners.size());
+    mpi::RequestSet data(comm);
+    for (std::size_t j = 0; j < partners.size(); ++j) {
+      received[j].resize(sizes[j]);
+      data.recv(received[j], partners[j], tag + 1);
+      data.send(sends[j], partners[j], tag + 1);
+    }
+    data.waitAll();
+    outgoing.clear();
+    return received;
+  };
+  // Folds a received piece (rows count = pixels / W) behind `acc`.
+  auto behind = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece) {
+    if (settings.compress) compositeEncodedBehind(op, layout, acc, pixels, piece);
+    else compositeBehind(op, layout, acc, piece.data(), pixels);
+  };
+  auto asPixels = [&](std::byte* dst, std::size_t pixels, std::span<const std::byte> piece) {
+    if (settings.compress) decodeActive(layout, piece, dst, pixels);
+    else std::memcpy(dst, piece.data(), pixels * layout.pixelBytes());
+  };
+
+  int tag = kTagBase;
+  int w = v;          // index among the ranks that take part in the rounds
+  bool active = true;
+  // Fold: of each pair (2i, 2i+1) with 2i+1 < 2·fold, the back one hands its whole image forward.
+  if (plan.fold > 0) {
+    if (v < 2 * plan.fold) {
+      if (v % 2 == 1) {
+        (void)exchange({rankAt[v - 1]}, {{0, H}}, 0, tag);  // sends, receives nothing
+        active = false;
+      } else {
+        ownCopy(band);
+        auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
+        behind(band.own.data(), static_cast<std::size_t>(H) * W, got[0]);
+        w = v / 2;
+      }
+    } else {
+      w = v - plan.fold;
+    }
+    tag += 2;
+  }
+  // Map from round index to rank for the survivors.
+  std::vector<int> rankOfW;
+  for (int u = 0; u < P; ++u)
+    if (u >= 2 * plan.fold || u % 2 == 0) rankOfW.push_back(rankAt[u]);
+
+  if (active) {
+    int stride = 1;
+    for (int k : plan.factors) {
+      if (k > 1) {
+        const int digit = (w / stride) % k;
+        std::vector<int> partners;
+        std::vector<int> digits;
+        std::vector<std::pair<int, int>> sendRows;
+        for (int j = 0; j < k; ++j) {
+          if (j == digit) continue;
+          partners.push_back(rankOfW[w + (j - digit) * stride]);
+          digits.push_back(j);
+          sendRows.push_back(partRows(band.y0, band.y1, k, j));
+        }
+        const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
+        const std::size_t pixels = static_cast<std::size_t>(m1 - m0) * W;
+        auto got = exchange(partners, sendRows,
+                            static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
+        // Fold the k contributions of my piece in front-to-back (digit) order.
+        Band next{m0, m1, std::vector<std::byte>(pixels * layout.pixelBytes()), nullptr};
+        const std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
+        bool first = true;
+        for (int j = 0, g = 0; j < k; ++j) {
+          if (j == digit) {
+            if (first) std::memcpy(next.own.data(), myRows, pixels * layout.pixelBytes());
+            else compositeBehind(op, layout, next.own.data(), myRows, pixels);
+          } else {
+            if (first) asPixels(next.own.data(), pixels, got[g]);
+            else behind(next.own.data(), pixels, got[g]);
+            ++g;
+          }
+          first = false;
+        }
+        next.data = next.own.data();
+        band = std::move(next);
+      }
+      stride *= k;
+      tag += 2;
+    }
+  }
+
+  Composited out;
+  if (active) {
+    out.owned = {0, band.y0, W, band.y1 - band.y0};
+    out.pixels = Fragment(W, band.y1 - band.y0, layout);
+    if (!out.pixels.bytes().empty())
+      std::memcpy(out.pixels.bytes().data(), band.data, out.pixels.bytes().size());
+  } else {
+    out.owned = {0, 0, W, 0};
+    out.pixels = Fragment(W, 0, layout);
+  }
+  out.stats.plan = describe(plan);
+  out.stats.bytesSent = comm.bytesSent() - sentBefore;
+  out.stats.milliseconds =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+Fragment gatherComposite(const mpi::Communicator& comm, const Composited& part, int width,
+                         int height, int root) {
+  const PixelLayout& layout = part.pixels.layout();
+  Fragment frame = comm.rank() == root ? Fragment(width, height, layout) : Fragment();
+  gatherRows(comm, part.pixels.bytes().data(), part.owned, layout.pixelBytes(),
+             comm.rank() == root ? frame.bytes().data() : nullptr, width, height, root);
+  return frame;
+}
+
+}  // namespace cl::compositor

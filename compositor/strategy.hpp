@@ -1,0 +1,73 @@
+#pragma once
+// Sort-last compositing strategies, one signature for all (the operator is a separate argument):
+//  - direct send: every rank owns 1/N of the frame and receives that piece from every other rank;
+//  - binary swap: log2 rounds of pairwise half exchanges; for rank counts that are not powers of
+//    two, r = N − 2^⌊log2 N⌋ ranks first fold their whole image into a neighbour (they end owning
+//    nothing), then 2^⌊log2 N⌋ ranks swap;
+//  - radix-k: rounds with factors k₁·k₂·…·k_m = N; in round i, groups of k_i ranks split their
+//    current region k_i ways and exchange pieces within the group (k = N is direct send, all k = 2
+//    is binary swap).
+// Ranks are placed by their position in the front-to-back order, so every group merges a
+// contiguous run of that order and 'over' stays correct. Regions are bands of whole rows; each
+// rank ends owning one band (possibly empty), which later passes use or `gatherComposite` joins.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "compositor/fragment.hpp"
+#include "compositor/operators.hpp"
+#include "mpi/communicator.hpp"
+#include "mpi/region.hpp"
+
+namespace cl::compositor {
+
+enum class Strategy { kAuto, kDirectSend, kBinarySwap, kRadixK };
+
+[[nodiscard]] std::string strategyName(Strategy s);
+[[nodiscard]] Strategy strategyFromName(const std::string& name);  // InternalError if unknown
+
+struct CompositeSettings {
+  Strategy strategy = Strategy::kAuto;
+  std::vector<int> radixFactors;  // radix-k; empty: factors of N of at most 8 (IceT's k = 8)
+  bool compress = true;           // active-pixel run-length encoding on the wire
+};
+
+// What a strategy does at a rank count: fold r ranks away, then one round per factor.
+struct Plan {
+  Strategy strategy = Strategy::kDirectSend;
+  int fold = 0;
+  std::vector<int> factors;
+};
+
+// The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α = 50 µs plus
+// its bytes over β = 5 GB/s (shared-memory MPI measured here), and compositing a received byte
+// γ = 0.5 ns. Round i with factor k on the current b bytes: (k − 1)(α + (b/k)/β + (b/k)γ);
+// a fold adds α + B/β + Bγ.
+[[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes);
+
+// The plan for N ranks. kAuto: the cheapest by the model among direct send, binary swap and
+// radix-k with factors ≤ 8. Throws InputError if radix-k factors don't multiply to N.
+[[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes);
+
+struct CompositeStats {
+  double milliseconds = 0.0;
+  std::uint64_t bytesSent = 0;
+  std::string plan;  // e.g. "radix-k 4x2", "binary-swap fold 1 + 2x2"
+};
+
+struct Composited {
+  Region owned;     // rows of the frame this rank holds the final composite of
+  Fragment pixels;  // owned.width × owned.height
+  CompositeStats stats;
+};
+
+// Collective. `mine` is this rank's full-frame fragment; `order` the front-to-back order of ranks
+// (order[0] frontmost; empty for rank order, which suits depth and sum).
+[[nodiscard]] Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operator op,
+                                   const std::vector<int>& order, const CompositeSettings& settings);
+
+// Collective: joins every rank's owned band into the full frame on `root` (empty elsewhere).
+[[nodiscard]] Fragment gatherComposite(const mpi::Communicator& comm, const Composited& part,
+                                       int width, int height, int root);
+
+}  // namespace cl::compositor

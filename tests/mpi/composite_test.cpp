@@ -1,0 +1,190 @@
+// Sort-last compositing in the manner of IceT's tests: every strategy × operator × image size ×
+// compression × case gives the serial composite of the same fragments — exactly for depth and sum
+// (values floats and halves represent exactly), within one rounding step for over in half.
+// Each rank can generate every rank's fragment (seeded), so it checks its owned band against the
+// serial composite itself, and the root checks the gathered frame.
+#include <gtest/gtest.h>
+
+#include <Imath/half.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <random>
+
+#include "compositor/operators.hpp"
+#include "compositor/strategy.hpp"
+#include "mpi/errors.hpp"
+#include "tests/mpi/mpi_environment.hpp"
+
+namespace cl::compositor {
+namespace {
+
+enum class Case { kRandom, kEmptyRanks, kAllBackground, kAlternating };
+const char* caseName(Case c) {
+  switch (c) {
+    case Case::kRandom: return "random";
+    case Case::kEmptyRanks: return "empty-ranks";
+    case Case::kAllBackground: return "all-background";
+    case Case::kAlternating: return "alternating";
+  }
+  return "?";
+}
+
+PixelLayout layoutFor(Operator op, bool half) {
+  const ChannelType c = half ? ChannelType::kFloat16 : ChannelType::kFloat32;
+  switch (op) {
+    case Operator::kOver: return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}});
+    case Operator::kDepthNearest:
+      return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}, {"Z", ChannelType::kFloat32},
+                          {"normal.X", ChannelType::kFloat32}});
+    case Operator::kSum: return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}, {"n", ChannelType::kFloat32}});
+  }
+  return {};
+}
+
+// Rank `r`'s fragment for a case; every value is a small dyadic number.
+Fragment makeFragment(Operator op, bool half, Case kase, int r, int w, int h, unsigned seed) {
+  Fragment f(w, h, layoutFor(op, half));
+  if (kase == Case::kAllBackground || (kase == Case::kEmptyRanks && r % 2 == 1)) return f;
+  std::mt19937 rng(seed * 7919u + static_cast<unsigned>(r) * 104729u);
+  std::uniform_int_distribution<int> q(0, 4), d(1, 40), on(0, 3);
+  const PixelLayout& L = f.layout();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool active = kase == Case::kAlternating ? (x + y) % 2 == 0 : on(rng) != 0;
+      if (!active) continue;
+      std::byte* p = f.pixel(x, y);
+      const float a = 0.25f * q(rng);
+      switch (op) {
+        case Operator::kOver:
+          for (int c = 0; c < 3; ++c) L.set(p, c, a * 0.25f * q(rng));
+          L.set(p, 3, a);
+          if (a == 0.0f && L.get(p, 0) == 0.0f) L.set(p, 0, 0.25f);  // active: not the identity
+          break;
+        case Operator::kDepthNearest:
+          for (int c = 0; c < 4; ++c) L.set(p, c, 0.25f * q(rng));
+          L.set(p, L.depth(), static_cast<float>(d(rng)));  // ties are frequent on purpose
+          L.set(p, 5, static_cast<float>(r));
+          break;
+        case Operator::kSum:
+          for (int c = 0; c < 5; ++c) L.set(p, c, 0.25f * (1 + q(rng)));
+          break;
+      }
+    }
+  return f;
+}
+
+struct Tally {
+  std::size_t checked = 0, mismatched = 0;
+  double worstUlps = 0.0;
+  double worstAbs = 0.0;
+};
+
+// |a − b| in units of the last place of b's type.
+double ulps(ChannelType t, float a, float b) {
+  if (a == b) return 0.0;
+  const float m = std::max(std::abs(a), std::abs(b));
+  const int e = m > 0 ? std::ilogb(m) : -24;
+  const double ulp = t == ChannelType::kFloat16 ? std::ldexp(1.0, std::max(e, -14) - 10)
+                                                : std::ldexp(1.0, e - 23);
+  return std::abs(a - b) / ulp;
+}
+
+TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  const int P = comm.size();
+  std::vector<std::pair<std::string, CompositeSettings>> strategies = {
+      {"auto", {Strategy::kAuto, {}, true}},
+      {"direct-send", {Strategy::kDirectSend, {}, true}},
+      {"binary-swap", {Strategy::kBinarySwap, {}, true}},
+      {"radix-k", {Strategy::kRadixK, {}, true}}};
+  if (P == 8) strategies.push_back({"radix-k 2x4", {Strategy::kRadixK, {2, 4}, true}});
+  if (P == 4) strategies.push_back({"radix-k 4", {Strategy::kRadixK, {4}, true}});
+  unsigned seed = 1;
+  std::size_t runs = 0;
+  double worstHalfOver = 0.0;
+  for (const auto& [label, base] : strategies)
+    for (Operator op : {Operator::kDepthNearest, Operator::kOver, Operator::kSum})
+      for (bool half : {false, true})
+        for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}})
+          for (bool compress : {true, false})
+            for (Case kase : {Case::kRandom, Case::kEmptyRanks, Case::kAllBackground, Case::kAlternating}) {
+              ++seed;
+              CompositeSettings settings = base;
+              settings.compress = compress;
+              // A random front-to-back order for over (the same on every rank); rank order otherwise.
+              std::vector<int> order(P);
+              std::iota(order.begin(), order.end(), 0);
+              if (op == Operator::kOver) std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+              const Fragment mine = makeFragment(op, half, kase, comm.rank(), w, h, seed);
+              const Composited got = composite(comm, mine, op, op == Operator::kOver ? order : std::vector<int>{}, settings);
+
+              // The serial composite, folded front to back.
+              Fragment serial = makeFragment(op, half, kase, order[0], w, h, seed);
+              for (int i = 1; i < P; ++i) {
+                const Fragment back = makeFragment(op, half, kase, order[i], w, h, seed);
+                compositeBehind(op, serial.layout(), serial.bytes().data(), back.bytes().data(), serial.pixelCount());
+              }
+              const PixelLayout& L = serial.layout();
+              Tally tally;
+              auto compare = [&](const Fragment& f, int y0) {
+                for (int y = 0; y < f.height(); ++y)
+                  for (int x = 0; x < f.width(); ++x)
+                    for (int c = 0; c < L.count(); ++c) {
+                      const float a = f.get(x, y, c), b = serial.get(x, y0 + y, c);
+                      const bool exact = std::memcmp(f.pixel(x, y) + L.offset(c), serial.pixel(x, y0 + y) + L.offset(c),
+                                                     L.channels()[c].type == ChannelType::kFloat32 ? 4 : 2) == 0;
+                      ++tally.checked;
+                      if (exact) continue;
+                      const double u = ulps(L.channels()[c].type, a, b);
+                      tally.worstUlps = std::max(tally.worstUlps, u);
+                      tally.worstAbs = std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
+                      // Exact for depth and sum; over within one rounding step of the channel
+                      // type at 1.0, the top of the premultiplied range (2^-10 for half): small
+                      // values carry the error of 1 − A rounded near A = 1, so relative ulps
+                      // there measure nothing. Float is exact on these dyadic values.
+                      const double step = L.channels()[c].type == ChannelType::kFloat16 ? std::ldexp(1.0, -10)
+                                                                                      : 0.0;
+                      if (op != Operator::kOver || std::abs(a - b) > step) ++tally.mismatched;
+                    }
+              };
+              EXPECT_EQ(got.owned.width, w);
+              compare(got.pixels, got.owned.y);
+              const Fragment frame = gatherComposite(comm, got, w, h, 0);
+              if (comm.rank() == 0) compare(frame, 0);
+              EXPECT_EQ(tally.mismatched, 0u)
+                  << label << " / " << operatorName(op) << (half ? " half" : " float") << " / " << w << "x" << h
+                  << (compress ? " compressed" : " raw") << " / " << caseName(kase) << " on " << P
+                  << " ranks (" << got.stats.plan << "): worst " << tally.worstUlps << " ulps, " << tally.worstAbs << " absolute";
+              worstHalfOver = std::max(worstHalfOver, op == Operator::kOver && half ? tally.worstAbs : 0.0);
+              ++runs;
+            }
+  // Owned bands cover the frame exactly once across ranks (checked by the gather) — and the
+  // test ran every combination.
+  EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 4);
+  if (comm.rank() == 0) std::printf("worst |tree - serial| for over in half: %g (one half ulp at 1.0 = %g)\n", worstHalfOver, std::ldexp(1.0, -10));
+}
+
+TEST(Composite, CompressionSendsLessOnSparseImages) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  if (comm.size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  const int w = 256, h = 256;
+  Fragment f(w, h, layoutFor(Operator::kDepthNearest, false));
+  for (int y = 100; y < 116; ++y)  // 16 of 256 rows active: 6 %
+    for (int x = 0; x < w; ++x) f.set(x, y, f.layout().depth(), 1.0f + comm.rank());
+  const auto raw = composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, false});
+  const auto rle = composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, true});
+  EXPECT_LT(rle.stats.bytesSent * 4, raw.stats.bytesSent)
+      << "compressed " << rle.stats.bytesSent << " vs raw " << raw.stats.bytesSent;
+}
+
+TEST(Composite, BadRadixFactorsAreBadInput) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  EXPECT_THROW((void)planComposite(comm.size(), {Strategy::kRadixK, {comm.size() + 1}, true}, 100),
+               cl::InputError);
+}
+
+}  // namespace
+}  // namespace cl::compositor

@@ -1,0 +1,96 @@
+// Compositing without MPI: the operators' closed forms, the background blend, the active-pixel
+// encoding's round trip and its rejection of malformed data, and the strategy plans.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "compositor/fragment.hpp"
+#include "compositor/operators.hpp"
+#include "compositor/run_length.hpp"
+#include "compositor/strategy.hpp"
+#include "mpi/errors.hpp"
+
+namespace cl::compositor {
+namespace {
+
+const PixelLayout kRgba = PixelLayout::floats({"R", "G", "B", "A"});
+
+TEST(Operators, BackgroundUnderPremultipliedColour) {
+  // Background (0.5, 0.5, 0.5, 1) under premultiplied (0, 0.25, 0.5, 0.5) is (0.25, 0.5, 0.75, 1).
+  Fragment f(1, 1, kRgba);
+  const float c[4] = {0.0f, 0.25f, 0.5f, 0.5f};
+  for (int i = 0; i < 4; ++i) f.set(0, 0, i, c[i]);
+  const float background[4] = {0.5f, 0.5f, 0.5f, 1.0f};
+  blendBackground(kRgba, f.bytes().data(), 1, background);
+  EXPECT_EQ(f.get(0, 0, 0), 0.25f);
+  EXPECT_EQ(f.get(0, 0, 1), 0.5f);
+  EXPECT_EQ(f.get(0, 0, 2), 0.75f);
+  EXPECT_EQ(f.get(0, 0, 3), 1.0f);
+}
+
+TEST(Operators, OverDepthAndSumClosedForms) {
+  Fragment a(1, 1, kRgba), b(1, 1, kRgba);
+  const float front[4] = {0.2f, 0.1f, 0.0f, 0.5f}, back[4] = {0.4f, 0.4f, 0.8f, 1.0f};
+  for (int i = 0; i < 4; ++i) a.set(0, 0, i, front[i]), b.set(0, 0, i, back[i]);
+  compositeBehind(Operator::kOver, kRgba, a.bytes().data(), b.bytes().data(), 1);
+  for (int i = 0; i < 4; ++i) EXPECT_FLOAT_EQ(a.get(0, 0, i), front[i] + back[i] * 0.5f);
+
+  const PixelLayout zl = PixelLayout::floats({"Z", "v"});
+  Fragment n(2, 1, zl), m(2, 1, zl);
+  n.set(0, 0, 0, 3.0f), n.set(0, 0, 1, 1.0f), m.set(0, 0, 0, 2.0f), m.set(0, 0, 1, 7.0f);
+  n.set(1, 0, 0, 2.0f), n.set(1, 0, 1, 1.0f), m.set(1, 0, 0, 2.0f), m.set(1, 0, 1, 7.0f);
+  compositeBehind(Operator::kDepthNearest, zl, n.bytes().data(), m.bytes().data(), 2);
+  EXPECT_EQ(n.get(0, 0, 1), 7.0f);  // the nearer one's attributes
+  EXPECT_EQ(n.get(1, 0, 1), 1.0f);  // a tie keeps the front fragment
+
+  compositeBehind(Operator::kSum, zl, n.bytes().data(), m.bytes().data(), 2);
+  EXPECT_EQ(n.get(0, 0, 1), 14.0f);
+}
+
+TEST(RunLength, RoundTripAndSizes) {
+  const PixelLayout zl = PixelLayout::floats({"Z", "v"});
+  Fragment f(10, 3, zl);  // identity: Z = inf, v = 0
+  EXPECT_TRUE(std::isinf(f.get(0, 0, 0)));
+  f.set(2, 0, 0, 1.0f);
+  f.set(3, 0, 1, 5.0f);  // active through an attribute alone
+  f.set(9, 2, 0, 4.0f);
+  std::vector<std::byte> enc;
+  encodeActive(zl, f.bytes().data(), f.pixelCount(), enc);
+  EXPECT_EQ(enc.size(), 4u + 2 * 8 + 3 * zl.pixelBytes());  // runs: (2,2) (25,1)
+  Fragment back(10, 3, zl);
+  decodeActive(zl, enc, back.bytes().data(), back.pixelCount());
+  EXPECT_EQ(std::memcmp(back.bytes().data(), f.bytes().data(), f.bytes().size()), 0);
+}
+
+TEST(RunLength, MalformedDataIsRejected) {
+  const PixelLayout zl = PixelLayout::floats({"Z"});
+  Fragment f(4, 1, zl);
+  f.set(1, 0, 0, 1.0f);
+  std::vector<std::byte> enc;
+  encodeActive(zl, f.bytes().data(), 4, enc);
+  std::vector<std::byte> out(4 * zl.pixelBytes());
+  EXPECT_THROW(decodeActive(zl, std::span(enc).first(enc.size() - 1), out.data(), 4), InternalError);
+  EXPECT_THROW(decodeActive(zl, enc, out.data(), 5), InternalError);
+  EXPECT_THROW(decodeActive(zl, enc, out.data(), 3), InternalError);
+  std::vector<std::byte> bogus(4, std::byte{0xff});
+  EXPECT_THROW(decodeActive(zl, bogus, out.data(), 4), InternalError);
+}
+
+TEST(Plans, FactorsAndFolds) {
+  const std::size_t mb = 4u << 20;
+  EXPECT_EQ(planComposite(8, {Strategy::kBinarySwap, {}, true}, mb).factors, (std::vector<int>{2, 2, 2}));
+  const Plan seven = planComposite(7, {Strategy::kBinarySwap, {}, true}, mb);
+  EXPECT_EQ(seven.fold, 3);
+  EXPECT_EQ(seven.factors, (std::vector<int>{2, 2}));
+  EXPECT_EQ(planComposite(5, {Strategy::kDirectSend, {}, true}, mb).factors, (std::vector<int>{5}));
+  EXPECT_EQ(planComposite(16, {Strategy::kRadixK, {}, true}, mb).factors, (std::vector<int>{8, 2}));
+  EXPECT_EQ(planComposite(12, {Strategy::kRadixK, {3, 4}, true}, mb).factors, (std::vector<int>{3, 4}));
+  EXPECT_THROW((void)planComposite(12, {Strategy::kRadixK, {5, 2}, true}, mb), InputError);
+  // The model prefers fewer messages at equal bytes: binary swap at powers of two.
+  EXPECT_EQ(planComposite(8, {Strategy::kAuto, {}, true}, mb).strategy, Strategy::kBinarySwap);
+}
+
+}  // namespace
+}  // namespace cl::compositor
