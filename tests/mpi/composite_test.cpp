@@ -128,6 +128,9 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
                 compositeBehind(op, serial.layout(), serial.bytes().data(), back.bytes().data(), serial.pixelCount());
               }
               const PixelLayout& L = serial.layout();
+              const Plan plan = planComposite(P, settings, mine.pixelCount() * L.pixelBytes());
+              int rounds = plan.fold > 0 ? 1 : 0;
+              for (int k : plan.factors) rounds += k > 1;
               Tally tally;
               auto compare = [&](const Fragment& f, int y0) {
                 for (int y = 0; y < f.height(); ++y)
@@ -141,12 +144,15 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
                       const double u = ulps(L.channels()[c].type, a, b);
                       tally.worstUlps = std::max(tally.worstUlps, u);
                       tally.worstAbs = std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
-                      // Exact for depth and sum; over within one rounding step of the channel
-                      // type at 1.0, the top of the premultiplied range (2^-10 for half): small
-                      // values carry the error of 1 − A rounded near A = 1, so relative ulps
-                      // there measure nothing. Float is exact on these dyadic values.
-                      const double step = L.channels()[c].type == ChannelType::kFloat16 ? std::ldexp(1.0, -10)
-                                                                                      : 0.0;
+                      // Exact for depth and sum (and for over in float, on these dyadic values).
+                      // Over in half rounds every intermediate composite to half, in the tree as
+                      // in the serial fold: allow one half ulp at 1.0 (the top of the
+                      // premultiplied range, 2^-10) per compositing round of the plan. Relative
+                      // ulps measure nothing here: small values carry the error of 1 − A
+                      // rounded near A = 1.
+                      const double step = L.channels()[c].type == ChannelType::kFloat16
+                                              ? std::ldexp(1.0, -10) * std::max(1, rounds)
+                                              : 0.0;
                       if (op != Operator::kOver || std::abs(a - b) > step) ++tally.mismatched;
                     }
               };
@@ -164,7 +170,7 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
   // Owned bands cover the frame exactly once across ranks (checked by the gather) — and the
   // test ran every combination.
   EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 4);
-  if (comm.rank() == 0) std::printf("worst |tree - serial| for over in half: %g (one half ulp at 1.0 = %g)\n", worstHalfOver, std::ldexp(1.0, -10));
+  if (comm.rank() == 0) std::printf("worst |tree - serial| for over in half: %g (half ulp at 1.0: %g)\n", worstHalfOver, std::ldexp(1.0, -10));
 }
 
 TEST(Composite, CompressionSendsLessOnSparseImages) {
