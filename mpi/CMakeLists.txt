@@ -3,6 +3,7 @@ add_library(clusterlight_mpi STATIC
   environment.cpp
   communicator.cpp
   error_policy.cpp
+  kd_tree.cpp
   errors.cpp
   check.cpp
   requests.cpp

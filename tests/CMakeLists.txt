@@ -11,6 +11,7 @@ add_executable(unit_tests
   unit/compositor_test.cpp
   unit/config_test.cpp
   unit/image_test.cpp
+  unit/kd_tree_test.cpp
   unit/mesh_import_test.cpp
   unit/procedural_test.cpp
   unit/shader_source_test.cpp
