@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
         cl::parseConfig(cl::defaultConfigText(), cl::kDefaultConfigName,
                         {"image.width=" + std::to_string(w), "image.height=" + std::to_string(h)});
     const cl::Scene scene = cl::buildScene(config);
-    cl::Renderer renderer(config, scene);
+    cl::Renderer renderer(config, scene, scene.bounds);
     std::map<std::string, std::vector<double>> times;
     std::vector<std::string> order;
     std::uint64_t bytes = 0;

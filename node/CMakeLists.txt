@@ -1,5 +1,7 @@
 # The rank's renderer: GL context and objects, scene and config, passes, the frame, the CLI.
 add_library(clusterlight_node STATIC
+  brick_frame.cpp
+  bricks.cpp
   cli.cpp
   frame.cpp
   gpu_scene.cpp

@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "mpi/error_policy.hpp"
+#include "node/brick_frame.hpp"
+#include "node/bricks.hpp"
 #include "node/frame.hpp"
 #include "node/gl/egl_context.hpp"
 #include "node/logging.hpp"
@@ -36,6 +38,7 @@ struct Options {
   std::string output;
   std::vector<std::string> sets;
   std::string mode;
+  std::string strategy;
   std::string stats;
   bool quiet = false;
   bool verbose = false;
@@ -107,9 +110,18 @@ int runRender(const mpi::Communicator& world, Options options) {
 
   // Phase 2: every rank parses the same text and builds the scene (same errors everywhere).
   if (!options.mode.empty()) options.sets.push_back("render.mode=" + options.mode);
+  if (!options.strategy.empty()) options.sets.push_back("compositor.strategy=" + options.strategy);
   const Config config =
       mpi::collectively(world, [&] { return parseConfig(text, configName, options.sets); });
-  const Scene scene = mpi::collectively(world, [&] { return buildScene(config); });
+  const Scene scene = mpi::collectively(world, [&] {
+    // The compositing plan must fit the rank count (radix-k factors): bad input, found now.
+    if (config.render.mode == "bricks") (void)compositor::planComposite(world.size(), config.compositor, 0);
+    return buildScene(config);
+  });
+  // Brick mode: every rank keeps only its brick's triangles (the whole scene's bounds stay).
+  const bool bricks = config.render.mode == "bricks";
+  const Scene mine = bricks ? brickScene(scene, brickTree(scene, world.size()), world.rank()) : Scene();
+  const Scene& drawn = bricks ? mine : scene;
   spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}", configName,
                config.image.width, config.image.height, config.objects.size(),
                scene.triangleCount(), world.size(), config.render.mode);
@@ -121,18 +133,19 @@ int runRender(const mpi::Communicator& world, Options options) {
   mpi::collectively(world, [&] {
     context =
         std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose || kDebugBuild});
-    renderer = std::make_unique<Renderer>(config, scene);
+    renderer = std::make_unique<Renderer>(config, drawn, scene.bounds);
   });
   spdlog::info("GL: {} ({}, EGL {})", context->info().renderer, context->info().version,
                context->info().platform);
 
   // Phase 4: the frame. A failure here may be one rank's alone: it aborts the job (main).
-  const FrameResult frame = renderFrame(world, *renderer, config);
+  const FrameResult frame =
+      bricks ? renderBrickFrame(world, *renderer, config) : renderFrame(world, *renderer, config);
 
   const double totalMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::ordered_json stats =
-      gatherStats(world, rankStats(world, local, context->info(), frame), config,
+      gatherStats(world, rankStats(world, local, context->info(), frame, drawn.triangleCount()), config,
                   scene.triangleCount(), totalMs);
 
   // Phase 5: the root writes the files; every rank learns whether it worked.
@@ -141,7 +154,8 @@ int runRender(const mpi::Communicator& world, Options options) {
     const std::vector<std::pair<std::string, std::string>> attributes = {
         {"clusterlight/config", config.resolved.dump()},
         {"clusterlight/ranks", std::to_string(world.size())},
-        {"clusterlight/mode", config.render.mode}};
+        {"clusterlight/mode", config.render.mode},
+        {"clusterlight/strategy", frame.compositePlan.empty() ? "none" : frame.compositePlan}};
     writeImages(frame.image, files, config.tonemap.exposure, attributes);
     if (!options.stats.empty()) writeTextFile(options.stats, stats.dump(2) + "\n");
   });
@@ -174,7 +188,9 @@ int runCli(const mpi::Communicator& world, int argc, char** argv) {
   render->add_option("-o,--output", options.output, "Output EXR (default out/<config name>.exr)");
   render->add_option("--set", options.sets, "Override a config value: key=value (repeatable)")
       ->take_all();
-  render->add_option("--mode", options.mode, "Decomposition: tiles");
+  render->add_option("--mode", options.mode, "Decomposition: tiles or bricks");
+  render->add_option("--strategy", options.strategy,
+                     "Compositing (brick mode): auto, direct-send, binary-swap, radix-k");
   render->add_option("--stats", options.stats, "Write per-rank timings and bytes as JSON");
   render->add_flag("-q,--quiet", options.quiet, "Only warnings and errors");
   render->add_flag("-v,--verbose", options.verbose, "Debug logs on every rank, GL debug output");

@@ -2,6 +2,7 @@
 // One frame across the ranks of a communicator, tile mode: each rank renders its tile of the image
 // (mpi/tile_grid) and the root gathers the tiles (compositor/gather).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "compositor/image.hpp"
@@ -16,6 +17,8 @@ struct FrameResult {
   Region region;                 // the tile this rank rendered
   std::vector<PassTime> passes;  // this rank's, "gather" included
   std::uint64_t bytesSent = 0;   // by this rank during the frame
+  std::string compositePlan;      // brick mode: the compositing strategy as run
+  std::uint64_t compositeBytes = 0;  // brick mode: bytes this rank sent compositing
 };
 
 [[nodiscard]] FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer,

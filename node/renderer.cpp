@@ -1,6 +1,7 @@
 #include "node/renderer.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 
 #include "mpi/check.hpp"
@@ -28,19 +29,19 @@ class PassTimer {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
-FrameConstants makeConstants(const Config& config, const Scene& scene) {
+FrameConstants makeConstants(const Config& config, const Bounds& bounds) {
   const CameraMatrices cam = cameraMatrices(config.camera, config.image.width, config.image.height);
   FrameConstants c;
   c.view = cam.view;
   c.viewProjection = cam.projection * cam.view;
   c.inverseView = cam.inverseView;
-  c.lightViewProjection = sunViewProjection(config.sun.direction, scene.bounds);
+  c.lightViewProjection = sunViewProjection(config.sun.direction, bounds);
   c.sunDirection = glm::vec4(config.sun.direction, 0.0f);
   c.sunIrradiance = glm::vec4(config.sun.irradiance, 0.0f);
   c.skyRadiance = glm::vec4(config.skyRadiance, 0.0f);
   c.cameraParams = glm::vec4(cam.tanHalfFovY * cam.aspect, cam.tanHalfFovY, 0.0f, 0.0f);
   // Shadow-map texel footprint in world units: the orthographic window spans the bounding sphere.
-  const float span = 2.0f * std::max(scene.bounds.radius(), 1e-3f) * 1.01f;
+  const float span = 2.0f * std::max(bounds.radius(), 1e-3f) * 1.01f;
   const float texelWorld = span / static_cast<float>(config.sun.shadowMapSize);
   c.shadowParams = glm::vec4(2e-4f, 1.5f * texelWorld,
                              1.0f / static_cast<float>(config.sun.shadowMapSize), 0.0f);
@@ -58,10 +59,16 @@ const std::vector<std::string>& frameChannels() {
   return kChannels;
 }
 
-Renderer::Renderer(const Config& config, const Scene& scene)
+const compositor::PixelLayout& gbufferLayout() {
+  static const compositor::PixelLayout kLayout = compositor::PixelLayout::floats(
+      {"Z", "normal.X", "normal.Y", "normal.Z", "albedo.R", "albedo.G", "albedo.B"});
+  return kLayout;
+}
+
+Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds)
     : width_(config.image.width),
       height_(config.image.height),
-      constants_(makeConstants(config, scene)),
+      constants_(makeConstants(config, worldBounds)),
       constantsBuffer_(gl::Buffer::create()),
       scene_(scene),
       shadow_(config.sun.shadowMapSize),
@@ -70,13 +77,16 @@ Renderer::Renderer(const Config& config, const Scene& scene)
   gl::checkGl("creating the renderer");
 }
 
+void Renderer::bindConstants() const {
+  glBindBufferBase(GL_UNIFORM_BUFFER, kFrameConstantsBinding, constantsBuffer_.id());
+}
+
 RegionResult Renderer::render(const Region& region) {
   RegionResult result;
-  const int height = height_;
   result.image = compositor::Image(region.width, region.height, frameChannels());
   if (region.empty()) return result;
-  const Region glRegion{region.x, height - region.y - region.height, region.width, region.height};
-  glBindBufferBase(GL_UNIFORM_BUFFER, kFrameConstantsBinding, constantsBuffer_.id());
+  const Region glRegion = toGl(region);
+  bindConstants();
 
   PassTimer timer(result.passes);
   shadow_.render(scene_);
@@ -114,6 +124,83 @@ RegionResult Renderer::render(const Region& region) {
   });
   timer.lap("readback");
   return result;
+}
+
+void Renderer::renderShadowMap() {
+  bindConstants();
+  shadow_.render(scene_);
+}
+
+compositor::Fragment Renderer::renderGBufferFragment() {
+  bindConstants();
+  const Region full{0, 0, width_, height_};
+  gbuffer_.render(scene_, full);
+  compositor::Fragment out(width_, height_, gbufferLayout());
+  const gl::ReadRequest requests[] = {
+      {gbuffer_.viewDepth(), full, 1}, {gbuffer_.normal(), full, 4}, {gbuffer_.albedo(), full, 4}};
+  const float inf = std::numeric_limits<float>::infinity();
+  reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
+    for (int y = 0; y < height_; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
+      auto* px = reinterpret_cast<float*>(out.pixel(0, y));
+      for (int x = 0; x < width_; ++x, px += 7) {
+        const std::size_t i = glRow + x;
+        const float depth = planes[0][i];
+        px[0] = depth > 0.0f ? depth : inf;  // nothing drawn: the identity (Z = inf, zeros)
+        for (int c = 0; c < 3; ++c) px[1 + c] = planes[1][4 * i + c];
+        for (int c = 0; c < 3; ++c) px[4 + c] = planes[2][4 * i + c];
+      }
+    }
+  });
+  return out;
+}
+
+compositor::Image Renderer::shadeRegion(const Region& region, const compositor::Fragment& gbuffer) {
+  compositor::Image img(region.width, region.height, frameChannels());
+  if (region.empty()) return img;
+  CL_CHECK_EQ(gbuffer.width(), region.width);
+  CL_CHECK_EQ(gbuffer.height(), region.height);
+  CL_CHECK(gbuffer.layout() == gbufferLayout());
+  bindConstants();
+  // The composited band back into the G-buffer textures, GL row order.
+  const std::size_t n = region.area();
+  std::vector<float> depth(n), normal(4 * n), albedo(4 * n);
+  for (int y = 0; y < region.height; ++y) {
+    const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(0, y));
+    const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
+    for (int x = 0; x < region.width; ++x, px += 7) {
+      const std::size_t i = glRow + x;
+      depth[i] = std::isinf(px[0]) ? 0.0f : px[0];
+      for (int c = 0; c < 3; ++c) normal[4 * i + c] = px[1 + c], albedo[4 * i + c] = px[4 + c];
+      normal[4 * i + 3] = 0.0f;
+      albedo[4 * i + 3] = std::isinf(px[0]) ? 0.0f : 1.0f;
+    }
+  }
+  const Region glRegion = toGl(region);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(gbuffer_.viewDepth(), 0, glRegion.x, glRegion.y, glRegion.width, glRegion.height,
+                      GL_RED, GL_FLOAT, depth.data());
+  glTextureSubImage2D(gbuffer_.normal(), 0, glRegion.x, glRegion.y, glRegion.width, glRegion.height,
+                      GL_RGBA, GL_FLOAT, normal.data());
+  glTextureSubImage2D(gbuffer_.albedo(), 0, glRegion.x, glRegion.y, glRegion.width, glRegion.height,
+                      GL_RGBA, GL_FLOAT, albedo.data());
+  gl::checkGl("uploading the composited G-buffer");
+  lighting_.render(
+      {gbuffer_.viewDepth(), gbuffer_.normal(), gbuffer_.albedo(), shadow_.depthTexture()},
+      glRegion);
+  const gl::ReadRequest requests[] = {{lighting_.color(), {0, 0, region.width, region.height}, 4}};
+  reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
+    for (int y = 0; y < region.height; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
+      const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(0, y));
+      float* out = img.row(y).data();
+      for (int x = 0; x < region.width; ++x, out += 11, px += 7) {
+        for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * (glRow + x) + c];
+        for (int c = 0; c < 7; ++c) out[4 + c] = px[c];
+      }
+    }
+  });
+  return img;
 }
 
 }  // namespace cl

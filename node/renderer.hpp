@@ -2,9 +2,11 @@
 // One rank's renderer: the GL resources for a configured scene, and the passes that turn them into
 // the rank's region of the frame (DESIGN.md, "One frame").
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "compositor/fragment.hpp"
 #include "compositor/image.hpp"
 #include "mpi/region.hpp"
 #include "node/frame_constants.hpp"
@@ -32,14 +34,35 @@ struct RegionResult {
 // The channels of a rendered frame, as they go into the EXR (documented in configs/README.md).
 [[nodiscard]] const std::vector<std::string>& frameChannels();
 
+// The G-buffer as the compositor carries it (float channels; background = the layout's identity).
+[[nodiscard]] const compositor::PixelLayout& gbufferLayout();
+
 class Renderer {
  public:
-  // Needs a current GL context. Throws InternalError on GL failures.
-  Renderer(const Config& config, const Scene& scene);
-  // Renders `region` (image coordinates, origin top-left) of the configured image.
+  // Needs a current GL context. `scene` is the geometry this rank draws (all of it in tile mode,
+  // its brick's in brick mode); `worldBounds` are the whole scene's, which fix the sun's shadow
+  // projection identically on every rank. Throws InternalError on GL failures.
+  Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds);
+
+  // Tile mode: every pass on `region` (image coordinates, origin top-left).
   [[nodiscard]] RegionResult render(const Region& region);
 
+  // Brick mode, step by step (node/brick_frame.cpp strings them together):
+  void renderShadowMap();
+  [[nodiscard]] std::vector<float> readShadowMap() const { return shadow_.read(); }
+  void uploadShadowMap(std::span<const float> depths) { shadow_.upload(depths); }
+  // This rank's geometry over the whole frame, read back as a fragment of gbufferLayout().
+  [[nodiscard]] compositor::Fragment renderGBufferFragment();
+  // Lights `region` from a composited G-buffer band (rows of the region) and returns the region
+  // in frameChannels().
+  [[nodiscard]] compositor::Image shadeRegion(const Region& region, const compositor::Fragment& gbuffer);
+
  private:
+  [[nodiscard]] Region toGl(const Region& region) const {
+    return {region.x, height_ - region.y - region.height, region.width, region.height};
+  }
+  void bindConstants() const;
+
   int width_, height_;
   FrameConstants constants_;
   gl::Buffer constantsBuffer_;

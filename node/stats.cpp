@@ -16,7 +16,8 @@ std::string hostName() {
 }  // namespace
 
 nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
-                                 const gl::ContextInfo& gl, const FrameResult& frame) {
+                                 const gl::ContextInfo& gl, const FrameResult& frame,
+                                 std::size_t triangles) {
   nlohmann::ordered_json passes = nlohmann::ordered_json::object();
   double total = 0.0;
   for (const PassTime& p : frame.passes) {
@@ -39,7 +40,14 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
             {"height", frame.region.height}}},
           {"passes_ms", passes},
           {"frame_ms", total},
-          {"bytes_sent", frame.bytesSent}};
+          {"bytes_sent", frame.bytesSent},
+          {"compositor", {{"plan", frame.compositePlan}, {"bytes_sent", frame.compositeBytes},
+                          {"ms", [&] {
+                             for (const PassTime& p : frame.passes)
+                               if (p.name == "composite") return p.milliseconds;
+                             return 0.0;
+                           }()}}},
+          {"triangles", triangles}};
 }
 
 nlohmann::ordered_json gatherStats(const mpi::Communicator& world,

@@ -35,7 +35,7 @@ add_executable(mpi_tests
   mpi/composite_test.cpp
   mpi/error_policy_test.cpp
   mpi/gather_test.cpp
-  mpi/tile_invariance_test.cpp)
+  mpi/frame_invariance_test.cpp)
 target_link_libraries(mpi_tests PRIVATE clusterlight_node GTest::gtest Imath::Imath clusterlight_warnings)
 
 function(clusterlight_mpi_test name ranks filter timeout)
@@ -54,6 +54,7 @@ foreach(n 1 2 3 4 5 7 8)
 endforeach()
 # One launch on 4 ranks renders with sub-communicators of 1, 2, 3 and 4 ranks.
 clusterlight_mpi_test(mpi.tile_invariance.n4 4 "TileInvariance.*" 300)
+clusterlight_mpi_test(mpi.brick_invariance.n4 4 "BrickInvariance.*" 600)
 
 # --- the executable end to end: exit statuses, messages, files -------------------------------------
 add_executable(exr_equal tools/exr_equal.cpp)
@@ -124,9 +125,13 @@ foreach(n 1 2)
     ONCE NO_FILES ${CLI_OUT}/no_such_folder/x.exr)
   clusterlight_cli_test(cli.not_exr.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render -o ${CLI_OUT}/x.tif EXPECT_STDERR "must be an .exr file" ONCE NO_FILES ${CLI_OUT}/x.tif)
-  clusterlight_cli_test(cli.bricks_not_yet.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --mode bricks -o ${out} EXPECT_STDERR "render.mode: 'bricks' is not one of 'tiles'"
+  clusterlight_cli_test(cli.bad_mode.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --mode slices -o ${out} EXPECT_STDERR "render.mode: 'slices' is not one of 'tiles', 'bricks'"
     ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.bad_radix_factors.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 20
+    ARGS render --mode bricks --strategy radix-k --set compositor.radix_factors=[3] -o ${out}
+    EXPECT_STDERR "radix_factors: the factors multiply to 3, not the rank count ${n}" ONCE
+    NO_FILES ${out} ${pngout})
 endforeach()
 
 clusterlight_cli_test(cli.help RANKS 1 EXPECT_EXIT 0 ARGS render --help EXPECT_STDOUT "--set")
@@ -147,6 +152,16 @@ add_test(NAME cli.render_default.1_vs_3_ranks
          COMMAND exr_equal ${CLI_OUT}/default_n1.exr ${CLI_OUT}/default_n3.exr)
 set_tests_properties(cli.render_default.1_vs_3_ranks PROPERTIES
                      FIXTURES_REQUIRED "render_default_n1;render_default_n3" TIMEOUT 30)
+# Brick mode through the CLI: 4 ranks with binary swap give the 1-rank tile image.
+clusterlight_cli_test(cli.render_bricks.n4 RANKS 4 EXPECT_EXIT 0 MAX_SECONDS 120
+  ARGS render --mode bricks --strategy binary-swap --set image.width=203 --set image.height=157
+       -o ${CLI_OUT}/bricks_n4.exr --stats ${CLI_OUT}/bricks_n4.json
+  EXPECT_STDOUT "bricks mode" FILES ${CLI_OUT}/bricks_n4.exr ${CLI_OUT}/bricks_n4.json)
+set_tests_properties(cli.render_bricks.n4 PROPERTIES FIXTURES_SETUP render_bricks_n4)
+add_test(NAME cli.render_bricks.4_vs_1_rank
+         COMMAND exr_equal ${CLI_OUT}/default_n1.exr ${CLI_OUT}/bricks_n4.exr)
+set_tests_properties(cli.render_bricks.4_vs_1_rank PROPERTIES
+                     FIXTURES_REQUIRED "render_default_n1;render_bricks_n4" TIMEOUT 30)
 clusterlight_cli_test(cli.render_mesh.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
   ARGS render ${DATA}/small_mesh.toml -o ${CLI_OUT}/mesh.exr
   FILES ${CLI_OUT}/mesh.exr ${CLI_OUT}/mesh.png)

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "mpi/check.hpp"
 #include "mpi/errors.hpp"
 #include "node/gl/egl_context.hpp"
 
@@ -54,6 +55,20 @@ void ShadowPass::render(const GpuScene& scene) {
   glDisable(GL_POLYGON_OFFSET_FILL);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::checkGl("shadow pass");
+}
+
+std::vector<float> ShadowPass::read() const {
+  std::vector<float> depths(static_cast<std::size_t>(size_) * size_);
+  glGetTextureImage(depth_.id(), 0, GL_DEPTH_COMPONENT, GL_FLOAT,
+                    static_cast<GLsizei>(depths.size() * sizeof(float)), depths.data());
+  gl::checkGl("reading the shadow map");
+  return depths;
+}
+
+void ShadowPass::upload(std::span<const float> depths) {
+  CL_CHECK_EQ(depths.size(), static_cast<std::size_t>(size_) * size_);
+  glTextureSubImage2D(depth_.id(), 0, 0, 0, size_, size_, GL_DEPTH_COMPONENT, GL_FLOAT, depths.data());
+  gl::checkGl("uploading the shadow map");
 }
 
 }  // namespace cl

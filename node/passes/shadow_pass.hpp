@@ -3,6 +3,9 @@
 // direction, fitted to the scene's bounding sphere.
 #include <glm/mat4x4.hpp>
 
+#include <span>
+#include <vector>
+
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
 #include "node/gpu_scene.hpp"
@@ -18,6 +21,10 @@ class ShadowPass {
   explicit ShadowPass(int size);
   void render(const GpuScene& scene);
   [[nodiscard]] GLuint depthTexture() const { return depth_.id(); }
+  // The depths as floats (size × size, GL row order), and back: brick mode combines every rank's
+  // map with a minimum, which is the map of all their geometry together.
+  [[nodiscard]] std::vector<float> read() const;
+  void upload(std::span<const float> depths);
   [[nodiscard]] int size() const { return size_; }
 
  private:

@@ -3,6 +3,8 @@
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
 
+#include "compositor/strategy.hpp"
+
 #include <string>
 #include <variant>
 #include <vector>
@@ -99,6 +101,7 @@ struct Config {
   glm::vec3 skyRadiance{0.25f, 0.3f, 0.4f};
   TonemapSettings tonemap;
   RenderSettings render;
+  compositor::CompositeSettings compositor;
   std::vector<ObjectSettings> objects;
   nlohmann::json resolved;  // every setting with its value, defaults included
 };

@@ -274,6 +274,30 @@ glm::vec3 ConfigReader::scalarOrVec3(std::string_view path, glm::vec3 fallback, 
   return value;
 }
 
+std::vector<std::int64_t> ConfigReader::integers(std::string_view path,
+                                                 std::vector<std::int64_t> fallback,
+                                                 std::int64_t lo, std::int64_t hi) {
+  markUsed(path);
+  std::vector<std::int64_t> values = std::move(fallback);
+  if (const toml::node* n = find(path)) {
+    const toml::array* a = n->as_array();
+    if (a == nullptr) fail(path, "expected an array of integers, got " + typeName(*n));
+    values.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const auto* v = a->get(i)->as_integer();
+      if (v == nullptr)
+        fail(path, "element " + std::to_string(i) + " is " + typeName(*a->get(i)) +
+                       ", expected an integer");
+      if (v->get() < lo || v->get() > hi)
+        fail(path, "element " + std::to_string(i) + " = " + std::to_string(v->get()) +
+                       " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      values.push_back(v->get());
+    }
+  }
+  record(path, values);
+  return values;
+}
+
 std::size_t ConfigReader::tableCount(std::string_view path) {
   markUsed(path);
   const toml::node* n = find(path);

@@ -35,6 +35,10 @@ class ConfigReader {
   // A number (used for all three components) or an array of three numbers, each in (lo, hi].
   [[nodiscard]] glm::vec3 scalarOrVec3(std::string_view path, glm::vec3 fallback, float lo,
                                        float hi);
+  // An array of integers, each in [lo, hi].
+  [[nodiscard]] std::vector<std::int64_t> integers(std::string_view path,
+                                                   std::vector<std::int64_t> fallback,
+                                                   std::int64_t lo, std::int64_t hi);
   // The number of tables in an array of tables ([[object]]); 0 if the key is absent.
   [[nodiscard]] std::size_t tableCount(std::string_view path);
 

@@ -13,7 +13,7 @@ namespace cl::testing {
 
 inline compositor::Image renderConfig(const Config& config) {
   const Scene scene = buildScene(config);
-  Renderer renderer(config, scene);
+  Renderer renderer(config, scene, scene.bounds);
   return renderer.render({0, 0, config.image.width, config.image.height}).image;
 }
 
