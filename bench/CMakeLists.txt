@@ -1,3 +1,6 @@
 # Benchmarks print figures; they are not tests.
 add_executable(frame_bench frame_bench.cpp)
 target_link_libraries(frame_bench PRIVATE clusterlight_node clusterlight_warnings)
+
+add_executable(composite_bench composite_bench.cpp)
+target_link_libraries(composite_bench PRIVATE clusterlight_node clusterlight_warnings)

@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "compositor/byte_buffer.hpp"
 #include "compositor/pixel_layout.hpp"
 #include "mpi/region.hpp"
 
@@ -14,6 +15,8 @@ class Fragment {
   Fragment() = default;
   // Every pixel starts as the layout's identity (transparent black, depth +inf).
   Fragment(int width, int height, PixelLayout layout);
+  // Takes `data` (width × height pixels of the layout) as the pixels, without copying.
+  Fragment(int width, int height, PixelLayout layout, ByteBuffer&& data);
 
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
@@ -29,14 +32,16 @@ class Fragment {
   }
   [[nodiscard]] std::span<std::byte> bytes() { return data_; }
   [[nodiscard]] std::span<const std::byte> bytes() const { return data_; }
-  [[nodiscard]] float get(int x, int y, int channel) const { return layout_.get(pixel(x, y), channel); }
+  [[nodiscard]] float get(int x, int y, int channel) const {
+    return layout_.get(pixel(x, y), channel);
+  }
   void set(int x, int y, int channel, float v) { layout_.set(pixel(x, y), channel, v); }
 
  private:
   int width_ = 0;
   int height_ = 0;
   PixelLayout layout_;
-  std::vector<std::byte> data_;
+  ByteBuffer data_;
 };
 
 }  // namespace cl::compositor

@@ -27,9 +27,12 @@ Rgba rgbaOf(const PixelLayout& layout) {
 
 std::string operatorName(Operator op) {
   switch (op) {
-    case Operator::kDepthNearest: return "depth";
-    case Operator::kOver: return "over";
-    case Operator::kSum: return "sum";
+    case Operator::kDepthNearest:
+      return "depth";
+    case Operator::kOver:
+      return "over";
+    case Operator::kSum:
+      return "sum";
   }
   return "?";
 }
@@ -103,6 +106,36 @@ void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, con
         for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride)
           for (int k = 0; k < layout.count(); ++k)
             layout.set(acc, k, layout.get(acc, k) + layout.get(back, k));
+      }
+      return;
+    }
+  }
+}
+
+void compositeInFront(Operator op, const PixelLayout& layout, std::byte* acc,
+                      const std::byte* front, std::size_t pixels) {
+  const std::size_t stride = layout.pixelBytes();
+  switch (op) {
+    case Operator::kDepthNearest: {
+      const std::size_t z = layout.offset(layout.depth());
+      for (std::size_t i = 0; i < pixels; ++i, acc += stride, front += stride) {
+        float za, zf;
+        std::memcpy(&za, acc + z, 4);
+        std::memcpy(&zf, front + z, 4);
+        if (zf <= za) std::memcpy(acc, front, stride);
+      }
+      return;
+    }
+    case Operator::kSum:
+      compositeBehind(op, layout, acc, front, pixels);
+      return;
+    case Operator::kOver: {
+      const Rgba c = rgbaOf(layout);
+      for (std::size_t i = 0; i < pixels; ++i, acc += stride, front += stride) {
+        const float t = 1.0f - layout.get(front, c.channel[3]);
+        for (int k = 0; k < 4; ++k)
+          layout.set(acc, c.channel[k],
+                     layout.get(front, c.channel[k]) + layout.get(acc, c.channel[k]) * t);
       }
       return;
     }

@@ -1,7 +1,8 @@
 #pragma once
 // The compositing operators. Each folds a contribution that lies *behind* into an accumulator that
 // lies in front, pixel by pixel, in place:
-//  - depth-nearest: keep every channel of the pixel with the smaller "Z"; a tie keeps the front one;
+//  - depth-nearest: keep every channel of the pixel with the smaller "Z"; a tie keeps the front
+//  one;
 //  - over (premultiplied RGBA): acc = acc + back·(1 − acc.A), computed in float, stored in the
 //    channel's type;
 //  - sum: acc = acc + back in every channel (Monte Carlo contributions).
@@ -23,6 +24,10 @@ void checkLayoutFor(Operator op, const PixelLayout& layout);
 
 void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, const std::byte* back,
                      std::size_t pixels);
+
+// The same with the contribution in front: acc = front ⊕ acc (a depth tie keeps `front`).
+void compositeInFront(Operator op, const PixelLayout& layout, std::byte* acc,
+                      const std::byte* front, std::size_t pixels);
 
 // Blends a background colour under premultiplied colour once, at the end: c + bg·(1 − A).
 void blendBackground(const PixelLayout& layout, std::byte* pixels, std::size_t count,

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "mpi/errors.hpp"
 
@@ -27,7 +28,8 @@ void walk(const PixelLayout& layout, std::span<const std::byte> in, std::size_t 
   if (in.size() < 4) throw InternalError("run-length data: truncated header");
   const std::uint32_t runs = take(in, 0);
   const std::size_t table = 4 + 8 * static_cast<std::size_t>(runs);
-  if (runs > count + 1 || in.size() < table) throw InternalError("run-length data: truncated run table");
+  if (runs > count + 1 || in.size() < table)
+    throw InternalError("run-length data: truncated run table");
   std::size_t pixel = 0, data = table;
   for (std::uint32_t r = 0; r < runs; ++r) {
     const std::size_t skip = take(in, 4 + 8 * r), active = take(in, 8 + 8 * r);
@@ -55,13 +57,24 @@ void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_
   const std::byte* id = layout.identity().data();
   const std::size_t header = out.size();
   put(out, 0);
+  // A finite depth makes a pixel active without comparing the rest.
+  const std::ptrdiff_t z =
+      layout.depth() >= 0 ? static_cast<std::ptrdiff_t>(layout.offset(layout.depth())) : -1;
+  auto inactive = [&](const std::byte* p) {
+    if (z >= 0) {
+      float depth;
+      std::memcpy(&depth, p + z, 4);
+      if (depth < std::numeric_limits<float>::infinity()) return false;
+    }
+    return std::memcmp(p, id, stride) == 0;
+  };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> runs;
   std::size_t i = 0;
   while (i < count) {
     std::size_t skip = 0;
-    while (i < count && std::memcmp(pixels + i * stride, id, stride) == 0) ++skip, ++i;
+    while (i < count && inactive(pixels + i * stride)) ++skip, ++i;
     const std::size_t first = i;
-    while (i < count && std::memcmp(pixels + i * stride, id, stride) != 0) ++i;
+    while (i < count && !inactive(pixels + i * stride)) ++i;
     runs.emplace_back(static_cast<std::uint32_t>(skip), static_cast<std::uint32_t>(i - first));
   }
   const auto n = static_cast<std::uint32_t>(runs.size());

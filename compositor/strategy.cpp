@@ -33,8 +33,10 @@ std::vector<int> smallFactors(int n) {
   std::vector<int> out;
   for (int p : primes) {
     auto fit = std::find_if(out.begin(), out.end(), [&](int f) { return f * p <= 8; });
-    if (fit != out.end()) *fit *= p;
-    else out.push_back(p);
+    if (fit != out.end())
+      *fit *= p;
+    else
+      out.push_back(p);
   }
   if (out.empty()) out.push_back(1);
   return out;
@@ -52,7 +54,7 @@ std::string describe(const Plan& p) {
 // A band of rows of the frame held by this rank, as raw bytes (rows y0..y1, full width).
 struct Band {
   int y0 = 0, y1 = 0;
-  std::vector<std::byte> own;     // when this rank holds a copy
+  ByteBuffer own;                   // when this rank holds a copy
   const std::byte* data = nullptr;  // rows y0..y1
 };
 
@@ -60,16 +62,21 @@ struct Band {
 
 std::string strategyName(Strategy s) {
   switch (s) {
-    case Strategy::kAuto: return "auto";
-    case Strategy::kDirectSend: return "direct-send";
-    case Strategy::kBinarySwap: return "binary-swap";
-    case Strategy::kRadixK: return "radix-k";
+    case Strategy::kAuto:
+      return "auto";
+    case Strategy::kDirectSend:
+      return "direct-send";
+    case Strategy::kBinarySwap:
+      return "binary-swap";
+    case Strategy::kRadixK:
+      return "radix-k";
   }
   return "?";
 }
 
 Strategy strategyFromName(const std::string& name) {
-  for (Strategy s : {Strategy::kAuto, Strategy::kDirectSend, Strategy::kBinarySwap, Strategy::kRadixK})
+  for (Strategy s :
+       {Strategy::kAuto, Strategy::kDirectSend, Strategy::kBinarySwap, Strategy::kRadixK})
     if (strategyName(s) == name) return s;
   throw InternalError("unknown compositing strategy '" + name + "'");
 }
@@ -99,20 +106,26 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
     return p;
   };
   auto radixK = [&] {
-    Plan p{Strategy::kRadixK, 0, settings.radixFactors.empty() ? smallFactors(ranks) : settings.radixFactors};
-    const long product = std::accumulate(p.factors.begin(), p.factors.end(), 1L, std::multiplies<>());
+    Plan p{Strategy::kRadixK, 0,
+           settings.radixFactors.empty() ? smallFactors(ranks) : settings.radixFactors};
+    const long product =
+        std::accumulate(p.factors.begin(), p.factors.end(), 1L, std::multiplies<>());
     for (int k : p.factors)
       if (k < 1) throw InputError("compositor.radix_factors: factors must be ≥ 1");
     if (product != ranks)
-      throw InputError("compositor.radix_factors: the factors multiply to " + std::to_string(product) +
-                       ", not the rank count " + std::to_string(ranks));
+      throw InputError("compositor.radix_factors: the factors multiply to " +
+                       std::to_string(product) + ", not the rank count " + std::to_string(ranks));
     return p;
   };
   switch (settings.strategy) {
-    case Strategy::kDirectSend: return directSend();
-    case Strategy::kBinarySwap: return binarySwap();
-    case Strategy::kRadixK: return radixK();
-    case Strategy::kAuto: break;
+    case Strategy::kDirectSend:
+      return directSend();
+    case Strategy::kBinarySwap:
+      return binarySwap();
+    case Strategy::kRadixK:
+      return radixK();
+    case Strategy::kAuto:
+      break;
   }
   Plan best = binarySwap();
   for (const Plan& p : {directSend(), Plan{Strategy::kRadixK, 0, smallFactors(ranks)}})
@@ -139,7 +152,8 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
     std::sort(sorted.begin(), sorted.end());
     for (int i = 0; i < P; ++i) CL_CHECK_EQ(sorted[i], i);
   }
-  const int v = static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
+  const int v =
+      static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
   const Plan plan = planComposite(P, settings, mine.pixelCount() * layout.pixelBytes());
 
   Band band{0, H, {}, mine.bytes().data()};
@@ -161,8 +175,9 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
   };
   // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j): sizes first when
   // compressed. Returns the received buffers.
-  auto exchange = [&](const std::vector<int>& partners, const std::vector<std::pair<int, int>>& sendRows,
-                      std::size_t receiveBytes, int tag) {
+  auto exchange = [&](const std::vector<int>& partners,
+                      const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes,
+                      int tag) {
     std::vector<std::span<const std::byte>> sends;
     for (std::size_t j = 0; j < partners.size(); ++j)
       sends.push_back(payload(band, sendRows[j].first, sendRows[j].second));
@@ -177,7 +192,7 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
       }
       sizeExchange.waitAll();
     }
-    std::vector<std::vector<std::byte>> received(partners.size());
+    std::vector<ByteBuffer> received(partners.size());
     mpi::RequestSet data(comm);
     for (std::size_t j = 0; j < partners.size(); ++j) {
       received[j].resize(sizes[j]);
@@ -190,16 +205,20 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
   };
   // Folds a received piece (rows count = pixels / W) behind `acc`.
   auto behind = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece) {
-    if (settings.compress) compositeEncodedBehind(op, layout, acc, pixels, piece);
-    else compositeBehind(op, layout, acc, piece.data(), pixels);
+    if (settings.compress)
+      compositeEncodedBehind(op, layout, acc, pixels, piece);
+    else
+      compositeBehind(op, layout, acc, piece.data(), pixels);
   };
   auto asPixels = [&](std::byte* dst, std::size_t pixels, std::span<const std::byte> piece) {
-    if (settings.compress) decodeActive(layout, piece, dst, pixels);
-    else std::memcpy(dst, piece.data(), pixels * layout.pixelBytes());
+    if (settings.compress)
+      decodeActive(layout, piece, dst, pixels);
+    else
+      std::memcpy(dst, piece.data(), pixels * layout.pixelBytes());
   };
 
   int tag = kTagBase;
-  int w = v;          // index among the ranks that take part in the rounds
+  int w = v;  // index among the ranks that take part in the rounds
   bool active = true;
   // Fold: of each pair (2i, 2i+1) with 2i+1 < 2·fold, the back one hands its whole image forward.
   if (plan.fold > 0) {
@@ -239,24 +258,56 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
         }
         const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
         const std::size_t pixels = static_cast<std::size_t>(m1 - m0) * W;
-        auto got = exchange(partners, sendRows,
-                            static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
-        // Fold the k contributions of my piece in front-to-back (digit) order.
-        Band next{m0, m1, std::vector<std::byte>(pixels * layout.pixelBytes()), nullptr};
+        auto got = exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
+        // Fold the k contributions of my piece in front-to-back (digit) order, into storage
+        // that can be reused: my own band (in place) when I am in front, else the front piece.
+        const std::size_t pieceBytes = pixels * layout.pixelBytes();
         const std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
-        bool first = true;
-        for (int j = 0, g = 0; j < k; ++j) {
-          if (j == digit) {
-            if (first) std::memcpy(next.own.data(), myRows, pixels * layout.pixelBytes());
-            else compositeBehind(op, layout, next.own.data(), myRows, pixels);
+        Band next{m0, m1, {}, nullptr};
+        std::byte* acc = nullptr;
+        int at = digit;  // the contribution whose storage holds the result
+        if (!settings.compress && digit == 0 && band.own.empty()) {
+          // First round, raw: fold into the piece received from digit 1 (no copy of mine).
+          at = 1;
+          next.own = std::move(got[0]);
+          acc = next.own.data();
+        } else if (digit == 0 || settings.compress) {
+          if (!band.own.empty()) {
+            acc = const_cast<std::byte*>(myRows);  // inside band.own, which we hold
+            next.own = std::move(band.own);
           } else {
-            if (first) asPixels(next.own.data(), pixels, got[g]);
-            else behind(next.own.data(), pixels, got[g]);
-            ++g;
+            next.own.assign(myRows, myRows + pieceBytes);
+            acc = next.own.data();
           }
-          first = false;
+        } else {
+          at = 0;
+          next.own = std::move(got[0]);
+          acc = next.own.data();
         }
-        next.data = next.own.data();
+        // got[] holds the contributions of every digit but mine, in digit order.
+        auto contribution = [&](int j) -> std::span<const std::byte> {
+          return got[static_cast<std::size_t>(j < digit ? j : j - 1)];
+        };
+        // Behind the result's own piece, in order; then in front of it, nearest last.
+        for (int j = at + 1; j < k; ++j) {
+          if (j == digit)
+            compositeBehind(op, layout, acc, myRows, pixels);
+          else
+            behind(acc, pixels, contribution(j));
+        }
+        for (int j = at - 1; j >= 0; --j) {
+          if (j == digit) {
+            compositeInFront(op, layout, acc, myRows, pixels);
+          } else if (settings.compress) {
+            // An encoded piece in front: decode, then put it in front.
+            ByteBuffer dense(pieceBytes);
+            decodeActive(layout, contribution(j), dense.data(), pixels);
+            compositeInFront(op, layout, acc, dense.data(), pixels);
+          } else {
+            compositeInFront(op, layout, acc, contribution(j).data(), pixels);
+          }
+        }
+        next.data = acc;
         band = std::move(next);
       }
       stride *= k;
@@ -266,10 +317,16 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
 
   Composited out;
   if (active) {
-    out.owned = {0, band.y0, W, band.y1 - band.y0};
-    out.pixels = Fragment(W, band.y1 - band.y0, layout);
-    if (!out.pixels.bytes().empty())
-      std::memcpy(out.pixels.bytes().data(), band.data, out.pixels.bytes().size());
+    const int rows = band.y1 - band.y0;
+    const std::size_t bytes = static_cast<std::size_t>(rows) * rowBytes;
+    out.owned = {0, band.y0, W, rows};
+    if (band.own.empty()) {
+      band.own.assign(band.data, band.data + bytes);  // one rank: nothing was exchanged
+    } else if (band.data != band.own.data() || band.own.size() != bytes) {
+      std::memmove(band.own.data(), band.data, bytes);  // the band sits inside older storage
+      band.own.resize(bytes);
+    }
+    out.pixels = Fragment(W, rows, layout, std::move(band.own));
   } else {
     out.owned = {0, 0, W, 0};
     out.pixels = Fragment(W, 0, layout);

@@ -129,8 +129,8 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
               }
               const PixelLayout& L = serial.layout();
               const Plan plan = planComposite(P, settings, mine.pixelCount() * L.pixelBytes());
-              int rounds = plan.fold > 0 ? 1 : 0;
-              for (int k : plan.factors) rounds += k > 1;
+              int treeOps = plan.fold > 0 ? 1 : 0;
+              for (int k : plan.factors) treeOps += k - 1;
               Tally tally;
               auto compare = [&](const Fragment& f, int y0) {
                 for (int y = 0; y < f.height(); ++y)
@@ -145,13 +145,13 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
                       tally.worstUlps = std::max(tally.worstUlps, u);
                       tally.worstAbs = std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
                       // Exact for depth and sum (and for over in float, on these dyadic values).
-                      // Over in half rounds every intermediate composite to half, in the tree as
-                      // in the serial fold: allow one half ulp at 1.0 (the top of the
-                      // premultiplied range, 2^-10) per compositing round of the plan. Relative
-                      // ulps measure nothing here: small values carry the error of 1 − A
-                      // rounded near A = 1.
+                      // Over in half rounds every intermediate composite to half (error ≤ 2^-12
+                      // for values ≤ 1, and earlier errors are only scaled by 1 − A ≤ 1), in the
+                      // serial fold (P − 1 operations) as in the strategy's tree: the forward
+                      // bound is (P − 1 + tree operations)·2^-12. Relative ulps measure nothing
+                      // here: small values carry the error of 1 − A rounded near A = 1.
                       const double step = L.channels()[c].type == ChannelType::kFloat16
-                                              ? std::ldexp(1.0, -10) * std::max(1, rounds)
+                                              ? std::ldexp(1.0, -12) * (P - 1 + treeOps)
                                               : 0.0;
                       if (op != Operator::kOver || std::abs(a - b) > step) ++tally.mismatched;
                     }
@@ -170,7 +170,7 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
   // Owned bands cover the frame exactly once across ranks (checked by the gather) — and the
   // test ran every combination.
   EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 4);
-  if (comm.rank() == 0) std::printf("worst |tree - serial| for over in half: %g (half ulp at 1.0: %g)\n", worstHalfOver, std::ldexp(1.0, -10));
+  if (comm.rank() == 0) std::printf("worst |tree - serial| for over in half: %g (2^-12 = %g per operation)\n", worstHalfOver, std::ldexp(1.0, -12));
 }
 
 TEST(Composite, CompressionSendsLessOnSparseImages) {

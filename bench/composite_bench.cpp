@@ -1,0 +1,123 @@
+// bench/composite_bench: sort-last compositing of RGBA16F + depth fragments (12 bytes a pixel) with
+// the depth operator, for every strategy with and without active-pixel compression, on dense
+// images and on images where each rank covers 10 % of the frame. Beside each time: the bytes a
+// rank sent against the model A·(1 − 1/N) (A = the image's bytes), and the bound that the same run
+// measures — A·(1 − 1/N) over the MPI point-to-point bandwidth between ranks 0 and 1.
+//   mpirun -n N build/bench/composite_bench [repetitions] [megapixels...]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "compositor/strategy.hpp"
+#include "mpi/communicator.hpp"
+#include "mpi/environment.hpp"
+#include "node/memory.hpp"
+
+namespace {
+
+using namespace cl;
+using compositor::ChannelType;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Bytes per second from rank 1 to rank 0 for a message of `bytes` (median of 5), 0 on one rank.
+double bandwidth(const mpi::Communicator& world, std::size_t bytes) {
+  std::vector<std::byte> buffer(bytes);
+  std::vector<double> rates;
+  for (int i = 0; i < 5; ++i) {
+    world.barrier();
+    const auto start = std::chrono::steady_clock::now();
+    if (world.rank() == 1) world.send<std::byte>(buffer, 0, 9);
+    if (world.rank() == 0) world.recv<std::byte>(buffer, 1, 9);
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rates.push_back(world.allreduce(s, mpi::ReduceOp::kMax));
+  }
+  return static_cast<double>(bytes) / median(rates);
+}
+
+compositor::Fragment makeFragment(int w, int h, bool sparse, int rank) {
+  const compositor::PixelLayout layout({{"R", ChannelType::kFloat16},
+                                        {"G", ChannelType::kFloat16},
+                                        {"B", ChannelType::kFloat16},
+                                        {"A", ChannelType::kFloat16},
+                                        {"Z", ChannelType::kFloat32}});
+  compositor::Fragment f(w, h, layout);
+  std::mt19937 rng(1234 + rank);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  // Sparse: a square of 10 % of the frame at a place of the rank's own.
+  const int side = static_cast<int>(std::sqrt(0.1 * w * h));
+  const int x0 = static_cast<int>(u(rng) * (w - side)), y0 = static_cast<int>(u(rng) * (h - side));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (sparse && (x < x0 || x >= x0 + side || y < y0 || y >= y0 + side)) continue;
+      std::byte* p = f.pixel(x, y);
+      for (int c = 0; c < 3; ++c) layout.set(p, c, u(rng));
+      layout.set(p, 3, 1.0f);
+      layout.set(p, 4, 1.0f + 100.0f * u(rng));
+    }
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  retainFreedMemory();
+  mpi::Environment environment(argc, argv);
+  const mpi::Communicator world = mpi::Communicator::world();
+  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  std::vector<double> megapixels;
+  for (int i = 2; i < argc; ++i) megapixels.push_back(std::atof(argv[i]));
+  if (megapixels.empty()) megapixels = {1, 4, 16};
+  const int N = world.size();
+  if (world.rank() == 0) {
+    std::printf(
+        "composite_bench: %d ranks, depth operator, RGBA16F + Z (12 B/pixel), median of %d\n\n", N,
+        repetitions);
+    std::printf(
+        "| MP | ranks | coverage | strategy | compress | ms | MB sent/rank | model MB A(1-1/N) | "
+        "achieved GB/s | p2p GB/s | time / bound "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  }
+  for (double mp : megapixels) {
+    const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
+    const int h = static_cast<int>(std::lround(mp * 1e6 / w));
+    const double imageBytes = 12.0 * w * h;
+    const double beta = N > 1 ? bandwidth(world, static_cast<std::size_t>(imageBytes / 2)) : 0.0;
+    const double modelBytes = imageBytes * (1.0 - 1.0 / N);
+    for (bool sparse : {false, true}) {
+      const compositor::Fragment mine = makeFragment(w, h, sparse, world.rank());
+      for (auto strategy : {compositor::Strategy::kDirectSend, compositor::Strategy::kBinarySwap,
+                            compositor::Strategy::kRadixK})
+        for (bool compress : {false, true}) {
+          const compositor::CompositeSettings settings{strategy, {}, compress};
+          std::vector<double> ms;
+          std::uint64_t sent = 0;
+          std::string plan;
+          for (int r = 0; r < repetitions; ++r) {
+            world.barrier();
+            const auto result = compositor::composite(
+                world, mine, compositor::Operator::kDepthNearest, {}, settings);
+            ms.push_back(world.allreduce(result.stats.milliseconds, mpi::ReduceOp::kMax));
+            sent = world.allreduce(result.stats.bytesSent, mpi::ReduceOp::kMax);
+            plan = result.stats.plan;
+          }
+          if (world.rank() != 0) continue;
+          const double t = median(ms);
+          const double bound = beta > 0 ? modelBytes / beta * 1e3 : 0.0;
+          std::printf("| %g | %d | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f |\n", mp,
+                      N, sparse ? "10 %" : "dense", plan.c_str(), compress ? "on" : "off", t,
+                      sent / 1e6, modelBytes / 1e6, t > 0 ? sent / (t * 1e6) : 0.0, beta / 1e9,
+                      bound > 0 ? t / bound : 0.0);
+          std::fflush(stdout);
+        }
+    }
+  }
+  return 0;
+}
