@@ -23,6 +23,36 @@ Rgba rgbaOf(const PixelLayout& layout) {
   return {{layout.index("R"), layout.index("G"), layout.index("B"), layout.index("A")}};
 }
 
+// Depth-nearest over `pixels`: copy the contribution where it is nearer (behind: strictly; in
+// front: ties too). The pixel size is a template parameter for the common layouts, so the copy is
+// a few moves instead of a call to memcpy per pixel.
+template <std::size_t Stride, bool ContributionInFront>
+void depthKernel(std::size_t z, std::size_t stride, std::byte* acc, const std::byte* other,
+                 std::size_t pixels) {
+  const std::size_t step = Stride != 0 ? Stride : stride;
+  for (std::size_t i = 0; i < pixels; ++i, acc += step, other += step) {
+    float za, zo;
+    std::memcpy(&za, acc + z, 4);
+    std::memcpy(&zo, other + z, 4);
+    const bool take = ContributionInFront ? zo <= za : zo < za;
+    if (take) std::memcpy(acc, other, Stride != 0 ? Stride : stride);
+  }
+}
+
+template <bool ContributionInFront>
+void depthComposite(const PixelLayout& layout, std::byte* acc, const std::byte* other,
+                    std::size_t pixels) {
+  const std::size_t z = layout.offset(layout.depth()), stride = layout.pixelBytes();
+  switch (stride) {
+    case 12: return depthKernel<12, ContributionInFront>(z, stride, acc, other, pixels);
+    case 16: return depthKernel<16, ContributionInFront>(z, stride, acc, other, pixels);
+    case 20: return depthKernel<20, ContributionInFront>(z, stride, acc, other, pixels);
+    case 24: return depthKernel<24, ContributionInFront>(z, stride, acc, other, pixels);
+    case 28: return depthKernel<28, ContributionInFront>(z, stride, acc, other, pixels);
+    default: return depthKernel<0, ContributionInFront>(z, stride, acc, other, pixels);
+  }
+}
+
 }  // namespace
 
 std::string operatorName(Operator op) {
@@ -55,16 +85,7 @@ void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, con
                      std::size_t pixels) {
   const std::size_t stride = layout.pixelBytes();
   switch (op) {
-    case Operator::kDepthNearest: {
-      const std::size_t z = layout.offset(layout.depth());
-      for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride) {
-        float za, zb;
-        std::memcpy(&za, acc + z, 4);
-        std::memcpy(&zb, back + z, 4);
-        if (zb < za) std::memcpy(acc, back, stride);
-      }
-      return;
-    }
+    case Operator::kDepthNearest: depthComposite<false>(layout, acc, back, pixels); return;
     case Operator::kOver: {
       const Rgba c = rgbaOf(layout);
       if (allFloat(layout)) {
@@ -116,16 +137,7 @@ void compositeInFront(Operator op, const PixelLayout& layout, std::byte* acc,
                       const std::byte* front, std::size_t pixels) {
   const std::size_t stride = layout.pixelBytes();
   switch (op) {
-    case Operator::kDepthNearest: {
-      const std::size_t z = layout.offset(layout.depth());
-      for (std::size_t i = 0; i < pixels; ++i, acc += stride, front += stride) {
-        float za, zf;
-        std::memcpy(&za, acc + z, 4);
-        std::memcpy(&zf, front + z, 4);
-        if (zf <= za) std::memcpy(acc, front, stride);
-      }
-      return;
-    }
+    case Operator::kDepthNearest: depthComposite<true>(layout, acc, front, pixels); return;
     case Operator::kSum:
       compositeBehind(op, layout, acc, front, pixels);
       return;

@@ -83,31 +83,34 @@ int Communicator::size() const {
   return impl().size;
 }
 
+namespace {
+
+// Owns a communicator made by a split: returns errors, knows its rank and size.
+std::shared_ptr<Communicator::Impl> adopt(MPI_Comm comm) {
+  auto impl = std::make_shared<Communicator::Impl>();
+  impl->comm = comm;
+  impl->owned = true;
+  MPI_Comm_set_errhandler(comm, MPI_ERRORS_RETURN);
+  check(MPI_Comm_rank(comm, &impl->rank), "MPI_Comm_rank");
+  check(MPI_Comm_size(comm, &impl->size), "MPI_Comm_size");
+  return impl;
+}
+
+}  // namespace
+
 Communicator Communicator::split(int color, int key) const {
   MPI_Comm out = MPI_COMM_NULL;
   check(MPI_Comm_split(impl().comm, color < 0 ? MPI_UNDEFINED : color, key, &out),
         "MPI_Comm_split");
   if (out == MPI_COMM_NULL) return {};
-  auto impl = std::make_shared<Impl>();
-  impl->comm = out;
-  impl->owned = true;
-  MPI_Comm_set_errhandler(out, MPI_ERRORS_RETURN);
-  check(MPI_Comm_rank(out, &impl->rank), "MPI_Comm_rank");
-  check(MPI_Comm_size(out, &impl->size), "MPI_Comm_size");
-  return Communicator(std::move(impl));
+  return Communicator(adopt(out));
 }
 
 Communicator Communicator::splitShared() const {
   MPI_Comm out = MPI_COMM_NULL;
   check(MPI_Comm_split_type(impl().comm, MPI_COMM_TYPE_SHARED, impl().rank, MPI_INFO_NULL, &out),
         "MPI_Comm_split_type");
-  auto impl = std::make_shared<Impl>();
-  impl->comm = out;
-  impl->owned = true;
-  MPI_Comm_set_errhandler(out, MPI_ERRORS_RETURN);
-  check(MPI_Comm_rank(out, &impl->rank), "MPI_Comm_rank");
-  check(MPI_Comm_size(out, &impl->size), "MPI_Comm_size");
-  return Communicator(std::move(impl));
+  return Communicator(adopt(out));
 }
 
 void Communicator::barrier() const {

@@ -90,9 +90,11 @@ class Communicator {
 
   [[nodiscard]] std::uint64_t bytesSent() const;
 
+ public:
+  struct Impl;  // defined in mpi/communicator_impl.hpp, where <mpi.h> is
+
  private:
   friend class RequestSet;
-  struct Impl;
   explicit Communicator(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
   void sendRaw(const void* data, std::size_t bytes, int dest, int tag) const;
   void recvRaw(void* data, std::size_t bytes, int source, int tag) const;

@@ -1,37 +1,15 @@
 #include "node/brick_frame.hpp"
 
-#include <chrono>
-
-#include <epoxy/gl.h>
-
 #include "compositor/gather.hpp"
+#include "node/pass_timer.hpp"
 
 namespace cl {
-
-namespace {
-
-class Laps {
- public:
-  explicit Laps(std::vector<PassTime>& out) : out_(out) {}
-  void lap(const char* name, bool gpu = false) {
-    if (gpu) glFinish();
-    const auto now = std::chrono::steady_clock::now();
-    out_.push_back({name, std::chrono::duration<double, std::milli>(now - start_).count()});
-    start_ = now;
-  }
-
- private:
-  std::vector<PassTime>& out_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
-
-}  // namespace
 
 FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
                              const Config& config, int root) {
   const std::uint64_t sentBefore = comm.bytesSent();
   FrameResult out;
-  Laps laps(out.passes);
+  PassTimer laps(out.passes);
 
   // 1. Shadow map of this brick, then the minimum over all bricks: the map of the whole scene.
   renderer.renderShadowMap();
@@ -46,7 +24,7 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   laps.lap("gbuffer", true);
   const compositor::Composited band = compositor::composite(
       comm, gbuffer, compositor::Operator::kDepthNearest, {}, config.compositor);
-  laps.lap("composite");
+  laps.lap("composite", false);
   out.compositePlan = band.stats.plan;
   out.compositeBytes = band.stats.bytesSent;
 
@@ -57,10 +35,10 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
 
   // 8. Gather ("wait" is load imbalance, "gather" the transfer).
   comm.barrier();
-  laps.lap("wait");
+  laps.lap("wait", false);
   out.image = compositor::gatherRegions(comm, shaded, band.owned, config.image.width,
                                         config.image.height, root);
-  laps.lap("gather");
+  laps.lap("gather", false);
   out.bytesSent = comm.bytesSent() - sentBefore;
   return out;
 }

@@ -1,9 +1,9 @@
 #include "node/frame.hpp"
 
-#include <chrono>
 
 #include "compositor/gather.hpp"
 #include "mpi/tile_grid.hpp"
+#include "node/pass_timer.hpp"
 
 namespace cl {
 
@@ -17,16 +17,11 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   out.passes = std::move(tile.passes);
 
   // "wait" is load imbalance (time until the slowest rank is done), "gather" the transfer itself.
-  auto lap = [start = std::chrono::steady_clock::now()]() mutable {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - start).count();
-    start = now;
-    return ms;
-  };
+  PassTimer laps(out.passes);
   comm.barrier();
-  out.passes.push_back({"wait", lap()});
+  laps.lap("wait", false);
   out.image = compositor::gatherRegions(comm, tile.image, out.region, width, height, root);
-  out.passes.push_back({"gather", lap()});
+  laps.lap("gather", false);
   out.bytesSent = comm.bytesSent() - sentBefore;
   return out;
 }

@@ -7,27 +7,12 @@
 #include "mpi/check.hpp"
 #include "node/gl/egl_context.hpp"
 #include "node/gl/readback.hpp"
+#include "node/pass_timer.hpp"
 #include "node/scene/camera.hpp"
 
 namespace cl {
 
 namespace {
-
-class PassTimer {
- public:
-  explicit PassTimer(std::vector<PassTime>& out) : out_(out) {}
-  // Ends the running pass (after the GPU has finished it) and starts the next.
-  void lap(const char* name) {
-    glFinish();
-    const auto now = std::chrono::steady_clock::now();
-    out_.push_back({name, std::chrono::duration<double, std::milli>(now - start_).count()});
-    start_ = now;
-  }
-
- private:
-  std::vector<PassTime>& out_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 FrameConstants makeConstants(const Config& config, const Bounds& bounds) {
   const CameraMatrices cam = cameraMatrices(config.camera, config.image.width, config.image.height);
