@@ -62,6 +62,8 @@ compositor::Fragment makeFragment(int w, int h, bool sparse, int rank) {
       layout.set(p, 3, 1.0f);
       layout.set(p, 4, 1.0f + 100.0f * u(rng));
     }
+  // The producer knows what it drew (a renderer knows its projected bounds).
+  if (sparse) f.setActiveBounds({x0, y0, side, side});
   return f;
 }
 

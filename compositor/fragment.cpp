@@ -7,29 +7,44 @@
 
 namespace cl::compositor {
 
-Fragment::Fragment(int width, int height, PixelLayout layout)
-    : width_(width), height_(height), layout_(std::move(layout)) {
-  const std::size_t bytes = pixelCount() * layout_.pixelBytes();
-  data_.resize(bytes);
-  const auto& id = layout_.identity();
+void fillIdentity(const PixelLayout& layout, std::byte* bytes, std::size_t count) {
+  const auto& id = layout.identity();
+  const std::size_t total = count * layout.pixelBytes();
   const bool zero =
       std::all_of(id.begin(), id.end(), [](std::byte b) { return b == std::byte{0}; });
-  if (zero || bytes == 0) {
-    std::memset(data_.data(), 0, bytes);
+  if (zero || total == 0) {
+    std::memset(bytes, 0, total);
     return;
   }
-  // Fill by doubling copies: one pixel, two, four, … (memcpy speed, not a per-pixel loop).
-  std::memcpy(data_.data(), id.data(), id.size());
-  for (std::size_t done = id.size(); done < bytes;) {
-    const std::size_t n = std::min(done, bytes - done);
-    std::memcpy(data_.data() + done, data_.data(), n);
+  // One pixel, then doubling copies: two, four, …
+  std::memcpy(bytes, id.data(), id.size());
+  for (std::size_t done = id.size(); done < total;) {
+    const std::size_t n = std::min(done, total - done);
+    std::memcpy(bytes + done, bytes, n);
     done += n;
   }
 }
 
+Fragment::Fragment(int width, int height, PixelLayout layout)
+    : width_(width), height_(height), layout_(std::move(layout)), active_{0, 0, width, height} {
+  const std::size_t bytes = pixelCount() * layout_.pixelBytes();
+  data_.resize(bytes);
+  fillIdentity(layout_, data_.data(), pixelCount());
+}
+
 Fragment::Fragment(int width, int height, PixelLayout layout, ByteBuffer&& data)
-    : width_(width), height_(height), layout_(std::move(layout)), data_(std::move(data)) {
+    : width_(width),
+      height_(height),
+      layout_(std::move(layout)),
+      data_(std::move(data)),
+      active_{0, 0, width, height} {
   CL_CHECK_EQ(data_.size(), pixelCount() * layout_.pixelBytes());
+}
+
+void Fragment::setActiveBounds(const Region& r) {
+  CL_CHECK(r.empty() ||
+           (r.x >= 0 && r.y >= 0 && r.x + r.width <= width_ && r.y + r.height <= height_));
+  active_ = r.empty() ? Region{0, 0, 0, 0} : r;
 }
 
 }  // namespace cl::compositor

@@ -10,6 +10,9 @@
 
 namespace cl::compositor {
 
+// Fills `bytes` (whole pixels of the layout) with the layout's identity at memcpy speed.
+void fillIdentity(const PixelLayout& layout, std::byte* bytes, std::size_t count);
+
 class Fragment {
  public:
   Fragment() = default;
@@ -37,11 +40,18 @@ class Fragment {
   }
   void set(int x, int y, int channel, float v) { layout_.set(pixel(x, y), channel, v); }
 
+  // A rectangle outside which every pixel is the identity (what the rank left empty), as IceT's
+  // bounds: compositing skips what lies outside without reading it. The whole fragment unless a
+  // producer that knows better says so; an empty rectangle means nothing is active.
+  [[nodiscard]] const Region& activeBounds() const { return active_; }
+  void setActiveBounds(const Region& r);
+
  private:
   int width_ = 0;
   int height_ = 0;
   PixelLayout layout_;
   ByteBuffer data_;
+  Region active_;
 };
 
 }  // namespace cl::compositor

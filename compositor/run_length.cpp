@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mpi/errors.hpp"
+#include "mpi/region.hpp"
 
 namespace cl::compositor {
 
@@ -51,12 +52,61 @@ void walk(const PixelLayout& layout, std::span<const std::byte> in, std::size_t 
 
 }  // namespace
 
-void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_t count,
-                  std::vector<std::byte>& out) {
+namespace {
+
+// Run building shared by the encoders: pixels are visited in order; `inactive(i)` says whether
+// pixel i is the identity.
+class RunWriter {
+ public:
+  RunWriter(const PixelLayout& layout, std::vector<std::byte>& out, std::size_t activeHint)
+      : layout_(layout), out_(out) {
+    header_ = out.size();
+    put(out, 0);
+    data_.reserve(activeHint * layout.pixelBytes());
+  }
+  void skip(std::size_t n) {
+    if (n == 0) return;
+    if (activeOpen_) flush();
+    pendingSkip_ += n;
+  }
+  void active(const std::byte* first, std::size_t n) {
+    if (n == 0) return;
+    if (!activeOpen_) {
+      runs_.emplace_back(static_cast<std::uint32_t>(pendingSkip_), 0);
+      pendingSkip_ = 0;
+      activeOpen_ = true;
+    }
+    runs_.back().second += static_cast<std::uint32_t>(n);
+    data_.insert(data_.end(), first, first + n * layout_.pixelBytes());
+  }
+  void finish() {
+    if (activeOpen_) flush();
+    if (pendingSkip_ > 0) runs_.emplace_back(static_cast<std::uint32_t>(pendingSkip_), 0);
+    const auto n = static_cast<std::uint32_t>(runs_.size());
+    std::memcpy(out_.data() + header_, &n, 4);
+    out_.reserve(out_.size() + 8 * runs_.size() + data_.size());
+    for (const auto& [s, a] : runs_) {
+      put(out_, s);
+      put(out_, a);
+    }
+    out_.insert(out_.end(), data_.begin(), data_.end());
+  }
+
+ private:
+  void flush() { activeOpen_ = false; }
+  const PixelLayout& layout_;
+  std::vector<std::byte>& out_;
+  std::size_t header_ = 0;
+  std::size_t pendingSkip_ = 0;
+  bool activeOpen_ = false;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> runs_;
+  std::vector<std::byte> data_;
+};
+
+// Encodes `count` consecutive pixels by inspecting each.
+void scan(const PixelLayout& layout, const std::byte* pixels, std::size_t count, RunWriter& w) {
   const std::size_t stride = layout.pixelBytes();
   const std::byte* id = layout.identity().data();
-  const std::size_t header = out.size();
-  put(out, 0);
   // A finite depth makes a pixel active without comparing the rest.
   const std::ptrdiff_t z =
       layout.depth() >= 0 ? static_cast<std::ptrdiff_t>(layout.offset(layout.depth())) : -1;
@@ -68,27 +118,41 @@ void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_
     }
     return std::memcmp(p, id, stride) == 0;
   };
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> runs;
   std::size_t i = 0;
   while (i < count) {
-    std::size_t skip = 0;
-    while (i < count && inactive(pixels + i * stride)) ++skip, ++i;
-    const std::size_t first = i;
+    std::size_t first = i;
+    while (i < count && inactive(pixels + i * stride)) ++i;
+    w.skip(i - first);
+    first = i;
     while (i < count && !inactive(pixels + i * stride)) ++i;
-    runs.emplace_back(static_cast<std::uint32_t>(skip), static_cast<std::uint32_t>(i - first));
+    w.active(pixels + first * stride, i - first);
   }
-  const auto n = static_cast<std::uint32_t>(runs.size());
-  std::memcpy(out.data() + header, &n, 4);
-  for (const auto& [skip, active] : runs) {
-    put(out, skip);
-    put(out, active);
+}
+
+}  // namespace
+
+void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_t count,
+                  std::vector<std::byte>& out) {
+  RunWriter w(layout, out, count);
+  scan(layout, pixels, count, w);
+  w.finish();
+}
+
+void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int width, int height,
+                      const Region& active, std::vector<std::byte>& out) {
+  RunWriter w(layout, out, active.area());
+  const std::size_t rowBytes = static_cast<std::size_t>(width) * layout.pixelBytes();
+  for (int y = 0; y < height; ++y) {
+    if (active.empty() || y < active.y || y >= active.y + active.height) {
+      w.skip(static_cast<std::size_t>(width));
+      continue;
+    }
+    w.skip(static_cast<std::size_t>(active.x));
+    scan(layout, rows + y * rowBytes + active.x * layout.pixelBytes(),
+         static_cast<std::size_t>(active.width), w);
+    w.skip(static_cast<std::size_t>(width - active.x - active.width));
   }
-  std::size_t pixel = 0;
-  for (const auto& [skip, active] : runs) {
-    pixel += skip;
-    out.insert(out.end(), pixels + pixel * stride, pixels + (pixel + active) * stride);
-    pixel += active;
-  }
+  w.finish();
 }
 
 void decodeActive(const PixelLayout& layout, std::span<const std::byte> encoded, std::byte* dst,
@@ -109,6 +173,14 @@ void compositeEncodedBehind(Operator op, const PixelLayout& layout, std::byte* a
   const std::size_t stride = layout.pixelBytes();
   walk(layout, encoded, count, [&](std::size_t first, std::size_t active, const std::byte* data) {
     compositeBehind(op, layout, acc + first * stride, data, active);
+  });
+}
+
+void compositeEncodedInFront(Operator op, const PixelLayout& layout, std::byte* acc,
+                             std::size_t count, std::span<const std::byte> encoded) {
+  const std::size_t stride = layout.pixelBytes();
+  walk(layout, encoded, count, [&](std::size_t first, std::size_t active, const std::byte* data) {
+    compositeInFront(op, layout, acc + first * stride, data, active);
   });
 }
 

@@ -9,12 +9,18 @@
 
 #include "compositor/operators.hpp"
 #include "compositor/pixel_layout.hpp"
+#include "mpi/region.hpp"
 
 namespace cl::compositor {
 
 // Appends the encoding of `count` pixels to `out`.
 void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_t count,
                   std::vector<std::byte>& out);
+
+// The same for a block of whole rows (`width` pixels each) of which only `active` (in the block's
+// own coordinates) may hold active pixels: the rest is encoded as inactive without being read.
+void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int width, int height,
+                      const Region& active, std::vector<std::byte>& out);
 
 // Writes the `count` decoded pixels to dst (inactive ones as the identity). Throws InternalError
 // for an encoding that does not describe exactly `count` pixels.
@@ -24,5 +30,9 @@ void decodeActive(const PixelLayout& layout, std::span<const std::byte> encoded,
 // Composites the encoded pixels behind acc; inactive runs are skipped. Same checks as decode.
 void compositeEncodedBehind(Operator op, const PixelLayout& layout, std::byte* acc,
                             std::size_t count, std::span<const std::byte> encoded);
+
+// Composites the encoded pixels in front of acc (acc = piece ⊕ acc); inactive runs are skipped.
+void compositeEncodedInFront(Operator op, const PixelLayout& layout, std::byte* acc,
+                             std::size_t count, std::span<const std::byte> encoded);
 
 }  // namespace cl::compositor

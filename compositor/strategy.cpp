@@ -54,9 +54,19 @@ std::string describe(const Plan& p) {
 // A band of rows of the frame held by this rank, as raw bytes (rows y0..y1, full width).
 struct Band {
   int y0 = 0, y1 = 0;
-  ByteBuffer own;                   // when this rank holds a copy
+  Region active;   // frame coordinates: outside it every pixel of the band is the identity
+  ByteBuffer own;  // when this rank holds a copy
   const std::byte* data = nullptr;  // rows y0..y1
 };
+
+Region boundingBox(const Region& a, const Region& b) {
+  if (a.empty()) return b.empty() ? Region{0, 0, 0, 0} : b;
+  if (b.empty()) return a;
+  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
+  const int x1 = std::max(a.x + a.width, b.x + b.width),
+            y1 = std::max(a.y + a.height, b.y + b.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
 
 }  // namespace
 
@@ -156,7 +166,7 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
       static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
   const Plan plan = planComposite(P, settings, mine.pixelCount() * layout.pixelBytes());
 
-  Band band{0, H, {}, mine.bytes().data()};
+  Band band{0, H, mine.activeBounds(), {}, mine.bytes().data()};
   auto ownCopy = [&](Band& b) {
     if (b.own.empty() && b.y1 > b.y0) {
       b.own.assign(b.data, b.data + static_cast<std::size_t>(b.y1 - b.y0) * rowBytes);
@@ -165,14 +175,34 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
   };
   // Sends rows [r0, r1) of the band (raw or encoded) into `wire`'s storage; returns the bytes.
   std::vector<std::vector<std::byte>> outgoing;
+  // The rows' part of the band's active rectangle, in the rows' own coordinates.
+  auto activeIn = [&](const Band& b, int r0, int r1) {
+    const int top = std::max(r0, b.active.y), bottom = std::min(r1, b.active.y + b.active.height);
+    if (b.active.empty() || bottom <= top) return Region{0, 0, 0, 0};
+    return Region{b.active.x, top - r0, b.active.width, bottom - top};
+  };
   auto payload = [&](const Band& b, int r0, int r1) -> std::span<const std::byte> {
     const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes;
     const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes;
     if (!settings.compress) return {first, bytes};
     outgoing.emplace_back();
-    encodeActive(layout, first, static_cast<std::size_t>(r1 - r0) * W, outgoing.back());
+    encodeActiveRows(layout, first, W, r1 - r0, activeIn(b, r0, r1), outgoing.back());
     return outgoing.back();
   };
+  // A copy of rows [r0, r1) of the band that reads only its active rectangle.
+  auto copyRows = [&](const Band& b, int r0, int r1) {
+    const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes;
+    const Region a = activeIn(b, r0, r1);
+    if (a.width == W && a.height == r1 - r0) return ByteBuffer(first, first + (r1 - r0) * rowBytes);
+    ByteBuffer out(static_cast<std::size_t>(r1 - r0) * rowBytes);
+    fillIdentity(layout, out.data(), static_cast<std::size_t>(r1 - r0) * W);
+    for (int y = a.y; y < a.y + a.height; ++y)
+      std::memcpy(out.data() + y * rowBytes + a.x * layout.pixelBytes(),
+                  first + y * rowBytes + a.x * layout.pixelBytes(), a.width * layout.pixelBytes());
+    return out;
+  };
+  // The active rectangles of the pieces the last exchange received.
+  std::vector<Region> lastActive;
   // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j): sizes first when
   // compressed. Returns the received buffers.
   auto exchange = [&](const std::vector<int>& partners,
@@ -181,16 +211,28 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
     std::vector<std::span<const std::byte>> sends;
     for (std::size_t j = 0; j < partners.size(); ++j)
       sends.push_back(payload(band, sendRows[j].first, sendRows[j].second));
+    // Compressed: first each piece's size and active rectangle (frame coordinates), so the
+    // receiver can size its buffer and keep knowing where its band is empty.
     std::vector<std::uint64_t> sizes(partners.size(), receiveBytes);
+    lastActive.assign(partners.size(), Region{0, 0, W, H});
     if (settings.compress) {
-      std::vector<std::uint64_t> mySizes(partners.size());
+      struct Meta {
+        std::uint64_t bytes;
+        std::int32_t x, y, width, height;
+      };
+      std::vector<Meta> mine(partners.size()), theirs(partners.size());
       mpi::RequestSet sizeExchange(comm);
       for (std::size_t j = 0; j < partners.size(); ++j) {
-        mySizes[j] = sends[j].size();
-        sizeExchange.send(std::as_bytes(std::span(&mySizes[j], 1)), partners[j], tag);
-        sizeExchange.recv(std::as_writable_bytes(std::span(&sizes[j], 1)), partners[j], tag);
+        const Region a = activeIn(band, sendRows[j].first, sendRows[j].second);
+        mine[j] = {sends[j].size(), a.x, a.y + sendRows[j].first, a.width, a.height};
+        sizeExchange.send(std::as_bytes(std::span(&mine[j], 1)), partners[j], tag);
+        sizeExchange.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
       }
       sizeExchange.waitAll();
+      for (std::size_t j = 0; j < partners.size(); ++j) {
+        sizes[j] = theirs[j].bytes;
+        lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
+      }
     }
     std::vector<ByteBuffer> received(partners.size());
     mpi::RequestSet data(comm);
@@ -210,12 +252,6 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
     else
       compositeBehind(op, layout, acc, piece.data(), pixels);
   };
-  auto asPixels = [&](std::byte* dst, std::size_t pixels, std::span<const std::byte> piece) {
-    if (settings.compress)
-      decodeActive(layout, piece, dst, pixels);
-    else
-      std::memcpy(dst, piece.data(), pixels * layout.pixelBytes());
-  };
 
   int tag = kTagBase;
   int w = v;  // index among the ranks that take part in the rounds
@@ -228,6 +264,7 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
         active = false;
       } else {
         ownCopy(band);
+        band.active = {0, 0, W, H};
         auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
         behind(band.own.data(), static_cast<std::size_t>(H) * W, got[0]);
         w = v / 2;
@@ -261,9 +298,8 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
         auto got = exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
         // Fold the k contributions of my piece in front-to-back (digit) order, into storage
         // that can be reused: my own band (in place) when I am in front, else the front piece.
-        const std::size_t pieceBytes = pixels * layout.pixelBytes();
         const std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
-        Band next{m0, m1, {}, nullptr};
+        Band next{m0, m1, {0, m0, W, m1 - m0}, {}, nullptr};
         std::byte* acc = nullptr;
         int at = digit;  // the contribution whose storage holds the result
         if (!settings.compress && digit == 0 && band.own.empty()) {
@@ -276,7 +312,7 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
             acc = const_cast<std::byte*>(myRows);  // inside band.own, which we hold
             next.own = std::move(band.own);
           } else {
-            next.own.assign(myRows, myRows + pieceBytes);
+            next.own = copyRows(band, m0, m1);
             acc = next.own.data();
           }
         } else {
@@ -299,14 +335,16 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
           if (j == digit) {
             compositeInFront(op, layout, acc, myRows, pixels);
           } else if (settings.compress) {
-            // An encoded piece in front: decode, then put it in front.
-            ByteBuffer dense(pieceBytes);
-            decodeActive(layout, contribution(j), dense.data(), pixels);
-            compositeInFront(op, layout, acc, dense.data(), pixels);
+            compositeEncodedInFront(op, layout, acc, pixels, contribution(j));
           } else {
             compositeInFront(op, layout, acc, contribution(j).data(), pixels);
           }
         }
+        // The band's active rectangle: the bounding box of every contribution's.
+        Region box = activeIn(band, m0, m1);
+        if (!box.empty()) box.y += m0;
+        for (const Region& r : lastActive) box = boundingBox(box, r);
+        next.active = settings.compress ? box : Region{0, m0, W, m1 - m0};
         next.data = acc;
         band = std::move(next);
       }

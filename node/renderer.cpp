@@ -1,5 +1,6 @@
 #include "node/renderer.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -124,6 +125,7 @@ compositor::Fragment Renderer::renderGBufferFragment() {
   const gl::ReadRequest requests[] = {
       {gbuffer_.viewDepth(), full, 1}, {gbuffer_.normal(), full, 4}, {gbuffer_.albedo(), full, 4}};
   const float inf = std::numeric_limits<float>::infinity();
+  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
     for (int y = 0; y < height_; ++y) {
       const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
@@ -134,9 +136,15 @@ compositor::Fragment Renderer::renderGBufferFragment() {
         px[0] = depth > 0.0f ? depth : inf;  // nothing drawn: the identity (Z = inf, zeros)
         for (int c = 0; c < 3; ++c) px[1 + c] = planes[1][4 * i + c];
         for (int c = 0; c < 3; ++c) px[4 + c] = planes[2][4 * i + c];
+        if (depth > 0.0f) {
+          x0 = std::min(x0, x), x1 = std::max(x1, x);
+          y0 = std::min(y0, y), y1 = std::max(y1, y);
+        }
       }
     }
   });
+  // What this brick covers on screen: the compositor skips the rest.
+  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
   return out;
 }
 
@@ -163,8 +171,8 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   }
   const Region glRegion = toGl(region);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(gbuffer_.viewDepth(), 0, glRegion.x, glRegion.y, glRegion.width, glRegion.height,
-                      GL_RED, GL_FLOAT, depth.data());
+  glTextureSubImage2D(gbuffer_.viewDepth(), 0, glRegion.x, glRegion.y, glRegion.width,
+                      glRegion.height, GL_RED, GL_FLOAT, depth.data());
   glTextureSubImage2D(gbuffer_.normal(), 0, glRegion.x, glRegion.y, glRegion.width, glRegion.height,
                       GL_RGBA, GL_FLOAT, normal.data());
   glTextureSubImage2D(gbuffer_.albedo(), 0, glRegion.x, glRegion.y, glRegion.width, glRegion.height,

@@ -24,10 +24,14 @@ namespace {
 enum class Case { kRandom, kEmptyRanks, kAllBackground, kAlternating };
 const char* caseName(Case c) {
   switch (c) {
-    case Case::kRandom: return "random";
-    case Case::kEmptyRanks: return "empty-ranks";
-    case Case::kAllBackground: return "all-background";
-    case Case::kAlternating: return "alternating";
+    case Case::kRandom:
+      return "random";
+    case Case::kEmptyRanks:
+      return "empty-ranks";
+    case Case::kAllBackground:
+      return "all-background";
+    case Case::kAlternating:
+      return "alternating";
   }
   return "?";
 }
@@ -35,11 +39,17 @@ const char* caseName(Case c) {
 PixelLayout layoutFor(Operator op, bool half) {
   const ChannelType c = half ? ChannelType::kFloat16 : ChannelType::kFloat32;
   switch (op) {
-    case Operator::kOver: return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}});
+    case Operator::kOver:
+      return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}});
     case Operator::kDepthNearest:
-      return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}, {"Z", ChannelType::kFloat32},
+      return PixelLayout({{"R", c},
+                          {"G", c},
+                          {"B", c},
+                          {"A", c},
+                          {"Z", ChannelType::kFloat32},
                           {"normal.X", ChannelType::kFloat32}});
-    case Operator::kSum: return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}, {"n", ChannelType::kFloat32}});
+    case Operator::kSum:
+      return PixelLayout({{"R", c}, {"G", c}, {"B", c}, {"A", c}, {"n", ChannelType::kFloat32}});
   }
   return {};
 }
@@ -73,6 +83,16 @@ Fragment makeFragment(Operator op, bool half, Case kase, int r, int w, int h, un
           break;
       }
     }
+  // Every other case states its active bounds (the tight rectangle), as a renderer would; the
+  // compositor must then give the same result without reading outside them.
+  if (seed % 2 == 1) {
+    int x0 = w, y0 = h, x1 = -1, y1 = -1;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (std::memcmp(f.pixel(x, y), L.identity().data(), L.pixelBytes()) != 0)
+          x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+    f.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  }
   return f;
 }
 
@@ -87,8 +107,8 @@ double ulps(ChannelType t, float a, float b) {
   if (a == b) return 0.0;
   const float m = std::max(std::abs(a), std::abs(b));
   const int e = m > 0 ? std::ilogb(m) : -24;
-  const double ulp = t == ChannelType::kFloat16 ? std::ldexp(1.0, std::max(e, -14) - 10)
-                                                : std::ldexp(1.0, e - 23);
+  const double ulp =
+      t == ChannelType::kFloat16 ? std::ldexp(1.0, std::max(e, -14) - 10) : std::ldexp(1.0, e - 23);
   return std::abs(a - b) / ulp;
 }
 
@@ -110,22 +130,27 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
       for (bool half : {false, true})
         for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}})
           for (bool compress : {true, false})
-            for (Case kase : {Case::kRandom, Case::kEmptyRanks, Case::kAllBackground, Case::kAlternating}) {
+            for (Case kase :
+                 {Case::kRandom, Case::kEmptyRanks, Case::kAllBackground, Case::kAlternating}) {
               ++seed;
               CompositeSettings settings = base;
               settings.compress = compress;
-              // A random front-to-back order for over (the same on every rank); rank order otherwise.
+              // A random front-to-back order for over (the same on every rank); rank order
+              // otherwise.
               std::vector<int> order(P);
               std::iota(order.begin(), order.end(), 0);
-              if (op == Operator::kOver) std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+              if (op == Operator::kOver)
+                std::shuffle(order.begin(), order.end(), std::mt19937(seed));
               const Fragment mine = makeFragment(op, half, kase, comm.rank(), w, h, seed);
-              const Composited got = composite(comm, mine, op, op == Operator::kOver ? order : std::vector<int>{}, settings);
+              const Composited got = composite(
+                  comm, mine, op, op == Operator::kOver ? order : std::vector<int>{}, settings);
 
               // The serial composite, folded front to back.
               Fragment serial = makeFragment(op, half, kase, order[0], w, h, seed);
               for (int i = 1; i < P; ++i) {
                 const Fragment back = makeFragment(op, half, kase, order[i], w, h, seed);
-                compositeBehind(op, serial.layout(), serial.bytes().data(), back.bytes().data(), serial.pixelCount());
+                compositeBehind(op, serial.layout(), serial.bytes().data(), back.bytes().data(),
+                                serial.pixelCount());
               }
               const PixelLayout& L = serial.layout();
               const Plan plan = planComposite(P, settings, mine.pixelCount() * L.pixelBytes());
@@ -137,13 +162,16 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
                   for (int x = 0; x < f.width(); ++x)
                     for (int c = 0; c < L.count(); ++c) {
                       const float a = f.get(x, y, c), b = serial.get(x, y0 + y, c);
-                      const bool exact = std::memcmp(f.pixel(x, y) + L.offset(c), serial.pixel(x, y0 + y) + L.offset(c),
-                                                     L.channels()[c].type == ChannelType::kFloat32 ? 4 : 2) == 0;
+                      const bool exact =
+                          std::memcmp(f.pixel(x, y) + L.offset(c),
+                                      serial.pixel(x, y0 + y) + L.offset(c),
+                                      L.channels()[c].type == ChannelType::kFloat32 ? 4 : 2) == 0;
                       ++tally.checked;
                       if (exact) continue;
                       const double u = ulps(L.channels()[c].type, a, b);
                       tally.worstUlps = std::max(tally.worstUlps, u);
-                      tally.worstAbs = std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
+                      tally.worstAbs =
+                          std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
                       // Exact for depth and sum (and for over in float, on these dyadic values).
                       // Over in half rounds every intermediate composite to half (error ≤ 2^-12
                       // for values ≤ 1, and earlier errors are only scaled by 1 − A ≤ 1), in the
@@ -161,16 +189,20 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
               const Fragment frame = gatherComposite(comm, got, w, h, 0);
               if (comm.rank() == 0) compare(frame, 0);
               EXPECT_EQ(tally.mismatched, 0u)
-                  << label << " / " << operatorName(op) << (half ? " half" : " float") << " / " << w << "x" << h
-                  << (compress ? " compressed" : " raw") << " / " << caseName(kase) << " on " << P
-                  << " ranks (" << got.stats.plan << "): worst " << tally.worstUlps << " ulps, " << tally.worstAbs << " absolute";
-              worstHalfOver = std::max(worstHalfOver, op == Operator::kOver && half ? tally.worstAbs : 0.0);
+                  << label << " / " << operatorName(op) << (half ? " half" : " float") << " / " << w
+                  << "x" << h << (compress ? " compressed" : " raw") << " / " << caseName(kase)
+                  << " on " << P << " ranks (" << got.stats.plan << "): worst " << tally.worstUlps
+                  << " ulps, " << tally.worstAbs << " absolute";
+              worstHalfOver =
+                  std::max(worstHalfOver, op == Operator::kOver && half ? tally.worstAbs : 0.0);
               ++runs;
             }
   // Owned bands cover the frame exactly once across ranks (checked by the gather) — and the
   // test ran every combination.
   EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 4);
-  if (comm.rank() == 0) std::printf("worst |tree - serial| for over in half: %g (2^-12 = %g per operation)\n", worstHalfOver, std::ldexp(1.0, -12));
+  if (comm.rank() == 0)
+    std::printf("worst |tree - serial| for over in half: %g (2^-12 = %g per operation)\n",
+                worstHalfOver, std::ldexp(1.0, -12));
 }
 
 TEST(Composite, CompressionSendsLessOnSparseImages) {
@@ -180,8 +212,10 @@ TEST(Composite, CompressionSendsLessOnSparseImages) {
   Fragment f(w, h, layoutFor(Operator::kDepthNearest, false));
   for (int y = 100; y < 116; ++y)  // 16 of 256 rows active: 6 %
     for (int x = 0; x < w; ++x) f.set(x, y, f.layout().depth(), 1.0f + comm.rank());
-  const auto raw = composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, false});
-  const auto rle = composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, true});
+  const auto raw =
+      composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, false});
+  const auto rle =
+      composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, true});
   EXPECT_LT(rle.stats.bytesSent * 4, raw.stats.bytesSent)
       << "compressed " << rle.stats.bytesSent << " vs raw " << raw.stats.bytesSent;
 }
