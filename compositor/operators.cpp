@@ -44,12 +44,35 @@ void depthComposite(const PixelLayout& layout, std::byte* acc, const std::byte* 
                     std::size_t pixels) {
   const std::size_t z = layout.offset(layout.depth()), stride = layout.pixelBytes();
   switch (stride) {
-    case 12: return depthKernel<12, ContributionInFront>(z, stride, acc, other, pixels);
-    case 16: return depthKernel<16, ContributionInFront>(z, stride, acc, other, pixels);
-    case 20: return depthKernel<20, ContributionInFront>(z, stride, acc, other, pixels);
-    case 24: return depthKernel<24, ContributionInFront>(z, stride, acc, other, pixels);
-    case 28: return depthKernel<28, ContributionInFront>(z, stride, acc, other, pixels);
-    default: return depthKernel<0, ContributionInFront>(z, stride, acc, other, pixels);
+    case 12:
+      return depthKernel<12, ContributionInFront>(z, stride, acc, other, pixels);
+    case 16:
+      return depthKernel<16, ContributionInFront>(z, stride, acc, other, pixels);
+    case 20:
+      return depthKernel<20, ContributionInFront>(z, stride, acc, other, pixels);
+    case 24:
+      return depthKernel<24, ContributionInFront>(z, stride, acc, other, pixels);
+    case 28:
+      return depthKernel<28, ContributionInFront>(z, stride, acc, other, pixels);
+    default:
+      return depthKernel<0, ContributionInFront>(z, stride, acc, other, pixels);
+  }
+}
+
+// Premultiplied over for any channel type (through get/set): acc becomes front + back·(1 −
+// A_front), with acc as the front (accInFront) or as the back.
+void overAnyType(const PixelLayout& layout, std::byte* acc, const std::byte* other,
+                 std::size_t pixels, bool accInFront) {
+  const Rgba c = rgbaOf(layout);
+  const std::size_t stride = layout.pixelBytes();
+  for (std::size_t i = 0; i < pixels; ++i, acc += stride, other += stride) {
+    const std::byte* front = accInFront ? acc : other;
+    const std::byte* back = accInFront ? other : acc;
+    const float t = 1.0f - layout.get(front, c.channel[3]);
+    float out[4];
+    for (int k = 0; k < 4; ++k)
+      out[k] = layout.get(front, c.channel[k]) + layout.get(back, c.channel[k]) * t;
+    for (int k = 0; k < 4; ++k) layout.set(acc, c.channel[k], out[k]);
   }
 }
 
@@ -85,7 +108,9 @@ void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, con
                      std::size_t pixels) {
   const std::size_t stride = layout.pixelBytes();
   switch (op) {
-    case Operator::kDepthNearest: depthComposite<false>(layout, acc, back, pixels); return;
+    case Operator::kDepthNearest:
+      depthComposite<false>(layout, acc, back, pixels);
+      return;
     case Operator::kOver: {
       const Rgba c = rgbaOf(layout);
       if (allFloat(layout)) {
@@ -104,12 +129,7 @@ void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, con
           }
         }
       } else {
-        for (std::size_t i = 0; i < pixels; ++i, acc += stride, back += stride) {
-          const float t = 1.0f - layout.get(acc, c.channel[3]);
-          for (int k = 0; k < 4; ++k)
-            layout.set(acc, c.channel[k],
-                       layout.get(acc, c.channel[k]) + layout.get(back, c.channel[k]) * t);
-        }
+        overAnyType(layout, acc, back, pixels, true);
       }
       return;
     }
@@ -135,22 +155,16 @@ void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, con
 
 void compositeInFront(Operator op, const PixelLayout& layout, std::byte* acc,
                       const std::byte* front, std::size_t pixels) {
-  const std::size_t stride = layout.pixelBytes();
   switch (op) {
-    case Operator::kDepthNearest: depthComposite<true>(layout, acc, front, pixels); return;
+    case Operator::kDepthNearest:
+      depthComposite<true>(layout, acc, front, pixels);
+      return;
     case Operator::kSum:
       compositeBehind(op, layout, acc, front, pixels);
       return;
-    case Operator::kOver: {
-      const Rgba c = rgbaOf(layout);
-      for (std::size_t i = 0; i < pixels; ++i, acc += stride, front += stride) {
-        const float t = 1.0f - layout.get(front, c.channel[3]);
-        for (int k = 0; k < 4; ++k)
-          layout.set(acc, c.channel[k],
-                     layout.get(front, c.channel[k]) + layout.get(acc, c.channel[k]) * t);
-      }
+    case Operator::kOver:
+      overAnyType(layout, acc, front, pixels, false);
       return;
-    }
   }
 }
 
