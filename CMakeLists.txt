@@ -46,6 +46,11 @@ find_package(assimp REQUIRED)
 # Warnings for our own targets only (set per target through this interface library).
 add_library(clusterlight_warnings INTERFACE)
 target_compile_options(clusterlight_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# GCC 12 reports std::string's operator+ ("text" + str) as an overlapping memcpy at -O2 (GCC bug
+# 105329, a false positive inside libstdc++); it would drown real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(clusterlight_warnings INTERFACE -Wno-restrict)
+endif()
 
 include(cmake/embed_files.cmake)
 
