@@ -104,6 +104,8 @@ int main(int argc, char** argv) {
           std::string plan;
           for (int r = 0; r < repetitions; ++r) {
             world.barrier();
+            // composite() takes its fragment over: the copy of `mine` is made before its clock
+            // starts, as a renderer hands over a fresh fragment every frame.
             const auto result = compositor::composite(
                 world, mine, compositor::Operator::kDepthNearest, {}, settings);
             ms.push_back(world.allreduce(result.stats.milliseconds, mpi::ReduceOp::kMax));

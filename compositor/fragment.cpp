@@ -32,13 +32,24 @@ Fragment::Fragment(int width, int height, PixelLayout layout)
   fillIdentity(layout_, data_.data(), pixelCount());
 }
 
-Fragment::Fragment(int width, int height, PixelLayout layout, ByteBuffer&& data)
+Fragment::Fragment(int width, int height, PixelLayout layout, ByteBuffer&& storage,
+                   std::size_t offset)
     : width_(width),
       height_(height),
       layout_(std::move(layout)),
-      data_(std::move(data)),
+      data_(std::move(storage)),
+      offset_(offset),
       active_{0, 0, width, height} {
-  CL_CHECK_EQ(data_.size(), pixelCount() * layout_.pixelBytes());
+  CL_CHECK_LE(offset_ + pixelCount() * layout_.pixelBytes(), data_.size());
+}
+
+std::pair<ByteBuffer, std::size_t> Fragment::takeStorage() && {
+  std::pair<ByteBuffer, std::size_t> out{std::move(data_), offset_};
+  data_ = {};
+  offset_ = 0;
+  width_ = height_ = 0;
+  active_ = {};
+  return out;
 }
 
 void Fragment::setActiveBounds(const Region& r) {

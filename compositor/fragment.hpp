@@ -2,6 +2,7 @@
 // One rank's contribution to a frame (or a region of it): width × height pixels of a layout.
 #include <cstddef>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "compositor/byte_buffer.hpp"
@@ -18,8 +19,11 @@ class Fragment {
   Fragment() = default;
   // Every pixel starts as the layout's identity (transparent black, depth +inf).
   Fragment(int width, int height, PixelLayout layout);
-  // Takes `data` (width × height pixels of the layout) as the pixels, without copying.
-  Fragment(int width, int height, PixelLayout layout, ByteBuffer&& data);
+  // Takes `storage` as the pixels without copying: width × height pixels of the layout starting
+  // `offset` bytes in (a band that sits inside a larger buffer).
+  Fragment(int width, int height, PixelLayout layout, ByteBuffer&& storage, std::size_t offset = 0);
+  // Gives up the storage (and the offset of the pixels in it), leaving an empty fragment.
+  [[nodiscard]] std::pair<ByteBuffer, std::size_t> takeStorage() &&;
 
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
@@ -28,13 +32,19 @@ class Fragment {
     return static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   }
   [[nodiscard]] std::byte* pixel(int x, int y) {
-    return data_.data() + (static_cast<std::size_t>(y) * width_ + x) * layout_.pixelBytes();
+    return data_.data() + offset_ +
+           (static_cast<std::size_t>(y) * width_ + x) * layout_.pixelBytes();
   }
   [[nodiscard]] const std::byte* pixel(int x, int y) const {
-    return data_.data() + (static_cast<std::size_t>(y) * width_ + x) * layout_.pixelBytes();
+    return data_.data() + offset_ +
+           (static_cast<std::size_t>(y) * width_ + x) * layout_.pixelBytes();
   }
-  [[nodiscard]] std::span<std::byte> bytes() { return data_; }
-  [[nodiscard]] std::span<const std::byte> bytes() const { return data_; }
+  [[nodiscard]] std::span<std::byte> bytes() {
+    return {data_.data() + offset_, pixelCount() * layout_.pixelBytes()};
+  }
+  [[nodiscard]] std::span<const std::byte> bytes() const {
+    return {data_.data() + offset_, pixelCount() * layout_.pixelBytes()};
+  }
   [[nodiscard]] float get(int x, int y, int channel) const {
     return layout_.get(pixel(x, y), channel);
   }
@@ -51,6 +61,7 @@ class Fragment {
   int height_ = 0;
   PixelLayout layout_;
   ByteBuffer data_;
+  std::size_t offset_ = 0;
   Region active_;
 };
 

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <numeric>
 #include <sstream>
+#include <tuple>
 
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
@@ -143,11 +144,11 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
   return best;
 }
 
-Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operator op,
+Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
                      const std::vector<int>& order, const CompositeSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t sentBefore = comm.bytesSent();
-  const PixelLayout& layout = mine.layout();
+  const PixelLayout layout = mine.layout();  // a copy: mine gives up its storage below
   checkLayoutFor(op, layout);
   const int P = comm.size(), W = mine.width(), H = mine.height();
   const std::size_t rowBytes = static_cast<std::size_t>(W) * layout.pixelBytes();
@@ -166,13 +167,11 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
       static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
   const Plan plan = planComposite(P, settings, mine.pixelCount() * layout.pixelBytes());
 
-  Band band{0, H, mine.activeBounds(), {}, mine.bytes().data()};
-  auto ownCopy = [&](Band& b) {
-    if (b.own.empty() && b.y1 > b.y0) {
-      b.own.assign(b.data, b.data + static_cast<std::size_t>(b.y1 - b.y0) * rowBytes);
-      b.data = b.own.data();
-    }
-  };
+  // The band works in mine's storage from the start: no copy, and the empty parts stay untouched.
+  Band band{0, H, mine.activeBounds(), {}, nullptr};
+  std::size_t offset = 0;
+  std::tie(band.own, offset) = std::move(mine).takeStorage();
+  band.data = band.own.data() + offset;
   // Sends rows [r0, r1) of the band (raw or encoded) into `wire`'s storage; returns the bytes.
   std::vector<std::vector<std::byte>> outgoing;
   // The rows' part of the band's active rectangle, in the rows' own coordinates.
@@ -188,18 +187,6 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
     outgoing.emplace_back();
     encodeActiveRows(layout, first, W, r1 - r0, activeIn(b, r0, r1), outgoing.back());
     return outgoing.back();
-  };
-  // A copy of rows [r0, r1) of the band that reads only its active rectangle.
-  auto copyRows = [&](const Band& b, int r0, int r1) {
-    const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes;
-    const Region a = activeIn(b, r0, r1);
-    if (a.width == W && a.height == r1 - r0) return ByteBuffer(first, first + (r1 - r0) * rowBytes);
-    ByteBuffer out(static_cast<std::size_t>(r1 - r0) * rowBytes);
-    fillIdentity(layout, out.data(), static_cast<std::size_t>(r1 - r0) * W);
-    for (int y = a.y; y < a.y + a.height; ++y)
-      std::memcpy(out.data() + y * rowBytes + a.x * layout.pixelBytes(),
-                  first + y * rowBytes + a.x * layout.pixelBytes(), a.width * layout.pixelBytes());
-    return out;
   };
   // The active rectangles of the pieces the last exchange received.
   std::vector<Region> lastActive;
@@ -263,10 +250,9 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
         (void)exchange({rankAt[v - 1]}, {{0, H}}, 0, tag);  // sends, receives nothing
         active = false;
       } else {
-        ownCopy(band);
         band.active = {0, 0, W, H};
         auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
-        behind(band.own.data(), static_cast<std::size_t>(H) * W, got[0]);
+        behind(const_cast<std::byte*>(band.data), static_cast<std::size_t>(H) * W, got[0]);
         w = v / 2;
       }
     } else {
@@ -302,20 +288,11 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
         Band next{m0, m1, {0, m0, W, m1 - m0}, {}, nullptr};
         std::byte* acc = nullptr;
         int at = digit;  // the contribution whose storage holds the result
-        if (!settings.compress && digit == 0 && band.own.empty()) {
-          // First round, raw: fold into the piece received from digit 1 (no copy of mine).
-          at = 1;
-          next.own = std::move(got[0]);
-          acc = next.own.data();
-        } else if (digit == 0 || settings.compress) {
-          if (!band.own.empty()) {
-            acc = const_cast<std::byte*>(myRows);  // inside band.own, which we hold
-            next.own = std::move(band.own);
-          } else {
-            next.own = copyRows(band, m0, m1);
-            acc = next.own.data();
-          }
+        if (digit == 0 || settings.compress) {
+          acc = const_cast<std::byte*>(myRows);  // in place, inside the band's storage
+          next.own = std::move(band.own);
         } else {
+          // Raw and not in front: fold into the front piece as received (no copy of mine).
           at = 0;
           next.own = std::move(got[0]);
           acc = next.own.data();
@@ -356,15 +333,10 @@ Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operat
   Composited out;
   if (active) {
     const int rows = band.y1 - band.y0;
-    const std::size_t bytes = static_cast<std::size_t>(rows) * rowBytes;
     out.owned = {0, band.y0, W, rows};
-    if (band.own.empty()) {
-      band.own.assign(band.data, band.data + bytes);  // one rank: nothing was exchanged
-    } else if (band.data != band.own.data() || band.own.size() != bytes) {
-      std::memmove(band.own.data(), band.data, bytes);  // the band sits inside older storage
-      band.own.resize(bytes);
-    }
-    out.pixels = Fragment(W, rows, layout, std::move(band.own));
+    // The band may sit inside older storage: keep it there and say where.
+    const auto at = static_cast<std::size_t>(band.data - band.own.data());
+    out.pixels = Fragment(W, rows, layout, std::move(band.own), at);
   } else {
     out.owned = {0, 0, W, 0};
     out.pixels = Fragment(W, 0, layout);

@@ -61,10 +61,12 @@ struct Composited {
   CompositeStats stats;
 };
 
-// Collective. `mine` is this rank's full-frame fragment; `order` the front-to-back order of ranks
-// (order[0] frontmost; empty for rank order, which suits depth and sum).
-[[nodiscard]] Composited composite(const mpi::Communicator& comm, const Fragment& mine, Operator op,
-                                   const std::vector<int>& order, const CompositeSettings& settings);
+// Collective. `mine` is this rank's full-frame fragment, taken over: compositing works in its
+// storage (pass a copy to keep it); `order` the front-to-back order of ranks (order[0] frontmost;
+// empty for rank order, which suits depth and sum).
+[[nodiscard]] Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
+                                   const std::vector<int>& order,
+                                   const CompositeSettings& settings);
 
 // Collective: joins every rank's owned band into the full frame on `root` (empty elsewhere).
 [[nodiscard]] Fragment gatherComposite(const mpi::Communicator& comm, const Composited& part,

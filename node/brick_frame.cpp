@@ -20,10 +20,10 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   laps.lap("shadow-min", true);
 
   // 2. G-buffer of this brick over the whole frame, 3. depth-composited into owned bands.
-  const compositor::Fragment gbuffer = renderer.renderGBufferFragment();
+  compositor::Fragment gbuffer = renderer.renderGBufferFragment();
   laps.lap("gbuffer", true);
   const compositor::Composited band = compositor::composite(
-      comm, gbuffer, compositor::Operator::kDepthNearest, {}, config.compositor);
+      comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, config.compositor);
   laps.lap("composite", false);
   out.compositePlan = band.stats.plan;
   out.compositeBytes = band.stats.bytesSent;
