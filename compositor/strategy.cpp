@@ -57,7 +57,7 @@ struct Band {
   int y0 = 0, y1 = 0;
   Region active;   // frame coordinates: outside it every pixel of the band is the identity
   ByteBuffer own;  // when this rank holds a copy
-  const std::byte* data = nullptr;  // rows y0..y1
+  std::byte* data = nullptr;  // rows y0..y1, inside `own`
 };
 
 Region boundingBox(const Region& a, const Region& b) {
@@ -172,7 +172,7 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
   std::size_t offset = 0;
   std::tie(band.own, offset) = std::move(mine).takeStorage();
   band.data = band.own.data() + offset;
-  // Sends rows [r0, r1) of the band (raw or encoded) into `wire`'s storage; returns the bytes.
+  // Encoded pieces, kept until their sends complete.
   std::vector<std::vector<std::byte>> outgoing;
   // The rows' part of the band's active rectangle, in the rows' own coordinates.
   auto activeIn = [&](const Band& b, int r0, int r1) {
@@ -207,12 +207,12 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
         std::uint64_t bytes;
         std::int32_t x, y, width, height;
       };
-      std::vector<Meta> mine(partners.size()), theirs(partners.size());
+      std::vector<Meta> ours(partners.size()), theirs(partners.size());
       mpi::RequestSet sizeExchange(comm);
       for (std::size_t j = 0; j < partners.size(); ++j) {
         const Region a = activeIn(band, sendRows[j].first, sendRows[j].second);
-        mine[j] = {sends[j].size(), a.x, a.y + sendRows[j].first, a.width, a.height};
-        sizeExchange.send(std::as_bytes(std::span(&mine[j], 1)), partners[j], tag);
+        ours[j] = {sends[j].size(), a.x, a.y + sendRows[j].first, a.width, a.height};
+        sizeExchange.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
         sizeExchange.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
       }
       sizeExchange.waitAll();
@@ -250,9 +250,10 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
         (void)exchange({rankAt[v - 1]}, {{0, H}}, 0, tag);  // sends, receives nothing
         active = false;
       } else {
-        band.active = {0, 0, W, H};
         auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
-        behind(const_cast<std::byte*>(band.data), static_cast<std::size_t>(H) * W, got[0]);
+        behind(band.data, static_cast<std::size_t>(H) * W, got[0]);
+        band.active =
+            settings.compress ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
         w = v / 2;
       }
     } else {
@@ -284,12 +285,12 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
         auto got = exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
         // Fold the k contributions of my piece in front-to-back (digit) order, into storage
         // that can be reused: my own band (in place) when I am in front, else the front piece.
-        const std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
+        std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
         Band next{m0, m1, {0, m0, W, m1 - m0}, {}, nullptr};
         std::byte* acc = nullptr;
         int at = digit;  // the contribution whose storage holds the result
         if (digit == 0 || settings.compress) {
-          acc = const_cast<std::byte*>(myRows);  // in place, inside the band's storage
+          acc = myRows;  // in place, inside the band's storage
           next.own = std::move(band.own);
         } else {
           // Raw and not in front: fold into the front piece as received (no copy of mine).
