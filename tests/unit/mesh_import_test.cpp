@@ -54,6 +54,28 @@ TEST_F(MeshImport, PlyTriangle) {
   EXPECT_EQ(importMesh(path, "here").triangleCount(), 1u);
 }
 
+TEST_F(MeshImport, GltfTriangleWithNodeTransform) {
+  // glTF 2.0, one triangle (0,0,0) (1,0,0) (0,1,0) in an embedded buffer, under a node that moves
+  // it by +2 in z: the import applies node transforms.
+  const auto path = write("t.gltf", R"({
+    "asset": {"version": "2.0"},
+    "scene": 0,
+    "scenes": [{"nodes": [0]}],
+    "nodes": [{"mesh": 0, "translation": [0, 0, 2]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "buffers": [{"byteLength": 36,
+                 "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}]
+  })");
+  const Mesh m = importMesh(path, "here");
+  EXPECT_EQ(m.triangleCount(), 1u);
+  const Bounds b = m.bounds();
+  EXPECT_EQ(b.lo, glm::vec3(0, 0, 2));
+  EXPECT_EQ(b.hi, glm::vec3(1, 1, 2));
+}
+
 TEST_F(MeshImport, MissingFile) {
   const std::string e = errorOf((dir_ / "nope.obj").string());
   EXPECT_NE(e.find("scene.toml:7:1: object[2].file"), std::string::npos) << e;
