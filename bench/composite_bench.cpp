@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "bench/measure.hpp"
 #include "compositor/strategy.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
@@ -21,25 +22,11 @@ namespace {
 using namespace cl;
 using compositor::ChannelType;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
+using bench::median;
 
-// Bytes per second from rank 1 to rank 0 for a message of `bytes` (median of 5), 0 on one rank.
+// Bytes per second from rank 1 to rank 0 for a message of `bytes`.
 double bandwidth(const mpi::Communicator& world, std::size_t bytes) {
-  std::vector<std::byte> buffer(bytes);
-  std::vector<double> rates;
-  for (int i = 0; i < 5; ++i) {
-    world.barrier();
-    const auto start = std::chrono::steady_clock::now();
-    if (world.rank() == 1) world.send<std::byte>(buffer, 0, 9);
-    if (world.rank() == 0) world.recv<std::byte>(buffer, 1, 9);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    rates.push_back(world.allreduce(s, mpi::ReduceOp::kMax));
-  }
-  return static_cast<double>(bytes) / median(rates);
+  return static_cast<double>(bytes) / bench::pointToPointSeconds(world, bytes);
 }
 
 compositor::Fragment makeFragment(int w, int h, bool sparse, int rank) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <vector>
 
+#include "bench/measure.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
 #include "node/frame.hpp"
@@ -16,30 +17,8 @@
 #include "node/memory.hpp"
 #include "node/scene/scene.hpp"
 
-namespace {
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-// Seconds for one `bytes` message from rank 1 to rank 0 (median of 5), 0 with one rank.
-double pointToPointSeconds(const cl::mpi::Communicator& world, std::size_t bytes) {
-  if (world.size() < 2) return 0.0;
-  std::vector<std::byte> buffer(bytes);
-  std::vector<double> times;
-  for (int i = 0; i < 5; ++i) {
-    world.barrier();
-    const auto start = std::chrono::steady_clock::now();
-    if (world.rank() == 1) world.send<std::byte>(buffer, 0, 7);
-    if (world.rank() == 0) world.recv<std::byte>(buffer, 1, 7);
-    times.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  return median(times);
-}
-
-}  // namespace
+using cl::bench::median;
+using cl::bench::pointToPointSeconds;
 
 int main(int argc, char** argv) {
   cl::retainFreedMemory();

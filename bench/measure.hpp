@@ -1,0 +1,36 @@
+#pragma once
+// What the benchmarks measure beside their results: medians, and the MPI point-to-point time for a
+// message of a given size between ranks 1 and 0 (the bound for moving image bytes).
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <vector>
+
+#include "mpi/communicator.hpp"
+
+namespace cl::bench {
+
+inline double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// Seconds for one `bytes` message from rank 1 to rank 0 (median of 5, the slower side's clock);
+// 0 with one rank. Collective.
+inline double pointToPointSeconds(const mpi::Communicator& world, std::size_t bytes) {
+  if (world.size() < 2) return 0.0;
+  std::vector<std::byte> buffer(bytes);
+  std::vector<double> times;
+  for (int i = 0; i < 5; ++i) {
+    world.barrier();
+    const auto start = std::chrono::steady_clock::now();
+    if (world.rank() == 1) world.send<std::byte>(buffer, 0, 9);
+    if (world.rank() == 0) world.recv<std::byte>(buffer, 1, 9);
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    times.push_back(world.allreduce(s, mpi::ReduceOp::kMax));
+  }
+  return median(times);
+}
+
+}  // namespace cl::bench
