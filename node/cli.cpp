@@ -67,14 +67,14 @@ int runInfo(const mpi::Communicator& world) {
     gl::EglContext context({local, false});
     const auto& i = context.info();
     char buffer[1024];
-    std::snprintf(buffer, sizeof buffer,
-                  "rank %d/%d  local rank %d  EGL %s%s  GL vendor: %s | renderer: %s | version: %s",
-                  world.rank(), world.size(), local, i.platform.c_str(),
-                  i.deviceIndex >= 0 ? (" device " + std::to_string(i.deviceIndex) + "/" +
-                                        std::to_string(i.deviceCount))
-                                           .c_str()
-                                     : "",
-                  i.vendor.c_str(), i.renderer.c_str(), i.version.c_str());
+    std::snprintf(
+        buffer, sizeof buffer,
+        "rank %d/%d  local rank %d  EGL %s%s  GL vendor: %s | renderer: %s | version: %s",
+        world.rank(), world.size(), local, i.platform.c_str(),
+        i.deviceIndex >= 0
+            ? (" " + std::to_string(i.deviceIndex) + "/" + std::to_string(i.deviceCount)).c_str()
+            : "",
+        i.vendor.c_str(), i.renderer.c_str(), i.version.c_str());
     return std::string(buffer);
   });
   const auto lines = world.gather(line, 0);
@@ -115,12 +115,14 @@ int runRender(const mpi::Communicator& world, Options options) {
       mpi::collectively(world, [&] { return parseConfig(text, configName, options.sets); });
   const Scene scene = mpi::collectively(world, [&] {
     // The compositing plan must fit the rank count (radix-k factors): bad input, found now.
-    if (config.render.mode == "bricks") (void)compositor::planComposite(world.size(), config.compositor, 0);
+    if (config.render.mode == "bricks")
+      (void)compositor::planComposite(world.size(), config.compositor, 0);
     return buildScene(config);
   });
   // Brick mode: every rank keeps only its brick's triangles (the whole scene's bounds stay).
   const bool bricks = config.render.mode == "bricks";
-  const Scene mine = bricks ? brickScene(scene, brickTree(scene, world.size()), world.rank()) : Scene();
+  const Scene mine =
+      bricks ? brickScene(scene, brickTree(scene, world.size()), world.rank()) : Scene();
   const Scene& drawn = bricks ? mine : scene;
   spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}", configName,
                config.image.width, config.image.height, config.objects.size(),
@@ -145,8 +147,8 @@ int runRender(const mpi::Communicator& world, Options options) {
   const double totalMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::ordered_json stats =
-      gatherStats(world, rankStats(world, local, context->info(), frame, drawn.triangleCount()), config,
-                  scene.triangleCount(), totalMs);
+      gatherStats(world, rankStats(world, local, context->info(), frame, drawn.triangleCount()),
+                  config, scene.triangleCount(), totalMs);
 
   // Phase 5: the root writes the files; every rank learns whether it worked.
   mpi::collectively(world, [&] {
