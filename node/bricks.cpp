@@ -20,8 +20,8 @@ mpi::KdTree brickTree(const Scene& scene, int bricks) {
   for (const Mesh& m : scene.meshes)
     for (std::size_t t = 0; t < m.triangleCount(); ++t) points.push_back(centroid(m, t));
   const Bounds& b = scene.bounds;
-  const mpi::Box box = b.empty() ? mpi::Box{}
-                                 : mpi::Box{{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}};
+  const mpi::Box box =
+      b.empty() ? mpi::Box{} : mpi::Box{{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}};
   return mpi::KdTree::build(box, points, {}, bricks);
 }
 

@@ -94,7 +94,7 @@ int runRender(const mpi::Communicator& world, Options options) {
         options.config.empty() ? "default" : std::filesystem::path(options.config).stem().string();
     options.output = "out/" + stem + ".exr";
   }
-  const OutputFiles files{options.output, pngPathFor(options.output)};
+  const OutputFiles files{options.output, pngPathFor(options.output), {}, {}};
   std::string text = mpi::collectively(world, [&] {
     if (!isRoot) return std::string();
     checkOutputPath(files.exr);
@@ -158,8 +158,10 @@ int runRender(const mpi::Communicator& world, Options options) {
         {"clusterlight/ranks", std::to_string(world.size())},
         {"clusterlight/mode", config.render.mode},
         {"clusterlight/strategy", frame.compositePlan.empty() ? "none" : frame.compositePlan}};
-    writeImages(frame.image, files, config.tonemap.exposure, attributes);
-    if (!options.stats.empty()) writeTextFile(options.stats, stats.dump(2) + "\n");
+    OutputFiles outputs = files;
+    outputs.stats = options.stats;
+    if (!options.stats.empty()) outputs.statsText = stats.dump(2) + "\n";
+    writeOutputs(frame.image, outputs, config.tonemap.exposure, attributes);
   });
 
   if (isRoot && !options.quiet) {

@@ -1,6 +1,5 @@
 #include "node/frame.hpp"
 
-
 #include "compositor/gather.hpp"
 #include "mpi/tile_grid.hpp"
 #include "node/pass_timer.hpp"

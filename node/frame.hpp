@@ -13,11 +13,11 @@
 namespace cl {
 
 struct FrameResult {
-  compositor::Image image;       // the whole frame, on the root only
-  Region region;                 // the tile this rank rendered
-  std::vector<PassTime> passes;  // this rank's, "gather" included
-  std::uint64_t bytesSent = 0;   // by this rank during the frame
-  std::string compositePlan;      // brick mode: the compositing strategy as run
+  compositor::Image image;           // the whole frame, on the root only
+  Region region;                     // the tile this rank rendered
+  std::vector<PassTime> passes;      // this rank's, "gather" included
+  std::uint64_t bytesSent = 0;       // by this rank during the frame
+  std::string compositePlan;         // brick mode: the compositing strategy as run
   std::uint64_t compositeBytes = 0;  // brick mode: bytes this rank sent compositing
 };
 

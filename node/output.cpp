@@ -88,45 +88,58 @@ std::vector<unsigned char> toneMapSrgb8(const compositor::Image& image, float ex
   return out;
 }
 
-void writeImages(const compositor::Image& image, const OutputFiles& files, float exposure,
-                 const std::vector<std::pair<std::string, std::string>>& attributes) {
-  OIIO::ImageSpec exrSpec(image.width(), image.height(), image.channelCount(),
-                          OIIO::TypeDesc::FLOAT);
-  exrSpec.channelnames = image.channels();
-  exrSpec.alpha_channel = image.channelIndex("A");
-  exrSpec.z_channel = image.channelIndex("Z");
-  exrSpec.attribute("compression", "zip");
-  for (const auto& [key, value] : attributes) exrSpec.attribute(key, value);
-  const std::string exrTemp = temporaryName(files.exr);
-  writeWithOiio("openexr", exrTemp, exrSpec, OIIO::TypeDesc::FLOAT, image.data().data(), files.exr);
+namespace {
 
-  const auto srgb = toneMapSrgb8(image, exposure);
-  OIIO::ImageSpec pngSpec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
-  const std::string pngTemp = temporaryName(files.png);
-  try {
-    writeWithOiio("png", pngTemp, pngSpec, OIIO::TypeDesc::UINT8, srgb.data(), files.png);
-  } catch (...) {
+// A text file under its temporary name; throws InputError (removing it) on failure.
+void writeTemporaryText(const std::string& temp, const std::string& path, const std::string& text) {
+  std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) {
     std::error_code ec;
-    fs::remove(exrTemp, ec);
-    throw;
+    fs::remove(temp, ec);
+    throw InputError(path + ": cannot write file");
   }
-  commit(exrTemp, files.exr);
-  commit(pngTemp, files.png);
 }
 
-void writeTextFile(const std::string& path, const std::string& text) {
-  const std::string temp = temporaryName(path);
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      throw InputError(path + ": cannot write file");
+}  // namespace
+
+void writeOutputs(const compositor::Image& image, const OutputFiles& files, float exposure,
+                  const std::vector<std::pair<std::string, std::string>>& attributes) {
+  // Everything is written under temporary names first; only when all are complete are they
+  // renamed into place, so a failure leaves none of them behind.
+  std::vector<std::pair<std::string, std::string>> written;  // temp → final
+  auto cleanUp = [&] {
+    std::error_code ec;
+    for (const auto& [temp, path] : written) fs::remove(temp, ec);
+  };
+  try {
+    OIIO::ImageSpec exrSpec(image.width(), image.height(), image.channelCount(),
+                            OIIO::TypeDesc::FLOAT);
+    exrSpec.channelnames = image.channels();
+    exrSpec.alpha_channel = image.channelIndex("A");
+    exrSpec.z_channel = image.channelIndex("Z");
+    exrSpec.attribute("compression", "zip");
+    for (const auto& [key, value] : attributes) exrSpec.attribute(key, value);
+    written.emplace_back(temporaryName(files.exr), files.exr);
+    writeWithOiio("openexr", written.back().first, exrSpec, OIIO::TypeDesc::FLOAT,
+                  image.data().data(), files.exr);
+
+    const auto srgb = toneMapSrgb8(image, exposure);
+    OIIO::ImageSpec pngSpec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
+    written.emplace_back(temporaryName(files.png), files.png);
+    writeWithOiio("png", written.back().first, pngSpec, OIIO::TypeDesc::UINT8, srgb.data(),
+                  files.png);
+
+    if (!files.stats.empty()) {
+      written.emplace_back(temporaryName(files.stats), files.stats);
+      writeTemporaryText(written.back().first, files.stats, files.statsText);
     }
+  } catch (...) {
+    cleanUp();
+    throw;
   }
-  commit(temp, path);
+  for (const auto& [temp, path] : written) commit(temp, path);
 }
 
 }  // namespace cl

@@ -20,13 +20,13 @@ void checkOutputPath(const std::string& path);
 
 struct OutputFiles {
   std::string exr, png;
+  std::string stats;      // optional: the --stats JSON file
+  std::string statsText;  // its contents
 };
-// Writes every channel of `image` as float EXR (with `attributes` as string metadata) and the
-// tone-mapped PNG; both appear together or neither does. Throws InputError on I/O failure.
-void writeImages(const compositor::Image& image, const OutputFiles& files, float exposure,
-                 const std::vector<std::pair<std::string, std::string>>& attributes);
-
-// Writes text to `path` atomically (temporary file + rename).
-void writeTextFile(const std::string& path, const std::string& text);
+// Writes every channel of `image` as float EXR (with `attributes` as string metadata), the
+// tone-mapped PNG and the stats file; all appear together or none does. Throws InputError on I/O
+// failure.
+void writeOutputs(const compositor::Image& image, const OutputFiles& files, float exposure,
+                  const std::vector<std::pair<std::string, std::string>>& attributes);
 
 }  // namespace cl

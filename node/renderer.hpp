@@ -55,7 +55,8 @@ class Renderer {
   [[nodiscard]] compositor::Fragment renderGBufferFragment();
   // Lights `region` from a composited G-buffer band (rows of the region) and returns the region
   // in frameChannels().
-  [[nodiscard]] compositor::Image shadeRegion(const Region& region, const compositor::Fragment& gbuffer);
+  [[nodiscard]] compositor::Image shadeRegion(const Region& region,
+                                              const compositor::Fragment& gbuffer);
 
  private:
   [[nodiscard]] Region toGl(const Region& region) const {

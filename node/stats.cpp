@@ -41,12 +41,15 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
           {"passes_ms", passes},
           {"frame_ms", total},
           {"bytes_sent", frame.bytesSent},
-          {"compositor", {{"plan", frame.compositePlan}, {"bytes_sent", frame.compositeBytes},
-                          {"ms", [&] {
-                             for (const PassTime& p : frame.passes)
-                               if (p.name == "composite") return p.milliseconds;
-                             return 0.0;
-                           }()}}},
+          {"compositor",
+           {{"plan", frame.compositePlan},
+            {"bytes_sent", frame.compositeBytes},
+            {"ms",
+             [&] {
+               for (const PassTime& p : frame.passes)
+                 if (p.name == "composite") return p.milliseconds;
+               return 0.0;
+             }()}}},
           {"triangles", triangles}};
 }
 

@@ -14,9 +14,10 @@
 namespace cl {
 
 // This rank's entry.
-[[nodiscard]] nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
-                                               const gl::ContextInfo& gl, const FrameResult& frame,
-                                               std::size_t triangles);  // the triangles this rank drew
+[[nodiscard]] nlohmann::ordered_json rankStats(
+    const mpi::Communicator& world, int localRank, const gl::ContextInfo& gl,
+    const FrameResult& frame,
+    std::size_t triangles);  // the triangles this rank drew
 
 // Collective: gathers every rank's entry; the root gets the whole document, the others null.
 [[nodiscard]] nlohmann::ordered_json gatherStats(const mpi::Communicator& world,

@@ -123,6 +123,9 @@ foreach(n 1 2)
   clusterlight_cli_test(cli.missing_output_folder.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render -o ${CLI_OUT}/no_such_folder/x.exr EXPECT_STDERR "output folder .* does not exist"
     ONCE NO_FILES ${CLI_OUT}/no_such_folder/x.exr)
+  clusterlight_cli_test(cli.missing_stats_folder.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render -o ${out} --stats ${CLI_OUT}/no_such_folder/s.json
+    EXPECT_STDERR "stats folder .* does not exist" ONCE NO_FILES ${out} ${pngout})
   clusterlight_cli_test(cli.not_exr.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render -o ${CLI_OUT}/x.tif EXPECT_STDERR "must be an .exr file" ONCE NO_FILES ${CLI_OUT}/x.tif)
   clusterlight_cli_test(cli.bad_mode.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
