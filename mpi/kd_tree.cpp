@@ -43,7 +43,8 @@ int KdTree::grow(const Box& box, std::vector<int>& items, std::size_t first, std
   if (total > 0.0) {
     const double target = total * nLeft / n;
     double running = 0.0;
-    while (cut < last && running + 0.5 * weightOf(items[cut]) < target) running += weightOf(items[cut++]);
+    while (cut < last && running + 0.5 * weightOf(items[cut]) < target)
+      running += weightOf(items[cut++]);
     if (cut > first && cut < last)
       split = 0.5f * (points[items[cut - 1]][axis] + points[items[cut]][axis]);
     else if (cut == last && last > first)
@@ -90,13 +91,15 @@ void KdTree::order(int node, FirstIsLeft&& firstIsLeft, std::vector<int>& out) c
 
 std::vector<int> KdTree::frontToBack(const Point3& eye) const {
   std::vector<int> out;
-  order(0, [&](const Node& n) { return eye[n.axis] < n.split; }, out);
+  order(
+      0, [&](const Node& n) { return eye[n.axis] < n.split; }, out);
   return out;
 }
 
 std::vector<int> KdTree::frontToBackAlong(const Point3& direction) const {
   std::vector<int> out;
-  order(0, [&](const Node& n) { return direction[n.axis] >= 0.0f; }, out);
+  order(
+      0, [&](const Node& n) { return direction[n.axis] >= 0.0f; }, out);
   return out;
 }
 

@@ -67,7 +67,8 @@ std::vector<float> ShadowPass::read() const {
 
 void ShadowPass::upload(std::span<const float> depths) {
   CL_CHECK_EQ(depths.size(), static_cast<std::size_t>(size_) * size_);
-  glTextureSubImage2D(depth_.id(), 0, 0, 0, size_, size_, GL_DEPTH_COMPONENT, GL_FLOAT, depths.data());
+  glTextureSubImage2D(depth_.id(), 0, 0, 0, size_, size_, GL_DEPTH_COMPONENT, GL_FLOAT,
+                      depths.data());
   gl::checkGl("uploading the shadow map");
 }
 

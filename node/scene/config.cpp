@@ -143,8 +143,8 @@ Config parseConfig(const std::string& text, const std::string& file,
   c.tonemap.exposure =
       static_cast<float>(r.real("tonemap.exposure", c.tonemap.exposure, 0.0, kBig, true));
   c.render.mode = r.string("render.mode", c.render.mode, {"tiles", "bricks"});
-  c.compositor.strategy = compositor::strategyFromName(r.string(
-      "compositor.strategy", "auto", {"auto", "direct-send", "binary-swap", "radix-k"}));
+  c.compositor.strategy = compositor::strategyFromName(
+      r.string("compositor.strategy", "auto", {"auto", "direct-send", "binary-swap", "radix-k"}));
   for (std::int64_t k : r.integers("compositor.radix_factors", {}, 1, 1 << 20))
     c.compositor.radixFactors.push_back(static_cast<int>(k));
   c.compositor.compress = r.boolean("compositor.compress", true);

@@ -103,8 +103,9 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
         }
       EXPECT_EQ(differing, ties) << n << " ranks, " << compositor::strategyName(strategy)
                                  << ": pixels that differ without a depth tie";
-      std::printf("bricks on %d ranks (%s): %zu pixels differ from 1 rank, %zu of them depth ties\n",
-                  n, frame.compositePlan.c_str(), differing, ties);
+      std::printf(
+          "bricks on %d ranks (%s): %zu pixels differ from 1 rank, %zu of them depth ties\n", n,
+          frame.compositePlan.c_str(), differing, ties);
     }
   }
 }

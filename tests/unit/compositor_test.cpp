@@ -71,7 +71,8 @@ TEST(RunLength, MalformedDataIsRejected) {
   std::vector<std::byte> enc;
   encodeActive(zl, f.bytes().data(), 4, enc);
   std::vector<std::byte> out(4 * zl.pixelBytes());
-  EXPECT_THROW(decodeActive(zl, std::span(enc).first(enc.size() - 1), out.data(), 4), InternalError);
+  EXPECT_THROW(decodeActive(zl, std::span(enc).first(enc.size() - 1), out.data(), 4),
+               InternalError);
   EXPECT_THROW(decodeActive(zl, enc, out.data(), 5), InternalError);
   EXPECT_THROW(decodeActive(zl, enc, out.data(), 3), InternalError);
   std::vector<std::byte> bogus(4, std::byte{0xff});
@@ -80,13 +81,15 @@ TEST(RunLength, MalformedDataIsRejected) {
 
 TEST(Plans, FactorsAndFolds) {
   const std::size_t mb = 4u << 20;
-  EXPECT_EQ(planComposite(8, {Strategy::kBinarySwap, {}, true}, mb).factors, (std::vector<int>{2, 2, 2}));
+  EXPECT_EQ(planComposite(8, {Strategy::kBinarySwap, {}, true}, mb).factors,
+            (std::vector<int>{2, 2, 2}));
   const Plan seven = planComposite(7, {Strategy::kBinarySwap, {}, true}, mb);
   EXPECT_EQ(seven.fold, 3);
   EXPECT_EQ(seven.factors, (std::vector<int>{2, 2}));
   EXPECT_EQ(planComposite(5, {Strategy::kDirectSend, {}, true}, mb).factors, (std::vector<int>{5}));
   EXPECT_EQ(planComposite(16, {Strategy::kRadixK, {}, true}, mb).factors, (std::vector<int>{8, 2}));
-  EXPECT_EQ(planComposite(12, {Strategy::kRadixK, {3, 4}, true}, mb).factors, (std::vector<int>{3, 4}));
+  EXPECT_EQ(planComposite(12, {Strategy::kRadixK, {3, 4}, true}, mb).factors,
+            (std::vector<int>{3, 4}));
   EXPECT_THROW((void)planComposite(12, {Strategy::kRadixK, {5, 2}, true}, mb), InputError);
   // The model prefers fewer messages at equal bytes: binary swap at powers of two.
   EXPECT_EQ(planComposite(8, {Strategy::kAuto, {}, true}, mb).strategy, Strategy::kBinarySwap);

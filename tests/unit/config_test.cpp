@@ -154,14 +154,17 @@ TEST(Config, MeshPathsAreRelativeToTheConfigFile) {
 }
 
 TEST(Config, ModeIsValidated) {
-  EXPECT_NE(errorOf("", {"render.mode=slices"}).find("render.mode: 'slices' is not one of 'tiles', 'bricks'"),
+  EXPECT_NE(errorOf("", {"render.mode=slices"})
+                .find("render.mode: 'slices' is not one of 'tiles', 'bricks'"),
             std::string::npos);
-  const Config c = parseConfig("[compositor]\nstrategy = \"radix-k\"\nradix_factors = [2, 4]\ncompress = false\n", "c.toml");
+  const Config c = parseConfig(
+      "[compositor]\nstrategy = \"radix-k\"\nradix_factors = [2, 4]\ncompress = false\n", "c.toml");
   EXPECT_EQ(c.compositor.strategy, compositor::Strategy::kRadixK);
   EXPECT_EQ(c.compositor.radixFactors, (std::vector<int>{2, 4}));
   EXPECT_FALSE(c.compositor.compress);
-  EXPECT_NE(errorOf("[compositor]\nradix_factors = [2, 0]\n").find("compositor.radix_factors: element 1"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("[compositor]\nradix_factors = [2, 0]\n").find("compositor.radix_factors: element 1"),
+      std::string::npos);
 }
 
 }  // namespace

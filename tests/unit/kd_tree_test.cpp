@@ -41,7 +41,8 @@ TEST(KdTree, WeightsShiftTheSplit) {
   const Box bounds{{0, 0, 0}, {10, 1, 1}};
   std::vector<Point3> points;
   std::vector<double> weights;
-  for (int i = 0; i < 10; ++i) points.push_back({i + 0.5f, 0.5f, 0.5f}), weights.push_back(i < 2 ? 4.0 : 1.0);
+  for (int i = 0; i < 10; ++i)
+    points.push_back({i + 0.5f, 0.5f, 0.5f}), weights.push_back(i < 2 ? 4.0 : 1.0);
   // Total weight 16: the left brick gets the two heavy points (8).
   const KdTree tree = KdTree::build(bounds, points, weights, 2);
   EXPECT_EQ(tree.brickOf({1.5f, 0.5f, 0.5f}), 0);
