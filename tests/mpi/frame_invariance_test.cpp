@@ -10,11 +10,28 @@
 #include "node/brick_frame.hpp"
 #include "node/bricks.hpp"
 #include "node/frame.hpp"
+#include "node/output.hpp"
 #include "node/scene/scene.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
 namespace cl {
 namespace {
+
+// On a mismatch: the expected, actual and |difference| images beside the test, to look at.
+void writeMismatch(const std::string& name, const compositor::Image& expected,
+                   const compositor::Image& actual) {
+  compositor::Image diff(expected.width(), expected.height(), expected.channels());
+  for (std::size_t i = 0; i < diff.data().size(); ++i) {
+    const float d = std::abs(actual.data()[i] - expected.data()[i]);
+    diff.data()[i] = std::isnan(d) ? 0.0f : d;  // inf - inf: both without a surface
+  }
+  for (const auto& [suffix, image] :
+       {std::pair{"expected", &expected}, {"actual", &actual}, {"diff", &diff}}) {
+    const std::string base = name + "_" + suffix;
+    writeOutputs(*image, {base + ".exr", base + ".png", {}, {}}, 1.0f, {});
+  }
+  std::printf("wrote %s_{expected,actual,diff}.{exr,png}\n", name.c_str());
+}
 
 TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
   const mpi::Communicator world = mpi::Communicator::world();
@@ -40,6 +57,8 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
     for (std::size_t i = 0; i < reference.data().size(); ++i)
       differing += std::memcmp(&frame.image.data()[i], &reference.data()[i], sizeof(float)) != 0;
     EXPECT_EQ(differing, 0u) << n << " ranks: " << differing << " floats differ from 1 rank";
+    if (differing != 0)
+      writeMismatch("tile_invariance_n" + std::to_string(n), reference, frame.image);
   }
   if (world.rank() == 0) {
     // The image has substance: lit, shadowed and sky pixels.
@@ -101,6 +120,10 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
           const float a = frame.image.at(x, y, 4), b = reference.at(x, y, 4);
           if (std::abs(a - b) <= 1e-5f * std::max(a, b)) ++ties;
         }
+      if (differing != ties)
+        writeMismatch(
+            "brick_invariance_n" + std::to_string(n) + "_" + compositor::strategyName(strategy),
+            reference, frame.image);
       EXPECT_EQ(differing, ties) << n << " ranks, " << compositor::strategyName(strategy)
                                  << ": pixels that differ without a depth tie";
       std::printf(
