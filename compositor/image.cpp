@@ -19,15 +19,6 @@ int Image::channelIndex(std::string_view name) const {
   return -1;
 }
 
-void Image::paste(const Image& source, int x, int y) {
-  CL_CHECK(source.channels_ == channels_);
-  CL_CHECK(x >= 0 && y >= 0 && x + source.width_ <= width_ && y + source.height_ <= height_);
-  for (int sy = 0; sy < source.height_; ++sy) {
-    auto from = source.row(sy);
-    std::copy(from.begin(), from.end(), data_.begin() + offset(x, y + sy));
-  }
-}
-
 Image Image::crop(const Region& region) const {
   CL_CHECK(region.x >= 0 && region.y >= 0 && region.x + region.width <= width_ &&
            region.y + region.height <= height_);

@@ -35,8 +35,6 @@ class Image {
   [[nodiscard]] std::span<float> data() { return data_; }
   [[nodiscard]] std::span<const float> data() const { return data_; }
 
-  // Copies `source` into this image with its top-left corner at (x, y); same channels.
-  void paste(const Image& source, int x, int y);
   [[nodiscard]] Image crop(const Region& region) const;
 
  private:

@@ -56,7 +56,7 @@ std::string describe(const Plan& p) {
 struct Band {
   int y0 = 0, y1 = 0;
   Region active;   // frame coordinates: outside it every pixel of the band is the identity
-  ByteBuffer own;  // when this rank holds a copy
+  ByteBuffer own;  // storage the band lives in (mine's, then reused pieces')
   std::byte* data = nullptr;  // rows y0..y1, inside `own`
 };
 

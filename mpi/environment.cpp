@@ -19,11 +19,4 @@ Environment::~Environment() {
   if (!finalized) MPI_Finalize();
 }
 
-bool Environment::active() {
-  int initialized = 0, finalized = 0;
-  MPI_Initialized(&initialized);
-  MPI_Finalized(&finalized);
-  return initialized && !finalized;
-}
-
 }  // namespace cl::mpi

@@ -9,8 +9,6 @@ class Environment {
   ~Environment();
   Environment(const Environment&) = delete;
   Environment& operator=(const Environment&) = delete;
-
-  [[nodiscard]] static bool active();
 };
 
 }  // namespace cl::mpi

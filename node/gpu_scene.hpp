@@ -10,7 +10,6 @@ class GpuScene {
  public:
   explicit GpuScene(const Scene& scene);
   void draw() const;
-  [[nodiscard]] std::size_t triangleCount() const { return indexCount_ / 3; }
 
  private:
   gl::VertexArray vao_;

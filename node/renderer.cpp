@@ -84,13 +84,14 @@ RegionResult Renderer::render(const Region& region) {
       glRegion);
   timer.lap("lighting");
 
+  // One read-back of colour and G-buffer together, interleaved into the frame's channels straight
+  // from the mapped buffer (GL's rows are bottom-up). Brick mode reads the G-buffer and the
+  // colour at different times (readGBuffer, readShaded); tiles need both at once.
   const Region local{0, 0, region.width, region.height};
   const gl::ReadRequest requests[] = {{lighting_.color(), local, 4},
                                       {gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},
                                       {gbuffer_.albedo(), glRegion, 4}};
-  // Interleave into the frame's channels straight from the mapped buffer, flipping GL's
-  // bottom-up rows.
   compositor::Image& img = result.image;
   CL_CHECK_EQ(img.channelCount(), 11);
   const float inf = std::numeric_limits<float>::infinity();
@@ -120,17 +121,24 @@ void Renderer::renderShadowMap() {
 compositor::Fragment Renderer::renderGBufferFragment() {
   bindConstants();
   const Region full{0, 0, width_, height_};
-  gbuffer_.render(scene_, full);
-  compositor::Fragment out(width_, height_, gbufferLayout());
-  const gl::ReadRequest requests[] = {
-      {gbuffer_.viewDepth(), full, 1}, {gbuffer_.normal(), full, 4}, {gbuffer_.albedo(), full, 4}};
+  gbuffer_.render(scene_, toGl(full));
+  return readGBuffer(full);
+}
+
+compositor::Fragment Renderer::readGBuffer(const Region& region) {
+  compositor::Fragment out(region.width, region.height, gbufferLayout());
+  const Region glRegion = toGl(region);
+  const gl::ReadRequest requests[] = {{gbuffer_.viewDepth(), glRegion, 1},
+                                      {gbuffer_.normal(), glRegion, 4},
+                                      {gbuffer_.albedo(), glRegion, 4}};
   const float inf = std::numeric_limits<float>::infinity();
-  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+  int x0 = region.width, y0 = region.height, x1 = -1, y1 = -1;
+  // Straight from the mapped buffer, flipping GL's bottom-up rows.
   reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
-    for (int y = 0; y < height_; ++y) {
-      const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
+    for (int y = 0; y < region.height; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
       auto* px = reinterpret_cast<float*>(out.pixel(0, y));
-      for (int x = 0; x < width_; ++x, px += 7) {
+      for (int x = 0; x < region.width; ++x, px += 7) {
         const std::size_t i = glRow + x;
         const float depth = planes[0][i];
         px[0] = depth > 0.0f ? depth : inf;  // nothing drawn: the identity (Z = inf, zeros)
@@ -143,14 +151,31 @@ compositor::Fragment Renderer::renderGBufferFragment() {
       }
     }
   });
-  // What this brick covers on screen: the compositor skips the rest.
+  // What this rank drew: the compositor skips the rest.
   out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
   return out;
 }
 
-compositor::Image Renderer::shadeRegion(const Region& region, const compositor::Fragment& gbuffer) {
+compositor::Image Renderer::readShaded(const Region& region, const compositor::Fragment& gbuffer) {
   compositor::Image img(region.width, region.height, frameChannels());
-  if (region.empty()) return img;
+  CL_CHECK_EQ(img.channelCount(), 4 + gbufferLayout().count());
+  const gl::ReadRequest requests[] = {{lighting_.color(), {0, 0, region.width, region.height}, 4}};
+  reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
+    for (int y = 0; y < region.height; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
+      const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(0, y));
+      float* out = img.row(y).data();
+      for (int x = 0; x < region.width; ++x, out += 11, px += 7) {
+        for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * (glRow + x) + c];
+        for (int c = 0; c < 7; ++c) out[4 + c] = px[c];
+      }
+    }
+  });
+  return img;
+}
+
+compositor::Image Renderer::shadeRegion(const Region& region, const compositor::Fragment& gbuffer) {
+  if (region.empty()) return compositor::Image(region.width, region.height, frameChannels());
   CL_CHECK_EQ(gbuffer.width(), region.width);
   CL_CHECK_EQ(gbuffer.height(), region.height);
   CL_CHECK(gbuffer.layout() == gbufferLayout());
@@ -181,19 +206,7 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   lighting_.render(
       {gbuffer_.viewDepth(), gbuffer_.normal(), gbuffer_.albedo(), shadow_.depthTexture()},
       glRegion);
-  const gl::ReadRequest requests[] = {{lighting_.color(), {0, 0, region.width, region.height}, 4}};
-  reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
-    for (int y = 0; y < region.height; ++y) {
-      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-      const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(0, y));
-      float* out = img.row(y).data();
-      for (int x = 0; x < region.width; ++x, out += 11, px += 7) {
-        for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * (glRow + x) + c];
-        for (int c = 0; c < 7; ++c) out[4 + c] = px[c];
-      }
-    }
-  });
-  return img;
+  return readShaded(region, gbuffer);
 }
 
 }  // namespace cl

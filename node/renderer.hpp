@@ -63,6 +63,11 @@ class Renderer {
     return {region.x, height_ - region.y - region.height, region.width, region.height};
   }
   void bindConstants() const;
+  // `region` of the G-buffer textures as a fragment of gbufferLayout(), with its active bounds.
+  [[nodiscard]] compositor::Fragment readGBuffer(const Region& region);
+  // The lighting pass's output for `region` beside `gbuffer`'s channels, in frameChannels().
+  [[nodiscard]] compositor::Image readShaded(const Region& region,
+                                             const compositor::Fragment& gbuffer);
 
   int width_, height_;
   FrameConstants constants_;

@@ -25,7 +25,6 @@ class ShadowPass {
   // map with a minimum, which is the map of all their geometry together.
   [[nodiscard]] std::vector<float> read() const;
   void upload(std::span<const float> depths);
-  [[nodiscard]] int size() const { return size_; }
 
  private:
   int size_;
