@@ -55,7 +55,8 @@ AoBlock aoBlock(const AoSettings& s, int imageHeight) {
 }
 
 GtaoSplit gtaoSplit(int samples) {
-  const int steps = samples >= 4 ? (samples <= 8 ? 2 : 4) : 1;
+  int steps = 1;
+  while (2 * (steps + 1) * (steps + 1) <= samples) ++steps;
   return {std::max(samples / (2 * steps), 1), steps};
 }
 

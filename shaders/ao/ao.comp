@@ -178,13 +178,17 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
 #endif
 #elif AO_METHOD == 5
   // GTAO: S slices of T steps each way; per slice the cosine-weighted visible arc between the
-  // two horizons, clamped to the hemisphere around the normal projected into the slice.
+  // two horizons, clamped to the hemisphere around the normal projected into the slice. A slice's
+  // unoccluded arc is |n_proj|·(cos n + n·sin n), which is 1 only on average over slice directions
+  // (Jimenez et al. divide by nothing and a tilted open plane reads a few % off per pixel): the
+  // estimate here is the ratio of the visible to the unoccluded sum over the slices, exactly 1
+  // where nothing rises above the tangent plane and consistent as S grows.
   const float kPi2 = 1.57079632679;
-  int T = N >= 4 ? (N <= 8 ? 2 : 4) : 1;  // as gtaoSplit() in node/passes/ao_params.cpp
-  int S = max(N / (2 * T), 1);
+  ivec2 split = gtaoSplit(N);
+  int S = split.x, T = split.y;
   vec3 v = normalize(-x);
   float rpx = R * pixelsPerUnit(-x.z);
-  float visibility = 0.0;
+  float visibility = 0.0, unoccluded = 0.0;
   for (int s = 0; s < S; ++s) {
     float phi = 3.14159265359 * (float(s) + rot) / float(S);
     vec3 dir = vec3(cos(phi), sin(phi), 0.0);
@@ -208,14 +212,15 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
         // The surface at w itself, on the slice (not at the texel's centre, off it).
         vec3 delta = rayThrough(w) * surfaceDepth(w, t, d) - x;
         float dist = length(delta);
-        if (dist < 1e-6 * R) continue;
+        // Visibility within R: a sample beyond R does not raise the horizon (hard cut-off, so
+        // the estimate is the cosine-weighted binary visibility within R, a quantity with a
+        // closed form on simple geometry).
+        if (dist < 1e-6 * R || dist > R) continue;
         float hc = dot(delta / dist, v);
-        // Falloff over the last 40 % of R: a sample at R no longer raises the horizon.
-        float weight = clamp((R - dist) / (0.4 * R), 0.0, 1.0);
         if (side == 0)
-          h0cos = max(h0cos, mix(low0, hc, weight));
+          h0cos = max(h0cos, hc);
         else
-          h1cos = max(h1cos, mix(low1, hc, weight));
+          h1cos = max(h1cos, hc);
       }
     }
     float h0 = angN + min(acos(h0cos) - angN, kPi2);
@@ -224,8 +229,9 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     float arc0 = (cosN + 2.0 * h0 * sinN - cos(2.0 * h0 - angN)) * 0.25;
     float arc1 = (cosN + 2.0 * h1 * sinN - cos(2.0 * h1 - angN)) * 0.25;
     visibility += pnLength * (arc0 + arc1);
+    unoccluded += pnLength * (cosN + angN * sinN);
   }
-  return visibility / float(S);
+  return unoccluded > 0.0 ? visibility / unoccluded : 1.0;
 #else
   return 1.0;
 #endif
@@ -246,11 +252,7 @@ void main() {
     bias = ao.shape.z * R;
     radius = R;
     x += n * (1e-4 * d);  // off the surface by the depth buffer's own precision
-    // GTAO's per-slice estimate is exact only on average over slice directions (an open, tilted
-    // plane gives up to a few % above or below 1 per slice): clamping before the blur would bias
-    // it, so the blur clamps (or here, without a blur).
-    O = obscurance(x, n, R, interleaveOffsets(p0));
-    O = ao.counts.z > 0 ? max(O, 0.0) : clamp(O, 0.0, 1.0);
+    O = clamp(obscurance(x, n, R, interleaveOffsets(p0)), 0.0, 1.0);
   }
   imageStore(outAo, p0, vec4(O));
 }

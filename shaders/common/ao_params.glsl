@@ -32,3 +32,11 @@ vec2 interleaveOffsets(ivec2 pixel) {
   int k = (pixel.x % n) + n * (pixel.y % n);
   return fract((float(k) + 0.5) * vec2(0.6180339887, 0.7548776662));
 }
+
+// GTAO's N samples as S slices of T steps each way (x: S, y: T), T the largest with 2T² ≤ N:
+// slices and steps grow together. As gtaoSplit() in node/passes/ao_params.cpp.
+ivec2 gtaoSplit(int samples) {
+  int steps = 1;
+  while (2 * (steps + 1) * (steps + 1) <= samples) ++steps;
+  return ivec2(max(samples / (2 * steps), 1), steps);
+}

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -65,11 +66,9 @@ constexpr const char* kOpenPlane = R"(
 )";
 
 TEST(Ambient, OpenPlaneIsUnoccludedForEveryMethod) {
-  // Open plane: nothing within R, obscurance must be 1. Our methods meet each texel's tangent
-  // plane at the sample's exact position, so they give 1 at every pixel. GTAO's estimate of a
-  // slice is exact only on average over slice directions (the unoccluded value of one slice is
-  // |n_proj|·(cos n + n sin n), 1 only when n faces the viewer): with S = 2 slices a tilted plane
-  // reads a few % off per pixel, and is held to its mean.
+  // Open plane: nothing within R, obscurance must be 1. Every method meets each texel's tangent
+  // plane at the sample's exact position, so it gives 1 at every pixel (GTAO too: its slices are
+  // normalised by their unoccluded arcs).
   for (const char* method : kMethods)
     for (bool raw : {true, false}) {
       const Config config = withAo(kOpenPlane, method, 16, raw);
@@ -87,13 +86,8 @@ TEST(Ambient, OpenPlaneIsUnoccludedForEveryMethod) {
       ASSERT_GT(n, 4000);
       std::printf("open plane, %s (%s): mean O %.6f, lowest %.6f over %d pixels\n", method,
                   raw ? "raw" : "pipeline", sum / n, lowest, n);
-      if (std::string(method) == "gtao") {
-        EXPECT_GE(sum / n, 0.995) << method;
-        EXPECT_GE(lowest, 0.95) << method;
-      } else {
-        EXPECT_GE(sum / n, 0.9999) << method;
-        EXPECT_GE(lowest, 0.999) << method;
-      }
+      EXPECT_GE(sum / n, 0.9999) << method;
+      EXPECT_GE(lowest, 0.999) << method;
     }
   // The reference sees no occluder at all: exactly 1.
   const compositor::Image ref = reference(withAo(kOpenPlane, "importance", 16, true));
@@ -199,19 +193,21 @@ EdgeError edgeError(const Config& config, const compositor::Image& image, const 
 
 TEST(Ambient, ConcaveEdgeGivesTheValueItsGeometryFixes) {
   // 90° concave edge: the point methods estimate the cosine-weighted obscurance (quadrature), the
-  // volumetric ones the free fraction of their sphere (closed form). GTAO estimates a different
-  // quantity (binary visibility with its own falloff), so it is only held to the open plane.
+  // volumetric ones the free fraction of their sphere (closed form), GTAO the cosine-weighted
+  // binary visibility within R (the quadrature with μ = 0 below R: p → ∞).
   // Bound 0.03 on the mean error at N = 256. Measured: uniform 0.0060, importance 0.0034,
   // vao-slope 0.0042; vao 0.024 — its lines run parallel to the view axis while the depth
   // buffer is read along pixel rays, so near the corner a line meets the wall before the floor
   // that its texel shows.
   const double R = 1.0, p = 0.5;
-  for (const char* method : {"uniform", "importance", "vao", "vao-slope"}) {
+  const double binary = std::numeric_limits<double>::infinity();
+  for (const char* method : {"uniform", "importance", "vao", "vao-slope", "gtao"}) {
     const bool volumetric = std::string(method).rfind("vao", 0) == 0;
+    const bool horizon = std::string(method) == "gtao";
     const Config config = withAo(kConcaveEdge, method, 256, true);
     const compositor::Image image = testing::renderConfig(config);
     const EdgeError e = edgeError(config, image, "ao", [&](double s) {
-      return volumetric ? edgeVolume(s, R) : edgeObscurance(s, R, p);
+      return volumetric ? edgeVolume(s, R) : edgeObscurance(s, R, horizon ? binary : p);
     });
     std::printf("concave edge, %s (N = 256): mean |error| %.4f, bias %+.4f over %d pixels\n",
                 method, e.meanAbs, e.bias, e.pixels);
