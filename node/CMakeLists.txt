@@ -37,7 +37,10 @@ add_library(clusterlight_node STATIC
   scene/mesh_import.cpp
   scene/procedural.cpp
   scene/scene.cpp
-  scene/volume.cpp)
+  scene/volume.cpp
+  passes/volume_params.cpp
+  passes/volume_pass.cpp
+  gpu_volume.cpp)
 target_link_libraries(clusterlight_node
   PUBLIC clusterlight_compositor clusterlight_mpi PkgConfig::EPOXY PkgConfig::EGL glm::glm
          tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog

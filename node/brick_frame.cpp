@@ -1,14 +1,17 @@
 #include "node/brick_frame.hpp"
 
+#include <limits>
+
 #include "compositor/gather.hpp"
 #include "compositor/halo.hpp"
+#include "mpi/check.hpp"
 #include "node/log_average.hpp"
 #include "node/pass_timer.hpp"
 
 namespace cl {
 
 FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
-                             const Config& config, int root) {
+                             const Config& config, const mpi::KdTree& tree, int root) {
   const std::uint64_t sentBefore = comm.bytesSent();
   FrameResult out;
   PassTimer laps(out.passes);
@@ -20,6 +23,14 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   comm.allreduce(std::span<float>(depths), mpi::ReduceOp::kMin);
   renderer.uploadShadowMap(depths);
   laps.lap("shadow-min", true);
+  if (renderer.hasVolume()) {
+    // Optical depth is additive and the bricks partition space: the sum of the shares is the
+    // whole volume's light map.
+    std::vector<float> light = renderer.volumeLightShare();
+    comm.allreduce(std::span<float>(light), mpi::ReduceOp::kSum);
+    renderer.setVolumeLightTotal(light);
+    laps.lap("volume-light", true);
+  }
 
   // 2. G-buffer of this brick over the whole frame, 3. depth-composited into owned bands.
   compositor::Fragment gbuffer = renderer.renderGBufferFragment();
@@ -37,8 +48,32 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
 
   // 4. Ambient occlusion and lighting on the owned band.
   out.region = band.owned;
-  const compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows);
+  compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows);
   laps.lap("shading", true);
+
+  // 5. The volume: each brick's part over the whole frame, clipped at the composited depth that
+  // every rank now learns (the bands are disjoint, +inf elsewhere: a minimum joins them).
+  if (renderer.hasVolume()) {
+    const int width = config.image.width;
+    std::vector<float> depth(static_cast<std::size_t>(width) * config.image.height,
+                             std::numeric_limits<float>::infinity());
+    for (int y = 0; y < band.owned.height; ++y)
+      for (int x = 0; x < width; ++x)
+        depth[static_cast<std::size_t>(band.owned.y + y) * width + x] =
+            *reinterpret_cast<const float*>(band.pixels.pixel(x, y));  // channel 0: Z
+    comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
+    laps.lap("volume-depth", false);
+    compositor::Fragment part = renderer.renderVolumeFragment(depth, out.volume);
+    laps.lap("volume", true);
+    const glm::vec3 eye = config.camera.position;
+    const compositor::Composited joined =
+        compositor::composite(comm, std::move(part), compositor::Operator::kOver,
+                              tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
+    CL_CHECK(joined.owned == band.owned);
+    composeVolume(shaded, joined.pixels, 0);
+    out.compositeBytes += joined.stats.bytesSent;
+    laps.lap("volume-composite", false);
+  }
 
   // 8. Gather ("wait" is load imbalance, "gather" the transfer).
   comm.barrier();

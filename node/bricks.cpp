@@ -1,5 +1,9 @@
 #include "node/bricks.hpp"
 
+#include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
+
+#include <algorithm>
 #include <unordered_map>
 
 namespace cl {
@@ -15,14 +19,43 @@ mpi::Point3 centroid(const Mesh& m, std::size_t t) {
 
 }  // namespace
 
-mpi::KdTree brickTree(const Scene& scene, int bricks) {
+mpi::KdTree brickTree(const Scene& scene, int bricks, const Bounds* volume) {
   std::vector<mpi::Point3> points;
   for (const Mesh& m : scene.meshes)
     for (std::size_t t = 0; t < m.triangleCount(); ++t) points.push_back(centroid(m, t));
+  std::vector<double> weights(points.size(), 1.0);
+  if (volume && !volume->empty()) {
+    constexpr int kLattice = 8;
+    const double each =
+        std::max<double>(1.0, static_cast<double>(points.size())) / (kLattice * kLattice * kLattice);
+    for (int k = 0; k < kLattice; ++k)
+      for (int j = 0; j < kLattice; ++j)
+        for (int i = 0; i < kLattice; ++i) {
+          const glm::vec3 f = (glm::vec3(i, j, k) + 0.5f) / static_cast<float>(kLattice);
+          const glm::vec3 p = volume->lo + f * (volume->hi - volume->lo);
+          points.push_back({p.x, p.y, p.z});
+          weights.push_back(each);
+        }
+  }
   const Bounds& b = scene.bounds;
   const mpi::Box box =
       b.empty() ? mpi::Box{} : mpi::Box{{b.lo.x, b.lo.y, b.lo.z}, {b.hi.x, b.hi.y, b.hi.z}};
-  return mpi::KdTree::build(box, points, {}, bricks);
+  return mpi::KdTree::build(box, points, weights, bricks);
+}
+
+Bounds brickBounds(const mpi::KdTree& tree, int brick) {
+  const mpi::Box& b = tree.brick(brick);
+  Bounds out;
+  out.extend(glm::vec3(b.lo[0], b.lo[1], b.lo[2]));
+  out.extend(glm::vec3(b.hi[0], b.hi[1], b.hi[2]));
+  return out;
+}
+
+Bounds intersect(const Bounds& a, const Bounds& b) {
+  Bounds out;
+  const glm::vec3 lo = glm::max(a.lo, b.lo), hi = glm::min(a.hi, b.hi);
+  if (glm::all(glm::lessThan(lo, hi))) out.lo = lo, out.hi = hi;
+  return out;
 }
 
 Scene brickScene(const Scene& scene, const mpi::KdTree& tree, int brick) {

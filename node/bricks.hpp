@@ -1,12 +1,20 @@
 #pragma once
 // Brick mode's split of the scene: a kd-tree over the triangles' centroids (mpi/kd_tree), and each
-// brick's share of the triangles, assigned by centroid.
+// brick's share of the triangles, assigned by centroid; bricks are also the volume's split.
 #include "mpi/kd_tree.hpp"
 #include "node/scene/scene.hpp"
 
 namespace cl {
 
-[[nodiscard]] mpi::KdTree brickTree(const Scene& scene, int bricks);
+// Balanced by triangles and, with a volume, by its box: a lattice of 8³ points over it whose
+// weights add up to the triangle count (half the balance each; the box, not the voxels, so that
+// no rank reads the grid to plan the split).
+[[nodiscard]] mpi::KdTree brickTree(const Scene& scene, int bricks,
+                                    const Bounds* volume = nullptr);
+
+// Brick `brick`'s box, and the intersection of two boxes (empty if they do not meet).
+[[nodiscard]] Bounds brickBounds(const mpi::KdTree& tree, int brick);
+[[nodiscard]] Bounds intersect(const Bounds& a, const Bounds& b);
 
 // The triangles of `scene` whose centroid lies in `brick` (bounds stay the whole scene's).
 [[nodiscard]] Scene brickScene(const Scene& scene, const mpi::KdTree& tree, int brick);

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 #include "mpi/error_policy.hpp"
@@ -23,6 +25,7 @@
 #include "node/renderer.hpp"
 #include "node/scene/config.hpp"
 #include "node/scene/scene.hpp"
+#include "node/scene/volume.hpp"
 #include "node/stats.hpp"
 
 namespace cl {
@@ -73,6 +76,23 @@ int runInfo(const mpi::Communicator& world) {
   return kExitOk;
 }
 
+// Rank 0's progress of the volume's samples: a line at most every 2 s, with the time left at the
+// pace so far.
+VolumeProgress volumeProgress() {
+  auto start = std::make_shared<std::chrono::steady_clock::time_point>();
+  auto last = std::make_shared<double>(0.0);
+  return [start, last](int done, int total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done <= 1 || *start == std::chrono::steady_clock::time_point()) *start = now, *last = 0.0;
+    const double elapsed = std::chrono::duration<double>(now - *start).count();
+    if (done < total && elapsed - *last < 2.0) return;
+    *last = elapsed;
+    const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
+    spdlog::info("volume: {}/{} samples per pixel, {:.1f} s, about {:.1f} s left", done, total,
+                 elapsed, left);
+  };
+}
+
 int runRender(const mpi::Communicator& world, Options options) {
   const auto start = std::chrono::steady_clock::now();
   const bool isRoot = world.rank() == 0;
@@ -97,17 +117,48 @@ int runRender(const mpi::Communicator& world, Options options) {
     }
   });
 
-  const Scene scene = mpi::collectively(world, [&] {
+  Scene scene = mpi::collectively(world, [&] {
     // The compositing plan must fit the rank count (radix-k factors): bad input, found now.
     if (config.render.mode == "bricks")
       (void)compositor::planComposite(world.size(), config.compositor, 0);
     return buildScene(config);
   });
-  // Brick mode: every rank keeps only its brick's triangles (the whole scene's bounds stay).
+  // The volume's box from the file's metadata (or the procedural's settings), on every rank: a bad
+  // file is found by all of them. It joins the scene's bounds (the sun's projection, the bricks).
   const bool bricks = config.render.mode == "bricks";
-  const Scene mine =
-      bricks ? brickScene(scene, brickTree(scene, world.size()), world.rank()) : Scene();
+  std::optional<VolumeExtent> extent;
+  if (config.volume.enabled()) {
+    extent = mpi::collectively(world, [&] { return volumeExtent(config.volume); });
+    scene.bounds.extend(extent->bounds);
+  }
+  // Brick mode: every rank keeps only its brick's triangles (the whole scene's bounds stay) and
+  // its brick's block of the volume.
+  const mpi::KdTree tree =
+      brickTree(scene, bricks ? world.size() : 1, extent ? &extent->bounds : nullptr);
+  const Scene mine = bricks ? brickScene(scene, tree, world.rank()) : Scene();
   const Scene& drawn = bricks ? mine : scene;
+  std::optional<VolumeData> volume;
+  if (extent) {
+    volume = mpi::collectively(world, [&] {
+      VolumeData v;
+      v.whole = extent->bounds;
+      v.brickMode = bricks;
+      v.traced = bricks ? intersect(brickBounds(tree, world.rank()), extent->bounds) : v.whole;
+      if (v.traced.empty()) {
+        // Nothing of the volume in this brick: an empty box and one voxel of nothing.
+        v.traced = Bounds{v.whole.lo, v.whole.lo};
+        v.block.size = glm::ivec3(1);
+        v.block.values = {0.0f};
+        v.block.voxelSize = extent->voxelSize;
+        return v;
+      }
+      v.block = loadVolumeBlock(config.volume, v.traced);
+      return v;
+    });
+    spdlog::info("volume: {} voxels in this rank's block ({}×{}×{}), sampler {}", 
+                 volume->block.values.size(), volume->block.size.x, volume->block.size.y,
+                 volume->block.size.z, samplerName(config.volume.sampler));
+  }
   spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}", configName,
                config.image.width, config.image.height, config.objects.size(),
                scene.triangleCount(), world.size(), config.render.mode);
@@ -119,14 +170,15 @@ int runRender(const mpi::Communicator& world, Options options) {
   mpi::collectively(world, [&] {
     context =
         std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose || kDebugBuild});
-    renderer = std::make_unique<Renderer>(config, drawn, scene.bounds);
+    renderer = std::make_unique<Renderer>(config, drawn, scene.bounds, volume ? &*volume : nullptr);
   });
+  if (isRoot && !options.quiet && volume) renderer->setProgress(volumeProgress());
   spdlog::info("GL: {} ({}, EGL {})", context->info().renderer, context->info().version,
                context->info().platform);
 
   // Phase 4: the frame. A failure here may be one rank's alone: it aborts the job (main).
   const FrameResult frame =
-      bricks ? renderBrickFrame(world, *renderer, config) : renderFrame(world, *renderer, config);
+      bricks ? renderBrickFrame(world, *renderer, config, tree) : renderFrame(world, *renderer, config);
 
   const double totalMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

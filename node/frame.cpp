@@ -15,6 +15,7 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   out.region = mpi::tileRegions(comm.size(), width, height)[comm.rank()];
   RegionResult tile = renderer.render(out.region);
   out.passes = std::move(tile.passes);
+  out.volume = tile.volume;
 
   // "wait" is load imbalance (time until the slowest rank is done), "gather" the transfer itself.
   PassTimer laps(out.passes);

@@ -20,6 +20,7 @@ struct FrameResult {
   std::string compositePlan;         // brick mode: the compositing strategy as run
   std::uint64_t compositeBytes = 0;  // brick mode: bytes this rank sent compositing
   double logAverage = 1.0;           // of the whole frame's exposed luminance, on every rank
+  VolumeCounters volume;             // this rank's volume work
 };
 
 [[nodiscard]] FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer,

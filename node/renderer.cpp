@@ -42,8 +42,41 @@ const std::vector<std::string>& frameChannels() {
   static const std::vector<std::string> kChannels = {
       "R",          "G",          "B",          "A",         "Z",         "normal.X",
       "normal.Y",   "normal.Z",   "albedo.R",   "albedo.G",  "albedo.B",  "ao",
-      "transfer.R", "transfer.G", "transfer.B", "scatter.R", "scatter.G", "scatter.B"};
+      "transfer.R", "transfer.G", "transfer.B", "scatter.R", "scatter.G", "scatter.B",
+      "volume.R",   "volume.G",   "volume.B",   "volume.T"};
   return kChannels;
+}
+
+const compositor::PixelLayout& volumeLayout() {
+  static const compositor::PixelLayout kLayout = compositor::PixelLayout::floats({"R", "G", "B", "A"});
+  return kLayout;
+}
+
+namespace {
+
+constexpr int kChannels = 22;
+constexpr int kVolumeChannel = 18;
+
+// One pixel of the frame's channels under the medium's radiance L and transmittance T.
+void composePixel(float* out, const float* L, float T) {
+  for (int c = 0; c < 3; ++c) out[c] = L[c] + T * out[c];
+  out[3] = 1.0f - T * (1.0f - out[3]);
+  for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = L[c];
+  out[kVolumeChannel + 3] = T;
+}
+
+}  // namespace
+
+void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow) {
+  CL_CHECK_EQ(region.channelCount(), kChannels);
+  CL_CHECK(volume.layout() == volumeLayout());
+  CL_CHECK_EQ(volume.width(), region.width());
+  for (int y = 0; y < region.height(); ++y) {
+    const auto* px = reinterpret_cast<const float*>(volume.pixel(0, firstRow + y));
+    float* out = region.row(y).data();
+    for (int x = 0; x < region.width(); ++x, out += kChannels, px += 4)
+      composePixel(out, px, 1.0f - px[3]);
+  }
 }
 
 const compositor::PixelLayout& gbufferLayout() {
@@ -52,7 +85,8 @@ const compositor::PixelLayout& gbufferLayout() {
   return kLayout;
 }
 
-Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds)
+Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds,
+                   const VolumeData* volume)
     : width_(config.image.width),
       height_(config.image.height),
       constants_(makeConstants(config, worldBounds)),
@@ -61,9 +95,14 @@ Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& world
       shadow_(config.sun.shadowMapSize),
       gbuffer_(config.image.width, config.image.height),
       ao_(config.ao, config.image.width, config.image.height),
-      lighting_(config.ao),
+      lighting_(config.ao, volume != nullptr),
       scatter_(config.fog, config.image.width, config.image.height) {
   glNamedBufferStorage(constantsBuffer_.id(), sizeof(FrameConstants), &constants_, 0);
+  if (volume) {
+    volume_ = std::make_unique<VolumePass>(config.volume, *volume, config.sun.direction);
+    bindConstants();
+    volume_->computeLightShare();
+  }
   gl::checkGl("creating the renderer");
 }
 
@@ -78,8 +117,9 @@ int Renderer::halo() const {
 void Renderer::shade(const Region& glRegion, PassTimer* timer) {
   ao_.render({gbuffer_.viewDepth(), gbuffer_.normal()}, glRegion);
   if (timer) timer->lap("ao");
+  if (volume_) volume_->volume().bind();
   lighting_.render({gbuffer_.viewDepth(), gbuffer_.normal(), gbuffer_.albedo(),
-                    shadow_.depthTexture(), ao_.obscurance()},
+                    shadow_.depthTexture(), ao_.obscurance(), volume_ ? volume_->lightTotal() : 0},
                    glRegion);
   if (timer) timer->lap("lighting");
   scatter_.render({gbuffer_.viewDepth(), shadow_.depthTexture(), lighting_.color()}, glRegion);
@@ -100,6 +140,11 @@ RegionResult Renderer::render(const Region& region) {
   gbuffer_.render(scene_, glRegion.grownWithin(halo(), width_, height_));
   timer.lap("gbuffer");
   shade(glRegion, &timer);
+  if (volume_) {
+    volume_->render({gbuffer_.viewDepth(), shadow_.depthTexture()}, glRegion, progress_);
+    result.volume = volume_->counters();
+    timer.lap("volume");
+  }
 
   // One read-back of colour, AOVs and G-buffer together, interleaved into the frame's channels
   // straight from the mapped buffer (GL's rows are bottom-up). Brick mode reads the G-buffer and
@@ -109,13 +154,19 @@ RegionResult Renderer::render(const Region& region) {
   const gl::ReadRequest requests[] = {
       {lighting_.color(), local, 4},    {gbuffer_.viewDepth(), glRegion, 1},
       {gbuffer_.normal(), glRegion, 4}, {gbuffer_.albedo(), glRegion, 4},
-      {lighting_.aov(), local, 4},      {fog ? scatter_.scatter() : 0, local, 4}};
+      {lighting_.aov(), local, 4},      {fog ? scatter_.scatter() : 0, local, 4},
+      {volume_ ? volume_->accumulated() : 0, local, 4}};
   compositor::Image& img = result.image;
-  constexpr int kChannels = 18;
   CL_CHECK_EQ(img.channelCount(), kChannels);
   const float inf = std::numeric_limits<float>::infinity();
+  // The requests in use: the scatter and volume planes only when there are such passes.
+  std::vector<gl::ReadRequest> used(requests, requests + 5);
+  if (fog) used.push_back(requests[5]);
+  const std::size_t volumePlane = used.size();
+  if (volume_) used.push_back(requests[6]);
+  const float invSamples = volume_ ? 1.0f / static_cast<float>(volume_->samples()) : 0.0f;
   reader_.read(
-      std::span(requests, fog ? 6 : 5), [&](std::span<const std::span<const float>> planes) {
+      used, [&](std::span<const std::span<const float>> planes) {
         for (int y = 0; y < region.height; ++y) {
           const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
           float* out = img.row(y).data();
@@ -128,6 +179,14 @@ RegionResult Renderer::render(const Region& region) {
             for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
             for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
             for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
+            if (volume_) {
+              const float* acc = &planes[volumePlane][4 * i];
+              const float L[3] = {acc[0] * invSamples, acc[1] * invSamples, acc[2] * invSamples};
+              composePixel(out, L, acc[3] * invSamples);
+            } else {
+              for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = 0.0f;
+              out[kVolumeChannel + 3] = 1.0f;
+            }
           }
         }
       });
@@ -180,7 +239,6 @@ compositor::Fragment Renderer::readGBuffer(const Region& region) {
 
 compositor::Image Renderer::readShaded(const Region& region, const compositor::Fragment& gbuffer,
                                        int firstRow) {
-  constexpr int kChannels = 18;
   compositor::Image img(region.width, region.height, frameChannels());
   CL_CHECK_EQ(img.channelCount(), kChannels);
   CL_CHECK_EQ(gbufferLayout().count(), 7);
@@ -200,6 +258,8 @@ compositor::Image Renderer::readShaded(const Region& region, const compositor::F
             for (int c = 0; c < 7; ++c) out[4 + c] = px[c];
             for (int c = 0; c < 4; ++c) out[11 + c] = planes[1][4 * (glRow + x) + c];
             for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[2][4 * (glRow + x) + c] : 0.0f;
+            for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = 0.0f;
+            out[kVolumeChannel + 3] = 1.0f;
           }
         }
       });
@@ -242,6 +302,47 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   gl::checkGl("uploading the composited G-buffer");
   shade(toGl(region));
   return readShaded(region, gbuffer, region.y - gbufferRows.y);
+}
+
+compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewDepth,
+                                                    VolumeCounters& counters) {
+  CL_CHECK(volume_ != nullptr);
+  CL_CHECK_EQ(viewDepth.size(), static_cast<std::size_t>(width_) * height_);
+  bindConstants();
+  // The composited depth of the whole frame into the G-buffer's depth texture (GL rows).
+  std::vector<float> depth(viewDepth.size());
+  for (int y = 0; y < height_; ++y)
+    for (int x = 0; x < width_; ++x) {
+      const float d = viewDepth[static_cast<std::size_t>(y) * width_ + x];
+      depth[static_cast<std::size_t>(height_ - 1 - y) * width_ + x] = std::isinf(d) ? 0.0f : d;
+    }
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage2D(gbuffer_.viewDepth(), 0, 0, 0, width_, height_, GL_RED, GL_FLOAT,
+                      depth.data());
+  const Region full{0, 0, width_, height_};
+  volume_->render({gbuffer_.viewDepth(), shadow_.depthTexture()}, full, progress_);
+  counters = volume_->counters();
+  compositor::Fragment out(width_, height_, volumeLayout());
+  const float inv = 1.0f / static_cast<float>(volume_->samples());
+  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+  const gl::ReadRequest request{volume_->accumulated(), full, 4};
+  reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
+    for (int y = 0; y < height_; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
+      auto* px = reinterpret_cast<float*>(out.pixel(0, y));
+      for (int x = 0; x < width_; ++x, px += 4) {
+        const float* acc = &planes[0][4 * (glRow + x)];
+        for (int c = 0; c < 3; ++c) px[c] = acc[c] * inv;
+        px[3] = 1.0f - acc[3] * inv;
+        if (px[0] != 0.0f || px[1] != 0.0f || px[2] != 0.0f || px[3] != 0.0f) {
+          x0 = std::min(x0, x), x1 = std::max(x1, x);
+          y0 = std::min(y0, y), y1 = std::max(y1, y);
+        }
+      }
+    }
+  });
+  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  return out;
 }
 
 }  // namespace cl

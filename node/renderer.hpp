@@ -18,6 +18,7 @@
 #include "node/passes/lighting_pass.hpp"
 #include "node/passes/scatter_pass.hpp"
 #include "node/passes/shadow_pass.hpp"
+#include "node/passes/volume_pass.hpp"
 #include "node/scene/config.hpp"
 #include "node/scene/scene.hpp"
 
@@ -33,6 +34,7 @@ struct PassTime {
 struct RegionResult {
   compositor::Image image;  // the region, rows from the top, channels of frameChannels()
   std::vector<PassTime> passes;
+  VolumeCounters volume;  // the volume pass's work (zero without a volume)
 };
 
 // The channels of a rendered frame, as they go into the EXR (documented in configs/README.md).
@@ -41,12 +43,23 @@ struct RegionResult {
 // The G-buffer as the compositor carries it (float channels; background = the layout's identity).
 [[nodiscard]] const compositor::PixelLayout& gbufferLayout();
 
+// A volume's contribution as the compositor carries it: premultiplied R, G, B (its radiance L)
+// and A = 1 − T, joined with over in front-to-back brick order.
+[[nodiscard]] const compositor::PixelLayout& volumeLayout();
+
+// The medium in front of the surfaces of a region (frameChannels()): colour L + T·colour, alpha
+// 1 − T·(1 − alpha), and the AOVs volume.R/G/B (L) and volume.T. `volume` in volumeLayout(),
+// its rows from `firstRow` on.
+void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow);
+
 class Renderer {
  public:
   // Needs a current GL context. `scene` is the geometry this rank draws (all of it in tile mode,
   // its brick's in brick mode); `worldBounds` are the whole scene's, which fix the sun's shadow
   // projection identically on every rank. Throws InternalError on GL failures.
-  Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds);
+  // `volume`, if the config has one, is this rank's block of it (copied to the GPU).
+  Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds,
+           const VolumeData* volume = nullptr);
 
   // Tile mode: every pass on `region` (image coordinates, origin top-left).
   [[nodiscard]] RegionResult render(const Region& region);
@@ -65,6 +78,18 @@ class Renderer {
                                               const Region& gbufferRows);
   // Pixels of G-buffer a region needs around it for the screen-space passes.
   [[nodiscard]] int halo() const;
+
+  // Brick mode's volume: this brick's share of the light map, the sum of all shares back, and
+  // the brick's volume over the whole frame, clipped at the composited depth `viewDepth` (the
+  // whole frame's, rows from the top, +inf where nothing was hit), as a fragment of
+  // volumeLayout() with its active bounds.
+  [[nodiscard]] bool hasVolume() const { return volume_ != nullptr; }
+  [[nodiscard]] std::vector<float> volumeLightShare() const { return volume_->readLightShare(); }
+  void setVolumeLightTotal(std::span<const float> total) { volume_->setLightTotal(total); }
+  [[nodiscard]] compositor::Fragment renderVolumeFragment(std::span<const float> viewDepth,
+                                                          VolumeCounters& counters);
+  // Reports the volume's progress (rank 0 only sets one).
+  void setProgress(VolumeProgress progress) { progress_ = std::move(progress); }
 
  private:
   [[nodiscard]] Region toGl(const Region& region) const {
@@ -90,6 +115,8 @@ class Renderer {
   AoPass ao_;
   LightingPass lighting_;
   ScatterPass scatter_;
+  std::unique_ptr<VolumePass> volume_;
+  VolumeProgress progress_;
   gl::PixelReader reader_;
 };
 

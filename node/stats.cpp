@@ -50,7 +50,16 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
                  if (p.name == "composite") return p.milliseconds;
                return 0.0;
              }()}}},
-          {"triangles", triangles}};
+          {"triangles", triangles},
+          {"volume",
+           {{"paths", frame.volume.paths},
+            {"lookups", frame.volume.lookups},
+            {"tentative_collisions", frame.volume.tentative},
+            {"real_collisions", frame.volume.realCollisions},
+            {"dda_steps", frame.volume.ddaSteps},
+            {"lookups_per_path",
+             frame.volume.paths ? static_cast<double>(frame.volume.lookups) / frame.volume.paths
+                                : 0.0}}}};
 }
 
 nlohmann::ordered_json gatherStats(const mpi::Communicator& world,

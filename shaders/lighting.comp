@@ -1,10 +1,23 @@
 #version 450 core
 // Deferred lighting on the rank's region: Lambert sun with a PCF shadow-map test, plus the sky's
 // constant ambient through the ambient transfer T of the obscurance O (AO_TRANSFER, thesis 2.3):
-// L = a/π · E · max(0, n·s) · V + a · L_sky · T(O, a); the sky where nothing was hit.
+// L = a/π · E · max(0, n·s) · V + a · L_sky · T(O, a); the sky where nothing was hit. With a
+// volume (VOLUME_ENABLED), V includes its transmittance towards the sun from the light map.
 //   0 obscurance: T = O;  1 interreflection: T = O / (1 − a(1 − O));
 //   2 multibounce (GTAO's fit): T = max(O, ((c₁O + c₂)O + c₃)O), cᵢ linear in a.
 #include "common/frame.glsl"
+#if VOLUME_ENABLED
+#include "common/volume_params.glsl"
+layout(binding = 8) uniform sampler3D volumeLight;  // optical depth from the sun side
+
+// The volume's shadow: exp(−τ) of the light map at the point (beyond the map's depth, the
+// whole column).
+float volumeTransmittance(vec3 world) {
+  vec3 uvw = (vol.lightMap * vec4(world, 1.0)).xyz;
+  if (any(lessThan(uvw.xy, vec2(0.0))) || any(greaterThan(uvw.xy, vec2(1.0)))) return 1.0;
+  return exp(-texture(volumeLight, uvw).r);
+}
+#endif
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
@@ -57,6 +70,9 @@ void main() {
     vec3 world = (frame.inverseView * vec4(viewPosition(pixel, d), 1.0)).xyz;
     float cosTheta = max(dot(n, frame.sunDirection.xyz), 0.0);
     float v = cosTheta > 0.0 ? sunVisibility(world, n) : 0.0;
+#if VOLUME_ENABLED
+    if (v > 0.0) v *= volumeTransmittance(world);
+#endif
 #if AO_ENABLED
     float O = texelFetch(obscuranceTex, pixel, 0).r;
 #else

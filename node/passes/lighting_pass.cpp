@@ -6,10 +6,11 @@
 
 namespace cl {
 
-LightingPass::LightingPass(const AoSettings& ao)
+LightingPass::LightingPass(const AoSettings& ao, bool volume)
     : program_(gl::Program::compute(
           "lighting.comp", {{"AO_ENABLED", ao.method == AoMethod::kOff ? "0" : "1"},
-                            {"AO_TRANSFER", std::to_string(static_cast<int>(ao.transfer))}})) {}
+                            {"AO_TRANSFER", std::to_string(static_cast<int>(ao.transfer))},
+                            {"VOLUME_ENABLED", volume ? "1" : "0"}})) {}
 
 void LightingPass::render(const LightingInputs& in, const Region& glRegion) {
   if (glRegion.empty()) return;
@@ -24,10 +25,11 @@ void LightingPass::render(const LightingInputs& in, const Region& glRegion) {
   glBindTextureUnit(2, in.albedo);
   glBindTextureUnit(3, in.shadowMap);
   glBindTextureUnit(4, in.obscurance);
+  glBindTextureUnit(8, in.volumeLight);
   glBindImageTexture(0, color_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   glBindImageTexture(1, aov_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32F);
   program_.dispatchOver(glRegion);
-  for (GLuint unit = 0; unit < 5; ++unit) glBindTextureUnit(unit, 0);
+  for (GLuint unit : {0u, 1u, 2u, 3u, 4u, 8u}) glBindTextureUnit(unit, 0);
   gl::checkGl("lighting pass");
 }
 

@@ -2,6 +2,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 
@@ -151,6 +152,46 @@ FogSettings readFog(ConfigReader& r) {
   return f;
 }
 
+VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir) {
+  VolumeSettings v;
+  v.source = volumeSourceFromName(r.string("volume.type", volumeSourceName(v.source),
+                                           {"none", "file", "box", "ramp", "shell", "cloud"}));
+  if (!v.enabled()) return v;
+  if (v.source == VolumeSource::kFile) {
+    const std::string file = r.string("volume.file", std::nullopt);
+    if (file.empty()) r.fail("volume.file", "must not be empty");
+    const std::filesystem::path path(file);
+    v.file = (path.is_absolute() ? path : baseDir / path).lexically_normal().string();
+    v.grid = r.string("volume.grid", v.grid);
+    if (v.grid.empty()) r.fail("volume.grid", "must not be empty");
+  } else {
+    v.lo = r.vec3("volume.min", v.lo, -kBig, kBig);
+    v.hi = r.vec3("volume.max", v.hi, -kBig, kBig);
+    for (int a = 0; a < 3; ++a)
+      if (!(v.hi[a] > v.lo[a])) r.fail("volume.max", "must exceed volume.min on every axis");
+    const glm::vec3 extent = v.hi - v.lo;
+    const float longest = std::max({extent.x, extent.y, extent.z});
+    v.voxelSize = static_cast<float>(
+        r.real("volume.voxel_size", longest / 64.0f, longest / 1024.0, longest, true));
+    v.density = static_cast<float>(r.real("volume.density", v.density, 0.0, 1e6));
+  }
+  v.extinction = static_cast<float>(r.real("volume.extinction", v.extinction, 0.0, 1e6));
+  v.albedo = r.scalarOrVec3("volume.albedo", v.albedo, 0.0f, 1.0f, false);
+  v.g = static_cast<float>(r.real("volume.g", v.g, -0.99, 0.99));
+  v.emission = r.scalarOrVec3("volume.emission", v.emission, 0.0f, 1e4f, false);
+  v.sampler = samplerFromName(r.string("volume.sampler", samplerName(v.sampler),
+                                       {"raymarch", "woodcock", "majorant-grid"}));
+  v.step = static_cast<float>(r.real("volume.step", v.step, 0.0, 1e4));
+  v.cellVoxels = static_cast<int>(r.integer("volume.majorant_cell", v.cellVoxels, 0, 256));
+  v.samples = static_cast<int>(r.integer("volume.samples", v.samples, 1, 1 << 16));
+  v.bounces = static_cast<int>(r.integer("volume.bounces", v.bounces, 1, 1024));
+  v.seed = static_cast<int>(r.integer("volume.seed", v.seed, 0, 1 << 30));
+  v.lightMapSize = static_cast<int>(r.integer("volume.light_map", v.lightMapSize, 8, 1024));
+  v.lightMapSlices =
+      static_cast<int>(r.integer("volume.light_map_slices", v.lightMapSlices, 2, 512));
+  return v;
+}
+
 }  // namespace
 
 Config parseConfig(const std::string& text, const std::string& file,
@@ -203,6 +244,7 @@ Config parseConfig(const std::string& text, const std::string& file,
   const std::filesystem::path baseDir = file == kDefaultConfigName
                                             ? std::filesystem::current_path()
                                             : std::filesystem::absolute(file).parent_path();
+  c.volume = readVolume(r, baseDir);
   const std::size_t count = r.tableCount("object");
   for (std::size_t i = 0; i < count; ++i) {
     const std::string p = "object[" + std::to_string(i) + "]";

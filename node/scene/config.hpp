@@ -7,6 +7,7 @@
 #include "node/passes/ao_params.hpp"
 #include "node/passes/post_params.hpp"
 #include "node/passes/scatter_params.hpp"
+#include "node/passes/volume_params.hpp"
 
 #include <string>
 #include <variant>
@@ -105,6 +106,7 @@ struct Config {
   compositor::CompositeSettings compositor;
   AoSettings ao;
   FogSettings fog;
+  VolumeSettings volume;
   std::vector<ObjectSettings> objects;
   nlohmann::json resolved;  // every setting with its value, defaults included
 };

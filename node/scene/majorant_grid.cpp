@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "mpi/check.hpp"
 
@@ -34,6 +35,94 @@ MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels) {
         g.max[(static_cast<std::size_t>(k) * g.cells.y + j) * g.cells.x + i] = m;
       }
   return g;
+}
+
+namespace {
+
+struct Chord {
+  glm::vec3 origin, direction;  // stored (continuous index) coordinates, direction unit
+  float length;
+};
+
+// Fixed random chords through the block: lines through two uniform points, clipped to the box of
+// voxel centres.
+std::vector<Chord> chords(const DenseVolume& volume, int count) {
+  std::uint64_t state = 0x9e3779b97f4a7c15ull;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>(state >> 40) / 16777216.0f;
+  };
+  const glm::vec3 hi = glm::vec3(volume.size - 1);
+  std::vector<Chord> out;
+  while (static_cast<int>(out.size()) < count) {
+    const glm::vec3 a(uniform() * hi.x, uniform() * hi.y, uniform() * hi.z);
+    const glm::vec3 b(uniform() * hi.x, uniform() * hi.y, uniform() * hi.z);
+    const glm::vec3 d = b - a;
+    const float len = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    if (len < 1e-3f) continue;
+    const glm::vec3 dir = d / len;
+    float t0 = -1e30f, t1 = 1e30f;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(dir[k]) < 1e-8f) continue;
+      float ta = (0.0f - a[k]) / dir[k], tb = (hi[k] - a[k]) / dir[k];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+    }
+    if (t1 > t0) out.push_back({a + t0 * dir, dir, t1 - t0});
+  }
+  return out;
+}
+
+float storedTrilinear(const DenseVolume& v, const glm::vec3& u) {
+  const glm::vec3 f = glm::floor(u), t = u - f;
+  const glm::ivec3 i(f);
+  float sum = 0.0f;
+  for (int dz = 0; dz <= 1; ++dz)
+    for (int dy = 0; dy <= 1; ++dy)
+      for (int dx = 0; dx <= 1; ++dx) {
+        const glm::ivec3 c = glm::clamp(i + glm::ivec3(dx, dy, dz), glm::ivec3(0), v.size - 1);
+        sum += (dx ? t.x : 1.0f - t.x) * (dy ? t.y : 1.0f - t.y) * (dz ? t.z : 1.0f - t.z) *
+               v.at(c.x, c.y, c.z);
+      }
+  return sum;
+}
+
+}  // namespace
+
+MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel) {
+  MajorantCost c;
+  c.cellVoxels = cellVoxels;
+  const int s = cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
+  const MajorantGrid grid = buildMajorantGrid(volume, s);
+  const std::vector<Chord> set = chords(volume, 256);
+  constexpr float kStep = 0.25f;  // voxels
+  for (const Chord& ch : set) {
+    double tau = 0.0, lookups = 0.0;
+    glm::ivec3 last(-1);
+    int cells = 0;
+    for (float t = 0.5f * kStep; t < ch.length && tau < 1.0; t += kStep) {
+      const glm::vec3 u = ch.origin + t * ch.direction;
+      tau += storedTrilinear(volume, u) * kStep * opticalPerVoxel;
+      const glm::ivec3 cell = grid.cellOf(u);
+      lookups += grid.at(cell.x, cell.y, cell.z) * kStep * opticalPerVoxel;
+      if (cell != last) ++cells, last = cell;
+    }
+    c.lookups += lookups, c.cells += cells, c.mediumDepth += tau;
+  }
+  const double n = static_cast<double>(set.size());
+  c.lookups /= n, c.cells /= n, c.mediumDepth /= n;
+  return c;
+}
+
+int chooseCellVoxels(const DenseVolume& volume, double opticalPerVoxel) {
+  int best = 1;
+  double bestCost = 1e300;
+  const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
+  for (int s = 1; s <= 64 && s <= largest; s *= 2) {
+    const double cost = majorantCost(volume, s, opticalPerVoxel).cost(kDdaStepCost);
+    if (cost < bestCost) bestCost = cost, best = s;
+  }
+  return best;
 }
 
 }  // namespace cl

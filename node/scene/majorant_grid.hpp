@@ -25,4 +25,27 @@ struct MajorantGrid {
 
 [[nodiscard]] MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels);
 
+// The cost model for the cell size (configs/README.md, "Volumes"): over a fixed set of random
+// chords through the block, each cut where the medium's optical depth reaches 1 (a path's mean
+// free path), the expected tentative collisions ∫ m(t) dt with m the cell majorants, and the
+// cells the DDA crosses. Woodcock's single majorant is the grid of one cell.
+struct MajorantCost {
+  int cellVoxels = 0;           // 0: the global majorant (Woodcock)
+  double lookups = 0.0;         // expected tentative collisions (density look-ups) per chord
+  double cells = 0.0;           // DDA steps per chord
+  double mediumDepth = 0.0;     // the medium's own optical depth per chord: the ideal
+  [[nodiscard]] double cost(double stepCost) const { return lookups + stepCost * cells; }
+};
+// `opticalPerVoxel`: σ_t per unit density times the voxel size (optical depth of density 1 over
+// one voxel).
+[[nodiscard]] MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels,
+                                        double opticalPerVoxel);
+
+// A DDA step costs about this fraction of a density look-up (a texel fetch of the majorant
+// against a filtered 3D fetch and the acceptance test).
+inline constexpr double kDdaStepCost = 0.5;
+
+// The cell size among 1, 2, 4, …, 64 voxels with the lowest modelled cost.
+[[nodiscard]] int chooseCellVoxels(const DenseVolume& volume, double opticalPerVoxel);
+
 }  // namespace cl

@@ -62,14 +62,23 @@ float DenseVolume::trilinear(const glm::vec3& world) const {
   return sum;
 }
 
-void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxelSize, float density,
-                        const std::string& path, const std::string& gridName) {
+namespace {
+
+// The procedural grid over `bounds`, its voxels only where they fall in `clip` (grown by
+// `ghost` voxels): what a rank needs of it, computed through the same grid type as a file's.
+openvdb::FloatGrid::Ptr proceduralGrid(ProceduralVolume kind, const Bounds& bounds,
+                                       float voxelSize, float density, const std::string& gridName,
+                                       const Bounds& clip, int ghost) {
   initialiseOpenVdb();
   openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
   grid->setTransform(openvdb::math::Transform::createLinearTransform(voxelSize));
   grid->setName(gridName);
   auto accessor = grid->getAccessor();
-  const glm::ivec3 lo(glm::floor(bounds.lo / voxelSize)), hi(glm::ceil(bounds.hi / voxelSize));
+  glm::ivec3 lo(glm::floor(bounds.lo / voxelSize)), hi(glm::ceil(bounds.hi / voxelSize));
+  if (!clip.empty()) {
+    lo = glm::max(lo, glm::ivec3(glm::floor(clip.lo / voxelSize)) - ghost - 1);
+    hi = glm::min(hi, glm::ivec3(glm::ceil(clip.hi / voxelSize)) + ghost + 1);
+  }
   const glm::vec3 centre = bounds.center(), half = 0.5f * (bounds.hi - bounds.lo);
   for (int k = lo.z; k <= hi.z; ++k)
     for (int j = lo.y; j <= hi.y; ++j)
@@ -101,6 +110,77 @@ void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxel
         }
         if (v > 0.0f) accessor.setValue(openvdb::Coord(i, j, k), v);
       }
+  return grid;
+}
+
+// The dense block of `grid` covering `clip` plus `ghost` voxels each side. `label` names the file
+// (or the procedural) in messages.
+DenseVolume denseBlock(const openvdb::FloatGrid& grid, const Bounds& clip, int ghost,
+                       const std::string& label) {
+  const std::string gridName = grid.getName();
+  const auto& transform = grid.transform();
+  if (!transform.isLinear() || !transform.hasUniformScale())
+    throw InputError(label + ": grid '" + gridName + "' needs a uniform linear transform");
+  DenseVolume out;
+  out.voxelSize = static_cast<float>(transform.voxelSize()[0]);
+  const openvdb::Vec3d o = transform.indexToWorld(openvdb::Vec3d(0.0));
+  out.origin =
+      glm::vec3(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
+  const glm::ivec3 lo = glm::ivec3(glm::floor((clip.lo - out.origin) / out.voxelSize)) - ghost;
+  const glm::ivec3 hi = glm::ivec3(glm::ceil((clip.hi - out.origin) / out.voxelSize)) + ghost;
+  out.first = lo;
+  out.size = hi - lo + 1;
+  out.values.resize(static_cast<std::size_t>(out.size.x) * out.size.y * out.size.z);
+  const auto accessor = grid.getConstAccessor();
+  std::size_t n = 0;
+  for (int k = lo.z; k <= hi.z; ++k)
+    for (int j = lo.y; j <= hi.y; ++j)
+      for (int i = lo.x; i <= hi.x; ++i, ++n) {
+        const float v = accessor.getValue(openvdb::Coord(i, j, k));
+        if (!std::isfinite(v) || v < 0.0f)
+          throw InputError(label + ": grid '" + gridName + "' has density " + std::to_string(v) +
+                           " at voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                           std::to_string(k) + "): densities must be finite and ≥ 0");
+        out.values[n] = v;
+      }
+  return out;
+}
+
+ProceduralVolume proceduralKind(VolumeSource s) {
+  switch (s) {
+    case VolumeSource::kBox:
+      return ProceduralVolume::kHomogeneousBox;
+    case VolumeSource::kRamp:
+      return ProceduralVolume::kLinearRamp;
+    case VolumeSource::kShell:
+      return ProceduralVolume::kThinShell;
+    case VolumeSource::kCloud:
+      return ProceduralVolume::kCloud;
+    default:
+      throw InternalError("not a procedural volume");
+  }
+}
+
+void openGridFile(const std::string& path, const std::string& gridName, openvdb::io::File& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": volume file not found");
+  try {
+    file.open();
+  } catch (const openvdb::Exception& e) {
+    throw InputError(path + ": cannot read the OpenVDB file (" + e.what() + ")");
+  }
+  if (!file.hasGrid(gridName)) {
+    file.close();
+    throw InputError(path + ": no grid named '" + gridName + "'");
+  }
+}
+
+}  // namespace
+
+void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxelSize, float density,
+                        const std::string& path, const std::string& gridName) {
+  const openvdb::FloatGrid::Ptr grid =
+      proceduralGrid(kind, bounds, voxelSize, density, gridName, Bounds{}, 0);
   openvdb::io::File file(path);
   file.write({grid});
   file.close();
@@ -109,16 +189,10 @@ void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxel
 DenseVolume readVdbBlock(const std::string& path, const std::string& gridName, const Bounds& clip,
                          int ghost) {
   initialiseOpenVdb();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": volume file not found");
   openvdb::GridBase::Ptr base;
+  openvdb::io::File file(path);
+  openGridFile(path, gridName, file);
   try {
-    openvdb::io::File file(path);
-    file.open();
-    if (!file.hasGrid(gridName)) {
-      file.close();
-      throw InputError(path + ": no grid named '" + gridName + "'");
-    }
     // Only the clip box grown by the ghost layer (and a voxel for rounding) is read from the
     // file: the grid's transform, from its metadata, gives the voxel size for that margin.
     const double margin = (ghost + 1) * file.readGridMetadata(gridName)->transform().voxelSize()[0];
@@ -132,32 +206,56 @@ DenseVolume readVdbBlock(const std::string& path, const std::string& gridName, c
   const openvdb::FloatGrid::Ptr grid = openvdb::gridPtrCast<openvdb::FloatGrid>(base);
   if (!grid)
     throw InputError(path + ": grid '" + gridName + "' is " + base->valueType() + ", not float");
-  const auto& transform = grid->transform();
-  if (!transform.isLinear() || !transform.hasUniformScale())
-    throw InputError(path + ": grid '" + gridName + "' needs a uniform linear transform");
-  DenseVolume out;
-  out.voxelSize = static_cast<float>(transform.voxelSize()[0]);
-  const openvdb::Vec3d o = transform.indexToWorld(openvdb::Vec3d(0.0));
-  out.origin =
-      glm::vec3(static_cast<float>(o.x()), static_cast<float>(o.y()), static_cast<float>(o.z()));
-  const glm::ivec3 lo = glm::ivec3(glm::floor((clip.lo - out.origin) / out.voxelSize)) - ghost;
-  const glm::ivec3 hi = glm::ivec3(glm::ceil((clip.hi - out.origin) / out.voxelSize)) + ghost;
-  out.first = lo;
-  out.size = hi - lo + 1;
-  out.values.resize(static_cast<std::size_t>(out.size.x) * out.size.y * out.size.z);
-  const auto accessor = grid->getConstAccessor();
-  std::size_t n = 0;
-  for (int k = lo.z; k <= hi.z; ++k)
-    for (int j = lo.y; j <= hi.y; ++j)
-      for (int i = lo.x; i <= hi.x; ++i, ++n) {
-        const float v = accessor.getValue(openvdb::Coord(i, j, k));
-        if (!std::isfinite(v) || v < 0.0f)
-          throw InputError(path + ": grid '" + gridName + "' has density " + std::to_string(v) +
-                           " at voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
-                           std::to_string(k) + "): densities must be finite and ≥ 0");
-        out.values[n] = v;
-      }
-  return out;
+  return denseBlock(*grid, clip, ghost, path);
+}
+
+VolumeExtent volumeExtent(const VolumeSettings& settings) {
+  VolumeExtent e;
+  if (settings.source != VolumeSource::kFile) {
+    e.voxelSize = settings.voxelSize;
+    e.bounds.extend(settings.lo - settings.voxelSize);
+    e.bounds.extend(settings.hi + settings.voxelSize);
+    return e;
+  }
+  initialiseOpenVdb();
+  const std::string& path = settings.file;
+  openvdb::io::File file(path);
+  openGridFile(path, settings.grid, file);
+  try {
+    const openvdb::GridBase::Ptr meta = file.readGridMetadata(settings.grid);
+    file.close();
+    if (meta->valueType() != "float")
+      throw InputError(path + ": grid '" + settings.grid + "' is " + meta->valueType() +
+                       ", not float");
+    const auto& transform = meta->transform();
+    if (!transform.isLinear() || !transform.hasUniformScale())
+      throw InputError(path + ": grid '" + settings.grid + "' needs a uniform linear transform");
+    e.voxelSize = static_cast<float>(transform.voxelSize()[0]);
+    const auto lo = meta->metaValue<openvdb::Vec3i>(openvdb::GridBase::META_FILE_BBOX_MIN);
+    const auto hi = meta->metaValue<openvdb::Vec3i>(openvdb::GridBase::META_FILE_BBOX_MAX);
+    // Trilinear look-ups reach one voxel beyond the active ones (where they fall to 0).
+    for (const openvdb::Vec3d corner : {openvdb::Vec3d(lo.x() - 1, lo.y() - 1, lo.z() - 1),
+                                        openvdb::Vec3d(hi.x() + 1, hi.y() + 1, hi.z() + 1)}) {
+      const openvdb::Vec3d w = transform.indexToWorld(corner);
+      e.bounds.extend(glm::vec3(static_cast<float>(w.x()), static_cast<float>(w.y()),
+                                static_cast<float>(w.z())));
+    }
+  } catch (const openvdb::Exception& ex) {
+    throw InputError(path + ": cannot read the grid '" + settings.grid + "' (" + ex.what() + ")");
+  }
+  if (e.bounds.empty() || glm::any(glm::lessThanEqual(e.bounds.hi, e.bounds.lo)))
+    throw InputError(path + ": grid '" + settings.grid + "' has no active voxels");
+  return e;
+}
+
+DenseVolume loadVolumeBlock(const VolumeSettings& settings, const Bounds& clip, int ghost) {
+  if (settings.source == VolumeSource::kFile)
+    return readVdbBlock(settings.file, settings.grid, clip, ghost);
+  const Bounds box{settings.lo, settings.hi};
+  const openvdb::FloatGrid::Ptr grid =
+      proceduralGrid(proceduralKind(settings.source), box, settings.voxelSize, settings.density,
+                     "density", clip, ghost);
+  return denseBlock(*grid, clip, ghost, "procedural " + volumeSourceName(settings.source));
 }
 
 }  // namespace cl

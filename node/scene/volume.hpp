@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "node/passes/volume_params.hpp"
 #include "node/scene/mesh.hpp"
 
 namespace cl {
@@ -44,5 +45,19 @@ void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxel
 // float, or non-finite or negative densities in the block.
 [[nodiscard]] DenseVolume readVdbBlock(const std::string& path, const std::string& gridName,
                                        const Bounds& clip, int ghost = 1);
+
+// What is known of a configured volume before any voxel is read: the world box its trilinear
+// density can be non-zero in (from the file's metadata, or the procedural's box) and its voxel
+// size. InputError for a missing file or grid, a grid that is not float or is empty.
+struct VolumeExtent {
+  Bounds bounds;
+  float voxelSize = 1.0f;
+};
+[[nodiscard]] VolumeExtent volumeExtent(const VolumeSettings& settings);
+
+// A rank's block of the configured volume: `clip` plus `ghost` voxels, read from the file
+// (readVdbBlock) or computed for that box only through the same OpenVDB grid type.
+[[nodiscard]] DenseVolume loadVolumeBlock(const VolumeSettings& settings, const Bounds& clip,
+                                          int ghost = 1);
 
 }  // namespace cl

@@ -1,0 +1,55 @@
+#pragma once
+// A rank's block of the participating medium on the GPU: the dense density as a trilinear R32F 3D
+// texture, the majorant grid (thesis 3.2) as an R32F 3D texture of cells, the parameter block
+// (shaders/common/volume_params.glsl) and the work counters.
+#include <cstdint>
+
+#include "node/gl/objects.hpp"
+#include "node/passes/volume_params.hpp"
+#include "node/scene/majorant_grid.hpp"
+#include "node/scene/volume.hpp"
+
+namespace cl {
+
+// What a rank traces: its block of the volume (the brick, or all of it, plus a ghost layer), the
+// box the block is traced in (volume ∩ brick), and the whole volume's box (the light map spans it).
+struct VolumeData {
+  DenseVolume block;
+  Bounds traced;
+  Bounds whole;
+  bool brickMode = false;
+};
+
+struct VolumeCounters {
+  std::uint64_t lookups = 0, tentative = 0, ddaSteps = 0, paths = 0, realCollisions = 0;
+};
+
+class GpuVolume {
+ public:
+  // Needs a current GL context. `sunDirection` (unit, towards the sun) orients the light map.
+  GpuVolume(const VolumeSettings& settings, const VolumeData& data, const glm::vec3& sunDirection);
+
+  // Binds the parameters, the two textures and the counters (bindings 4, 6, 7, 5).
+  void bind() const;
+  // Sets the samples of the next dispatch (counts.z, counts.w of the block).
+  void setBatch(int first, int count);
+  void clearCounters();
+  [[nodiscard]] VolumeCounters readCounters() const;
+
+  [[nodiscard]] const VolumeBlock& block() const { return block_; }
+  [[nodiscard]] int cellVoxels() const { return cellVoxels_; }
+  [[nodiscard]] const glm::mat4& mapToWorld() const { return mapToWorld_; }
+  [[nodiscard]] float voxelSize() const { return voxelSize_; }
+  [[nodiscard]] const VolumeSettings& settings() const { return settings_; }
+
+ private:
+  VolumeSettings settings_;
+  VolumeBlock block_;
+  glm::mat4 mapToWorld_{1.0f};
+  float voxelSize_ = 1.0f;
+  int cellVoxels_ = 1;
+  gl::Buffer params_, counters_;
+  gl::Texture density_, majorant_;
+};
+
+}  // namespace cl

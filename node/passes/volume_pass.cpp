@@ -1,0 +1,111 @@
+#include "node/passes/volume_pass.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "node/gl/egl_context.hpp"
+
+namespace cl {
+
+namespace {
+
+gl::Defines samplerDefines(const VolumeSettings& s) {
+  return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(s.sampler))}};
+}
+
+gl::Texture makeMap(int size, int slices) {
+  gl::Texture t = gl::Texture::create(GL_TEXTURE_3D);
+  glTextureStorage3D(t.id(), 1, GL_R32F, size, size, slices);
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTextureParameteri(t.id(), wrap, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
+}  // namespace
+
+VolumePass::VolumePass(const VolumeSettings& settings, const VolumeData& data,
+                       const glm::vec3& sunDirection)
+    : volume_(settings, data, sunDirection),
+      trace_(gl::Program::compute("volume/volume.comp", samplerDefines(settings))),
+      lightMap_(gl::Program::compute("volume/light_map.comp", samplerDefines(settings))),
+      share_(makeMap(settings.lightMapSize, settings.lightMapSlices)),
+      mapSize_(settings.lightMapSize),
+      mapSlices_(settings.lightMapSlices) {
+  gl::checkGl("creating the volume pass");
+}
+
+void VolumePass::computeLightShare() {
+  volume_.bind();
+  lightMap_.use();
+  glUniformMatrix4fv(0, 1, GL_FALSE, &volume_.mapToWorld()[0][0]);
+  // Substeps per slice: even, each at most half a voxel.
+  const float sliceDepth = volume_.block().lightStep.y / static_cast<float>(mapSlices_);
+  const int substeps =
+      2 * std::max(1, static_cast<int>(std::ceil(sliceDepth / volume_.voxelSize())));
+  glUniform1i(1, substeps);
+  glBindImageTexture(0, share_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_R32F);
+  glDispatchCompute(static_cast<GLuint>((mapSize_ + 7) / 8), static_cast<GLuint>((mapSize_ + 7) / 8),
+                    1);
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
+                  GL_TEXTURE_UPDATE_BARRIER_BIT);
+  gl::checkGl("volume light map");
+}
+
+std::vector<float> VolumePass::readLightShare() const {
+  std::vector<float> out(static_cast<std::size_t>(mapSize_) * mapSize_ * mapSlices_);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glGetTextureImage(share_.id(), 0, GL_RED, GL_FLOAT, static_cast<GLsizei>(out.size() * 4),
+                    out.data());
+  gl::checkGl("reading the light map");
+  return out;
+}
+
+void VolumePass::setLightTotal(std::span<const float> total) {
+  if (!total_.id()) total_ = makeMap(mapSize_, mapSlices_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTextureSubImage3D(total_.id(), 0, 0, 0, 0, mapSize_, mapSize_, mapSlices_, GL_RED, GL_FLOAT,
+                      total.data());
+  gl::checkGl("uploading the light map");
+}
+
+void VolumePass::render(const VolumeInputs& in, const Region& glRegion,
+                        const VolumeProgress& progress) {
+  if (glRegion.width != regionWidth_ || glRegion.height != regionHeight_) {
+    accum_ = gl::makeTexture2D(GL_RGBA32F, std::max(glRegion.width, 1),
+                               std::max(glRegion.height, 1));
+    regionWidth_ = glRegion.width;
+    regionHeight_ = glRegion.height;
+  }
+  volume_.clearCounters();
+  if (glRegion.empty()) return;
+  volume_.bind();
+  glBindTextureUnit(0, in.viewDepth);
+  glBindTextureUnit(3, in.shadowMap);
+  glBindTextureUnit(8, lightTotal());
+  glBindTextureUnit(9, share_.id());
+  glBindImageTexture(0, accum_.id(), 0, GL_FALSE, 0, GL_READ_WRITE, GL_RGBA32F);
+  // Batches of about a quarter of a second each (the first batch is one sample and sets the
+  // pace), so progress is reported and no dispatch runs for long.
+  const int total = samples();
+  int done = 0, batch = 1;
+  while (done < total) {
+    const int n = std::min(batch, total - done);
+    const auto start = std::chrono::steady_clock::now();
+    volume_.setBatch(done, n);
+    trace_.dispatchOver(glRegion);
+    glFinish();
+    done += n;
+    if (progress) progress(done, total);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    batch = std::clamp(static_cast<int>(0.25 * n / std::max(seconds, 1e-6)), 1, 64);
+  }
+  for (GLuint unit : {0u, 3u, 6u, 7u, 8u, 9u}) glBindTextureUnit(unit, 0);
+  gl::checkGl("volume pass");
+}
+
+}  // namespace cl

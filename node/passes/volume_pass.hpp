@@ -1,0 +1,52 @@
+#pragma once
+// Pass 5: the participating medium (shaders/volume/volume.comp, the sampler a #define), path
+// traced over a region in batches of samples, clipped at the G-buffer's surfaces; and this rank's
+// share of the light-space optical-depth map (shaders/volume/light_map.comp) through which
+// surfaces see the volume's shadow and, in brick mode, the sun is seen across the other bricks.
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "mpi/region.hpp"
+#include "node/gl/objects.hpp"
+#include "node/gl/program.hpp"
+#include "node/gpu_volume.hpp"
+
+namespace cl {
+
+struct VolumeInputs {
+  GLuint viewDepth, shadowMap;
+};
+
+// Called after each batch with the samples done so far and the total.
+using VolumeProgress = std::function<void(int done, int total)>;
+
+class VolumePass {
+ public:
+  VolumePass(const VolumeSettings& settings, const VolumeData& data, const glm::vec3& sunDirection);
+
+  // This rank's share of the light map, into lightShare(); in tile mode it is the whole map.
+  void computeLightShare();
+  [[nodiscard]] std::vector<float> readLightShare() const;
+  // Brick mode: the sum of every brick's share (an all-reduce of readLightShare()).
+  void setLightTotal(std::span<const float> total);
+  // The map surfaces are lit through: the total (brick mode) or the share (tile mode).
+  [[nodiscard]] GLuint lightTotal() const { return total_.id() ? total_.id() : share_.id(); }
+
+  // Every sample of every pixel of `glRegion`, in batches; accumulated() then holds, per pixel of
+  // the region (its origin at (0, 0)), Σ L.rgb and Σ T over settings().samples samples.
+  void render(const VolumeInputs& in, const Region& glRegion, const VolumeProgress& progress);
+  [[nodiscard]] GLuint accumulated() const { return accum_.id(); }
+  [[nodiscard]] VolumeCounters counters() const { return volume_.readCounters(); }
+  [[nodiscard]] const GpuVolume& volume() const { return volume_; }
+  [[nodiscard]] int samples() const { return volume_.settings().samples; }
+
+ private:
+  GpuVolume volume_;
+  gl::Program trace_, lightMap_;
+  gl::Texture accum_, share_, total_;
+  int regionWidth_ = 0, regionHeight_ = 0;
+  int mapSize_, mapSlices_;
+};
+
+}  // namespace cl

@@ -1,0 +1,161 @@
+// Free-path sampling and transmittance in the traced box (needs volume_params.glsl, random.glsl),
+// by VOLUME_SAMPLER:
+//  1 raymarch: fixed steps of vol.emission.w, the density at a jittered point of each (biased);
+//  2 woodcock (thesis 3.1): delta tracking against the box's global majorant σ̄; tentative
+//    collisions with probability 1 − σ/σ̄ are virtual and change nothing;
+//  3 majorant-grid (thesis 3.2): a 3D DDA over the majorant cells finds the cell in which the
+//    sampled optical depth −ln u of the piecewise-constant majorant is reached; Woodcock runs only
+//    inside that cell, against its own majorant, and a rejected collision draws a fresh optical
+//    depth from there (the exponential is memoryless).
+// Transmittance by ratio tracking against the same majorants (raymarch: exp of the sum).
+const float kNoCollision = 1e30;
+
+#if VOLUME_SAMPLER == 3
+struct Dda {
+  ivec3 cell;
+  ivec3 stepDir;
+  vec3 tMax;    // ray parameter where the ray leaves the cell across each axis
+  vec3 tDelta;  // parameter across one cell along each axis
+};
+
+Dda ddaStart(vec3 o, vec3 d, float t) {
+  float s = vol.texels.w;
+  vec3 qd = d * vol.worldToTexel.w;
+  vec3 q = toTexel(o + t * d);
+  Dda g;
+  g.cell = clamp(ivec3(floor(q / s)), ivec3(0), vol.cells.xyz - 1);
+  g.stepDir = ivec3(sign(qd));
+  for (int k = 0; k < 3; ++k) {
+    if (abs(qd[k]) < 1e-12) {
+      g.tMax[k] = kNoCollision;
+      g.tDelta[k] = kNoCollision;
+    } else {
+      float boundary = (float(g.cell[k]) + (qd[k] > 0.0 ? 1.0 : 0.0)) * s;
+      g.tMax[k] = t + (boundary - q[k]) / qd[k];
+      g.tDelta[k] = s / abs(qd[k]);
+    }
+  }
+  return g;
+}
+
+// Steps into the next cell; false once the ray leaves the grid.
+bool ddaAdvance(inout Dda g) {
+  int k = g.tMax.x < g.tMax.y ? (g.tMax.x < g.tMax.z ? 0 : 2) : (g.tMax.y < g.tMax.z ? 1 : 2);
+  g.cell[k] += g.stepDir[k];
+  g.tMax[k] += g.tDelta[k];
+  ++nDda;
+  return g.cell[k] >= 0 && g.cell[k] < vol.cells[k];
+}
+
+float cellExit(Dda g) { return min(min(g.tMax.x, g.tMax.y), g.tMax.z); }
+#endif
+
+// Distance t ∈ (t0, t1) of the first real collision along o + t·d, or kNoCollision.
+float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  ++nPaths;
+  if (t1 <= t0) return kNoCollision;
+#if VOLUME_SAMPLER == 1
+  float h = vol.emission.w, jitter = next(rng);
+  float target = -log(1.0 - next(rng)), tau = 0.0;
+  for (float t = t0; t < t1; t += h) {
+    float len = min(h, t1 - t);
+    float sigma = extinctionAt(o + (t + jitter * len) * d);
+    if (tau + sigma * len >= target) {
+      ++nReal;
+      return t + (target - tau) / sigma;
+    }
+    tau += sigma * len;
+  }
+  return kNoCollision;
+#elif VOLUME_SAMPLER == 2
+  float mbar = vol.boxHi.w;
+  if (mbar <= 0.0) return kNoCollision;
+  float t = t0;
+  for (;;) {
+    t -= log(1.0 - next(rng)) / mbar;
+    if (t >= t1) return kNoCollision;
+    ++nTentative;
+    if (next(rng) * mbar < extinctionAt(o + t * d)) {
+      ++nReal;
+      return t;
+    }
+  }
+#else
+  Dda g = ddaStart(o, d, t0);
+  ++nDda;
+  float m = cellMajorant(g.cell);
+  float t = t0, tau = -log(1.0 - next(rng));
+  for (;;) {
+    float tExit = min(cellExit(g), t1);
+    float segment = m * (tExit - t);
+    if (tau < segment) {
+      t += tau / m;
+      ++nTentative;
+      if (next(rng) * m < extinctionAt(o + t * d)) {
+        ++nReal;
+        return t;
+      }
+      tau = -log(1.0 - next(rng));
+      continue;
+    }
+    tau -= segment;
+    t = tExit;
+    if (t >= t1 || !ddaAdvance(g)) return kNoCollision;
+    m = cellMajorant(g.cell);
+  }
+#endif
+}
+
+// Russian roulette on a ratio-tracking estimate once it is small: unbiased, bounded work.
+bool rouletteTransmittance(inout float T, inout Rng rng) {
+  if (T >= 0.1) return true;
+  if (next(rng) < 0.5) {
+    T = 0.0;
+    return false;
+  }
+  T *= 2.0;
+  return true;
+}
+
+// An unbiased estimate of the transmittance of (t0, t1) along o + t·d.
+float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  if (t1 <= t0) return 1.0;
+#if VOLUME_SAMPLER == 1
+  float h = vol.emission.w, jitter = next(rng), tau = 0.0;
+  for (float t = t0; t < t1; t += h) {
+    float len = min(h, t1 - t);
+    tau += extinctionAt(o + (t + jitter * len) * d) * len;
+  }
+  return exp(-tau);
+#elif VOLUME_SAMPLER == 2
+  float mbar = vol.boxHi.w;
+  if (mbar <= 0.0) return 1.0;
+  float T = 1.0, t = t0;
+  for (;;) {
+    t -= log(1.0 - next(rng)) / mbar;
+    if (t >= t1) return T;
+    T *= 1.0 - extinctionAt(o + t * d) / mbar;
+    if (!rouletteTransmittance(T, rng)) return 0.0;
+  }
+#else
+  Dda g = ddaStart(o, d, t0);
+  ++nDda;
+  float m = cellMajorant(g.cell);
+  float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
+  for (;;) {
+    float tExit = min(cellExit(g), t1);
+    float segment = m * (tExit - t);
+    if (tau < segment) {
+      t += tau / m;
+      T *= 1.0 - extinctionAt(o + t * d) / m;
+      if (!rouletteTransmittance(T, rng)) return 0.0;
+      tau = -log(1.0 - next(rng));
+      continue;
+    }
+    tau -= segment;
+    t = tExit;
+    if (t >= t1 || !ddaAdvance(g)) return T;
+    m = cellMajorant(g.cell);
+  }
+#endif
+}

@@ -1,0 +1,57 @@
+// Parameters of the participating medium, shared with node/passes/volume_params.hpp (std140,
+// binding 4), and the density and majorant look-ups. Texel space: q = world / voxel + offset, the
+// density texel i covering [i, i + 1) (its voxel centre at i + ½); majorant cell c covers
+// [c·s, (c + 1)·s) (node/scene/majorant_grid.hpp).
+layout(std140, binding = 4) uniform VolumeParams {
+  vec4 worldToTexel;  // xyz: texel coordinate of the world origin, w: 1 / voxel size
+  vec4 texels;        // xyz: density texels, w: majorant cell edge s (texels)
+  vec4 boxLo;         // xyz: the world box traced (volume ∩ brick), w: σ_t per unit density
+  vec4 boxHi;         // w: the global majorant σ̄ of the box (extinction units)
+  vec4 albedo;        // rgb: single-scattering albedo, w: HG g
+  vec4 emission;      // rgb: emission, w: raymarch step (world)
+  ivec4 cells;        // xyz: majorant cells, w: 1 in brick mode
+  ivec4 counts;       // x: max bounces, y: seed, z: first sample of this batch, w: batch size
+  mat4 lightMap;      // world → light-map texture coordinates [0, 1]³
+  vec4 lightStep;     // x: the light map's quadrature step (world), y: its depth span (world)
+}
+vol;
+
+layout(binding = 6) uniform sampler3D densityTex;   // trilinear
+layout(binding = 7) uniform sampler3D majorantTex;  // texelFetch per cell
+
+// Work counters, as 64-bit pairs (low, high): look-ups, tentative collisions, DDA steps, paths,
+// real collisions.
+layout(std430, binding = 5) buffer VolumeCounters { uint counter[10]; };
+uint nLookups = 0u, nTentative = 0u, nDda = 0u, nPaths = 0u, nReal = 0u;
+
+void addCounter(int i, uint v) {
+  if (v == 0u) return;
+  uint before = atomicAdd(counter[2 * i], v);
+  if (before + v < before) atomicAdd(counter[2 * i + 1], 1u);
+}
+
+void flushCounters() {
+  addCounter(0, nLookups);
+  addCounter(1, nTentative);
+  addCounter(2, nDda);
+  addCounter(3, nPaths);
+  addCounter(4, nReal);
+}
+
+vec3 toTexel(vec3 world) { return world * vol.worldToTexel.w + vol.worldToTexel.xyz; }
+
+// σ_t at a world position: one filtered fetch.
+float extinctionAt(vec3 world) {
+  ++nLookups;
+  return vol.boxLo.w * texture(densityTex, toTexel(world) / vol.texels.xyz).r;
+}
+
+float cellMajorant(ivec3 cell) { return vol.boxLo.w * texelFetch(majorantTex, cell, 0).r; }
+
+// The parameter interval of ray o + t·d (d unit) inside the traced box, within [lo, hi].
+vec2 clipToBox(vec3 o, vec3 d, float lo, float hi) {
+  vec3 inv = 1.0 / d;
+  vec3 a = (vol.boxLo.xyz - o) * inv, b = (vol.boxHi.xyz - o) * inv;
+  vec3 near = min(a, b), far = max(a, b);
+  return vec2(max(max(max(near.x, near.y), near.z), lo), min(min(min(far.x, far.y), far.z), hi));
+}

@@ -1,0 +1,104 @@
+#version 450 core
+// Path tracing of the participating medium over a region (GL window coordinates): per pixel and
+// sample, a camera ray from the eye through the pixel centre, clipped to the traced box and to the
+// surface the G-buffer holds there; free paths by VOLUME_SAMPLER (common/freepath.glsl);
+// Henyey–Greenstein scattering; the sun by next-event estimation, its transmittance by ratio
+// tracking (and, in brick mode, the light map for the bricks nearer the sun) times the surfaces'
+// shadow map; the sky where a scattered path leaves the box; Russian roulette from the third
+// bounce. Brick mode stops after the first scattering event (single scattering, README).
+// Accumulates Σ L.rgb and Σ T (ratio-tracked transmittance of the camera segment) per pixel.
+#include "common/frame.glsl"
+#include "common/volume_params.glsl"
+#include "common/random.glsl"
+#include "common/phase.glsl"
+#include "common/freepath.glsl"
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(binding = 0) uniform sampler2D viewDepth;
+layout(binding = 3) uniform sampler2DShadow shadowMap;
+layout(binding = 8) uniform sampler3D lightTotal;  // optical depth from the sun side, all bricks
+layout(binding = 9) uniform sampler3D lightOwn;    // this brick's share of it
+layout(binding = 0, rgba32f) uniform image2D accum;  // region-local: Σ L.rgb, Σ T
+
+layout(location = 0) uniform ivec4 region;
+
+// Whether the sun reaches x past the surfaces (one tap of the shadow map).
+float surfaceShadow(vec3 x) {
+  vec3 uvz = (frame.lightViewProjection * vec4(x, 1.0)).xyz * 0.5 + 0.5;
+  if (any(lessThan(uvz, vec3(0.0))) || any(greaterThan(uvz, vec3(1.0)))) return 1.0;
+  return texture(shadowMap, vec3(uvz.xy, uvz.z - frame.shadowParams.x));
+}
+
+float sunTransmittance(vec3 x, inout Rng rng) {
+  vec3 s = frame.sunDirection.xyz;
+  vec2 seg = clipToBox(x, s, 0.0, kNoCollision);
+  float T = transmittance(x, s, seg.x, seg.y, rng);
+  if (vol.cells.w == 1) {
+    // The bricks between x and the sun: all bricks' optical depth up to x's depth along the
+    // light, less this brick's own share (which ratio tracking has just covered exactly).
+    vec3 uvw = (vol.lightMap * vec4(x, 1.0)).xyz;
+    if (all(greaterThanEqual(uvw.xy, vec2(0.0))) && all(lessThanEqual(uvw.xy, vec2(1.0))))
+      T *= exp(-max(texture(lightTotal, uvw).r - texture(lightOwn, uvw).r, 0.0));
+  }
+  return T > 0.0 ? T * surfaceShadow(x) : 0.0;
+}
+
+vec3 radiance(vec3 o, vec3 d, vec2 seg, inout Rng rng) {
+  vec3 L = vec3(0.0), throughput = vec3(1.0);
+  float lo = seg.x, hi = seg.y;
+  int bounces = 0;
+  for (int guard = 0; guard < 100000; ++guard) {
+    float t = freePath(o, d, lo, hi, rng);
+    if (t >= kNoCollision) {
+      if (bounces > 0) L += throughput * frame.skyRadiance.rgb;
+      break;
+    }
+    if (bounces == vol.counts.x) break;
+    vec3 x = o + t * d;
+    // Collision estimator: emission where the medium absorbs, then the scattered share.
+    L += throughput * (1.0 - vol.albedo.rgb) * vol.emission.rgb;
+    throughput *= vol.albedo.rgb;
+    float phase = henyeyGreenstein(dot(d, frame.sunDirection.xyz), vol.albedo.w);
+    L += throughput * frame.sunIrradiance.rgb * phase * sunTransmittance(x, rng);
+    ++bounces;
+    if (vol.cells.w == 1) break;
+    if (bounces >= 3) {
+      float q = max(max(throughput.r, throughput.g), throughput.b);
+      if (next(rng) >= q) break;
+      throughput /= q;
+    }
+    d = sampleHenyeyGreenstein(d, vol.albedo.w, next(rng), next(rng));
+    o = x;
+    vec2 s = clipToBox(o, d, 0.0, kNoCollision);
+    lo = s.x;
+    hi = s.y;
+  }
+  return L;
+}
+
+void main() {
+  ivec2 local = ivec2(gl_GlobalInvocationID.xy);
+  if (any(greaterThanEqual(local, region.zw))) return;
+  ivec2 pixel = region.xy + local;
+  float depth = texelFetch(viewDepth, pixel, 0).r;
+  vec2 ndc = (vec2(pixel) + 0.5) / vec2(frame.imageSize.xy) * 2.0 - 1.0;
+  vec3 viewRay = vec3(ndc * frame.cameraParams.xy, -1.0);  // view depth 1
+  vec3 eye = frame.inverseView[3].xyz;
+  vec3 dir = normalize(mat3(frame.inverseView) * viewRay);
+  float surface = depth > 0.0 ? depth * length(viewRay) : kNoCollision;
+  vec2 seg = clipToBox(eye, dir, 0.0, surface);
+  vec4 acc = vol.counts.z == 0 ? vec4(0.0) : imageLoad(accum, local);
+  int batch = vol.counts.w;
+  if (seg.y > seg.x) {
+    for (int k = 0; k < batch; ++k) {
+      Rng rng = makeRng(uvec4(pixel, vol.counts.z + k, vol.counts.y));
+      acc.a += transmittance(eye, dir, seg.x, seg.y, rng);
+      acc.rgb += radiance(eye, dir, seg, rng);
+    }
+  } else {
+    acc.a += float(batch);
+  }
+  imageStore(accum, local, acc);
+  flushCounters();
+}
