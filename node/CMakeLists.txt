@@ -40,7 +40,9 @@ add_library(clusterlight_node STATIC
   scene/volume.cpp
   passes/volume_params.cpp
   passes/volume_pass.cpp
-  gpu_volume.cpp)
+  passes/freepath_probe.cpp
+  gpu_volume.cpp
+  volume_data.cpp)
 target_link_libraries(clusterlight_node
   PUBLIC clusterlight_compositor clusterlight_mpi PkgConfig::EPOXY PkgConfig::EGL glm::glm
          tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog

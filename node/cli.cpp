@@ -27,6 +27,7 @@
 #include "node/scene/scene.hpp"
 #include "node/scene/volume.hpp"
 #include "node/stats.hpp"
+#include "node/volume_data.hpp"
 
 namespace cl {
 
@@ -139,22 +140,9 @@ int runRender(const mpi::Communicator& world, Options options) {
   const Scene& drawn = bricks ? mine : scene;
   std::optional<VolumeData> volume;
   if (extent) {
-    volume = mpi::collectively(world, [&] {
-      VolumeData v;
-      v.whole = extent->bounds;
-      v.brickMode = bricks;
-      v.traced = bricks ? intersect(brickBounds(tree, world.rank()), extent->bounds) : v.whole;
-      if (v.traced.empty()) {
-        // Nothing of the volume in this brick: an empty box and one voxel of nothing.
-        v.traced = Bounds{v.whole.lo, v.whole.lo};
-        v.block.size = glm::ivec3(1);
-        v.block.values = {0.0f};
-        v.block.voxelSize = extent->voxelSize;
-        return v;
-      }
-      v.block = loadVolumeBlock(config.volume, v.traced);
-      return v;
-    });
+    const Bounds brick = brickBounds(tree, world.rank());
+    volume = mpi::collectively(
+        world, [&] { return volumeData(config.volume, *extent, bricks ? &brick : nullptr); });
     spdlog::info("volume: {} voxels in this rank's block ({}×{}×{}), sampler {}", 
                  volume->block.values.size(), volume->block.size.x, volume->block.size.y,
                  volume->block.size.z, samplerName(config.volume.sampler));

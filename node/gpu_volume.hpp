@@ -7,18 +7,9 @@
 #include "node/gl/objects.hpp"
 #include "node/passes/volume_params.hpp"
 #include "node/scene/majorant_grid.hpp"
-#include "node/scene/volume.hpp"
+#include "node/volume_data.hpp"
 
 namespace cl {
-
-// What a rank traces: its block of the volume (the brick, or all of it, plus a ghost layer), the
-// box the block is traced in (volume ∩ brick), and the whole volume's box (the light map spans it).
-struct VolumeData {
-  DenseVolume block;
-  Bounds traced;
-  Bounds whole;
-  bool brickMode = false;
-};
 
 struct VolumeCounters {
   std::uint64_t lookups = 0, tentative = 0, ddaSteps = 0, paths = 0, realCollisions = 0;

@@ -29,7 +29,8 @@ add_executable(gl_tests
   gl/post_test.cpp
   gl/scatter_test.cpp
   gl/shadow_test.cpp
-  gl/shader_compile_test.cpp)
+  gl/shader_compile_test.cpp
+  gl/volume_test.cpp)
 target_link_libraries(gl_tests PRIVATE clusterlight_node GTest::gtest clusterlight_warnings)
 target_compile_definitions(gl_tests PRIVATE CLUSTERLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The ambient claims trace an Embree reference of an 800×450 scene (about 15 s on two cores).

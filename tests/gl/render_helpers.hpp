@@ -8,13 +8,26 @@
 #include "node/scene/camera.hpp"
 #include "node/scene/config.hpp"
 #include "node/scene/scene.hpp"
+#include "node/volume_data.hpp"
 
 namespace cl::testing {
 
+// One rank, tile mode, the whole image (with the config's volume, if any).
+inline RegionResult renderConfigResult(const Config& config) {
+  Scene scene = buildScene(config);
+  if (!config.volume.enabled()) {
+    Renderer renderer(config, scene, scene.bounds);
+    return renderer.render({0, 0, config.image.width, config.image.height});
+  }
+  const VolumeExtent extent = volumeExtent(config.volume);
+  scene.bounds.extend(extent.bounds);
+  const VolumeData volume = volumeData(config.volume, extent, nullptr);
+  Renderer renderer(config, scene, scene.bounds, &volume);
+  return renderer.render({0, 0, config.image.width, config.image.height});
+}
+
 inline compositor::Image renderConfig(const Config& config) {
-  const Scene scene = buildScene(config);
-  Renderer renderer(config, scene, scene.bounds);
-  return renderer.render({0, 0, config.image.width, config.image.height}).image;
+  return renderConfigResult(config).image;
 }
 
 // World-space direction through the centre of pixel (x, y) (origin top-left), scaled so that its

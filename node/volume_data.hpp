@@ -1,0 +1,21 @@
+#pragma once
+// What a rank traces of the volume: its block (the brick's part, or all of it, plus a ghost layer
+// for trilinear look-ups), the box it traces that block in, and the whole volume's box.
+#include "node/scene/volume.hpp"
+
+namespace cl {
+
+struct VolumeData {
+  DenseVolume block;
+  Bounds traced;  // volume ∩ brick (all of the volume in tile mode); empty-volume: a point
+  Bounds whole;
+  bool brickMode = false;
+};
+
+// `brick` null: tile mode, the whole volume. A brick that the volume misses gets a box of no
+// volume (a point) and one voxel of nothing, so that it still takes part in the collectives.
+// Throws InputError for a bad file (loadVolumeBlock).
+[[nodiscard]] VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
+                                    const Bounds* brick);
+
+}  // namespace cl

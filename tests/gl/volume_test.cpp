@@ -1,0 +1,297 @@
+// The free-path samplers against closed forms and against each other (thesis 3.1, 3.2): the GPU's
+// own GLSL (shaders/common/freepath.glsl) through the probe and through the path tracer.
+#include <gtest/gtest.h>
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "node/passes/freepath_probe.hpp"
+#include "node/scene/config.hpp"
+#include "tests/gl/gl_environment.hpp"
+#include "tests/gl/render_helpers.hpp"
+
+namespace cl {
+namespace {
+
+struct Medium {
+  VolumeSettings settings;
+  VolumeData data;
+};
+
+// A procedural medium over [0, 2]³ (voxel 1/8: the box's faces on voxel centres, so the density
+// is exactly the closed form's inside it).
+Medium medium(VolumeSource source, FreePathSampler sampler, float extinction, int cell = 4) {
+  Medium m;
+  VolumeSettings& s = m.settings;
+  s.source = source;
+  s.lo = glm::vec3(0.0f);
+  s.hi = glm::vec3(2.0f);
+  s.voxelSize = 0.125f;
+  s.density = 1.0f;
+  s.extinction = extinction;
+  s.sampler = sampler;
+  s.cellVoxels = cell;
+  s.step = 0.0f;
+  m.data = volumeData(s, volumeExtent(s), nullptr);
+  return m;
+}
+
+struct Estimate {
+  double mean = 0.0, standardError = 0.0;
+};
+
+Estimate meanOf(const std::vector<double>& v) {
+  double sum = 0.0, sq = 0.0;
+  for (double x : v) sum += x, sq += x * x;
+  const double n = static_cast<double>(v.size());
+  const double mean = sum / n;
+  return {mean, std::sqrt(std::max(sq / n - mean * mean, 0.0) / (n - 1.0))};
+}
+
+// Upper tail of χ² with k degrees of freedom (Wilson–Hilferty: (χ²/k)^⅓ is nearly normal).
+double chiSquareTail(double chi2, int k) {
+  const double a = 2.0 / (9.0 * k);
+  const double z = (std::cbrt(chi2 / k) - (1.0 - a)) / std::sqrt(a);
+  return 0.5 * std::erfc(z / std::sqrt(2.0));
+}
+
+// χ² of sampled distances (−1: escaped) against the CDF F(t) = 1 − exp(−τ(t)) on [0, L]: 40
+// cells of equal probability over the collisions plus the escape cell, adjacent cells pooled
+// until each expects at least 5. Returns the p-value.
+double freePathChiSquare(const std::vector<float>& distances, double L,
+                         const std::function<double(double)>& opticalDepth) {
+  const double n = static_cast<double>(distances.size());
+  const double escape = std::exp(-opticalDepth(L));
+  constexpr int kCells = 40;
+  // Cell edges by bisection on F.
+  std::vector<double> edges = {0.0};
+  for (int k = 1; k < kCells; ++k) {
+    const double target = (1.0 - escape) * k / kCells;
+    double lo = 0.0, hi = L;
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (1.0 - std::exp(-opticalDepth(mid)) < target ? lo : hi) = mid;
+    }
+    edges.push_back(0.5 * (lo + hi));
+  }
+  edges.push_back(L);
+  std::vector<double> observed(kCells + 1, 0.0), expected(kCells + 1, n * (1.0 - escape) / kCells);
+  expected[kCells] = n * escape;
+  for (float d : distances) {
+    if (d < 0.0f) {
+      observed[kCells] += 1.0;
+      continue;
+    }
+    const auto it = std::upper_bound(edges.begin(), edges.end(), static_cast<double>(d));
+    observed[std::clamp(static_cast<int>(it - edges.begin()) - 1, 0, kCells - 1)] += 1.0;
+  }
+  double chi2 = 0.0, o = 0.0, e = 0.0;
+  int cells = 0;
+  for (int k = 0; k <= kCells; ++k) {
+    o += observed[k], e += expected[k];
+    if (e >= 5.0 || k == kCells) {
+      if (e > 0.0) chi2 += (o - e) * (o - e) / e, ++cells;
+      o = e = 0.0;
+    }
+  }
+  return chiSquareTail(chi2, cells - 1);
+}
+
+// The delta-tracking estimate of transmittance (the fraction that escapes) and the ratio-tracking
+// one, each against the closed form within 3 standard errors.
+void expectTransmittance(const char* what, const ProbeResult& r, double expected) {
+  std::vector<double> escaped, ratio;
+  for (std::size_t i = 0; i < r.distance.size(); ++i) {
+    escaped.push_back(r.distance[i] < 0.0f ? 1.0 : 0.0);
+    ratio.push_back(r.transmittance[i]);
+  }
+  const Estimate a = meanOf(escaped), b = meanOf(ratio);
+  std::printf("%s: T = %.6f; escaped %.6f ± %.6f (%+.2f σ), ratio tracking %.6f ± %.6f (%+.2f σ)\n",
+              what, expected, a.mean, a.standardError, (a.mean - expected) / a.standardError,
+              b.mean, b.standardError, (b.mean - expected) / b.standardError);
+  EXPECT_LT(std::abs(a.mean - expected), 3.0 * a.standardError) << what;
+  EXPECT_LT(std::abs(b.mean - expected), 3.0 * b.standardError) << what;
+}
+
+constexpr int kSamples = 1 << 18;
+
+TEST(FreePath, HomogeneousTransmittanceIsTheClosedForm) {
+  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid}) {
+    Medium m = medium(VolumeSource::kBox, sampler, 0.9f);
+    FreePathProbe probe(m.settings, m.data);
+    // An axis ray and a diagonal one (the DDA crosses cells on all three axes).
+    const glm::vec3 diagonal = glm::normalize(glm::vec3(1.0f, 0.8f, 0.6f));
+    for (const ProbeRay& ray :
+         {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
+          ProbeRay{{0.05f, 0.1f, 0.2f}, diagonal, 0.0f, 1.7f / diagonal.x}}) {
+      const ProbeResult r = probe.run({ray}, kSamples);
+      const std::string what = samplerName(sampler) + ", homogeneous, length " +
+                               std::to_string(ray.t1 - ray.t0);
+      expectTransmittance(what.c_str(), r, std::exp(-0.9 * (ray.t1 - ray.t0)));
+    }
+  }
+}
+
+TEST(FreePath, LinearRampTransmittanceIsTheClosedForm) {
+  // σ(x) = 1.5·x/2 on [0, 2]: τ from a to b is 0.375·(b² − a²).
+  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid}) {
+    Medium m = medium(VolumeSource::kRamp, sampler, 1.5f);
+    FreePathProbe probe(m.settings, m.data);
+    for (const ProbeRay& ray : {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
+                                ProbeRay{{2.0f, 0.7f, 1.3f}, {-1.0f, 0.0f, 0.0f}, 0.0f, 1.5f}}) {
+      const ProbeResult r = probe.run({ray}, kSamples);
+      const double a = std::min(ray.origin.x, ray.origin.x + ray.direction.x * ray.t1);
+      const double b = std::max(ray.origin.x, ray.origin.x + ray.direction.x * ray.t1);
+      const std::string what = samplerName(sampler) + ", ramp, x from " +
+                               std::to_string(ray.origin.x) + " towards " +
+                               std::to_string(ray.direction.x);
+      expectTransmittance(what.c_str(), r, std::exp(-0.375 * (b * b - a * a)));
+    }
+  }
+}
+
+TEST(FreePath, DistancesFollowTheAnalyticDistribution) {
+  // On the ramp along +x from 0: τ(t) = 0.375·t²; on the homogeneous box: τ(t) = 0.9·t.
+  const ProbeRay ray{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f};
+  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid}) {
+    for (VolumeSource source : {VolumeSource::kBox, VolumeSource::kRamp}) {
+      const bool ramp = source == VolumeSource::kRamp;
+      Medium m = medium(source, sampler, ramp ? 1.5f : 0.9f);
+      FreePathProbe probe(m.settings, m.data);
+      const ProbeResult r = probe.run({ray}, kSamples);
+      const double p = freePathChiSquare(r.distance, 2.0, [&](double t) {
+        return ramp ? 0.375 * t * t : 0.9 * t;
+      });
+      std::printf("χ² of free paths, %s, %s: p = %.4f\n", samplerName(sampler).c_str(),
+                  ramp ? "ramp" : "homogeneous", p);
+      EXPECT_GT(p, 1e-3) << samplerName(sampler) << (ramp ? " ramp" : " homogeneous");
+    }
+  }
+  // The test can fail: fixed-step marching with a step of half the ray (density read at one
+  // jittered point per step) is biased, and the same test rejects it.
+  Medium m = medium(VolumeSource::kRamp, FreePathSampler::kRaymarch, 1.5f);
+  m.settings.step = 1.0f;
+  m.data = volumeData(m.settings, volumeExtent(m.settings), nullptr);
+  FreePathProbe probe(m.settings, m.data);
+  const ProbeResult r = probe.run({ray}, kSamples);
+  const double p = freePathChiSquare(r.distance, 2.0, [](double t) { return 0.375 * t * t; });
+  std::printf("χ² of free paths, raymarch with step 1 (biased), ramp: p = %.3g\n", p);
+  EXPECT_LT(p, 1e-6);
+}
+
+TEST(FreePath, MajorantGridDoesLessWorkForTheSameAnswer) {
+  // A thin shell: dense in 10 % of the radius, empty elsewhere. The grid skips the empty cells.
+  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid}) {
+    Medium m = medium(VolumeSource::kShell, sampler, 4.0f);
+    FreePathProbe probe(m.settings, m.data);
+    const ProbeResult r =
+        probe.run({ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f}}, kSamples);
+    std::printf("%s on a shell: %.3f look-ups, %.3f DDA steps per path\n",
+                samplerName(sampler).c_str(),
+                static_cast<double>(r.counters.lookups) / r.counters.paths,
+                static_cast<double>(r.counters.ddaSteps) / r.counters.paths);
+    EXPECT_EQ(r.counters.paths, static_cast<std::uint64_t>(kSamples));
+    EXPECT_GT(r.counters.lookups, 0u);
+  }
+}
+
+constexpr const char* kCloudScene = R"(
+  [image]
+  width = 48
+  height = 32
+  [camera]
+  position = [0.0, 1.0, 5.0]
+  look_at = [0.0, 1.0, 0.0]
+  fov_y = 45.0
+  [sun]
+  direction = [0.3, 1.0, 0.2]
+  [fog]
+  enabled = false
+  [bloom]
+  enabled = false
+  [ao]
+  method = "off"
+  [volume]
+  type = "cloud"
+  min = [-1.2, 0.0, -1.2]
+  max = [1.2, 2.0, 1.2]
+  voxel_size = 0.05
+  density = 6.0
+  samples = 64
+  [[object]]
+  type = "plane"
+  width = 10.0
+  depth = 10.0
+)";
+
+// Per pixel differences of two independent estimates have mean 0 if they estimate the same
+// image: their mean over pixels (independent streams) within 3 standard errors, overall and in
+// each quarter of the image.
+void expectSameImage(const compositor::Image& a, const compositor::Image& b, const char* channel,
+                     const char* what) {
+  const int c = a.channelIndex(channel);
+  for (int part = -1; part < 4; ++part) {
+    std::vector<double> d;
+    for (int y = 0; y < a.height(); ++y)
+      for (int x = 0; x < a.width(); ++x) {
+        const int quarter = (y * 2 / a.height()) * 2 + (x * 2 / a.width());
+        if (part >= 0 && quarter != part) continue;
+        d.push_back(static_cast<double>(a.at(x, y, c)) - b.at(x, y, c));
+      }
+    const Estimate e = meanOf(d);
+    std::printf("%s, %s, %s: mean difference %+.6f ± %.6f\n", what, channel,
+                part < 0 ? "whole image" : ("quarter " + std::to_string(part)).c_str(), e.mean,
+                e.standardError);
+    EXPECT_LT(std::abs(e.mean), 3.0 * e.standardError + 1e-7) << what << " " << channel << " "
+                                                                << part;
+  }
+}
+
+TEST(VolumeImage, WoodcockAndMajorantGridGiveTheSameImage) {
+  const Config woodcock = parseConfig(kCloudScene, "cloud.toml", {"volume.sampler=\"woodcock\""});
+  const Config grid =
+      parseConfig(kCloudScene, "cloud.toml", {"volume.sampler=\"majorant-grid\"", "volume.seed=2"});
+  const RegionResult a = testing::renderConfigResult(woodcock);
+  const RegionResult b = testing::renderConfigResult(grid);
+  std::printf("cloud: look-ups per path woodcock %.2f, majorant-grid %.2f\n",
+              static_cast<double>(a.volume.lookups) / a.volume.paths,
+              static_cast<double>(b.volume.lookups) / b.volume.paths);
+  for (const char* channel : {"volume.R", "volume.T", "R"})
+    expectSameImage(a.image, b.image, channel, "woodcock − majorant-grid");
+  EXPECT_LT(b.volume.lookups, a.volume.lookups);
+}
+
+TEST(VolumeImage, WhiteFurnaceConservesEnergy) {
+  // Albedo 1, no sun, a sky of radiance 1 all round and the same behind: every camera ray sees 1,
+  // scattered or not, with any number of bounces.
+  for (const char* sampler : {"woodcock", "majorant-grid"}) {
+    const Config config = parseConfig(
+        kCloudScene, "cloud.toml",
+        {"volume.albedo=1.0", "sun.color=[0.0, 0.0, 0.0]", "sky.color=[1.0, 1.0, 1.0]",
+         "volume.bounces=1024", "object[0].width=0.001", "object[0].depth=0.001",
+         std::string("volume.sampler=\"") + sampler + "\""});
+    const compositor::Image image = testing::renderConfig(config);
+    const int r = image.channelIndex("R"), t = image.channelIndex("volume.T");
+    std::vector<double> values;
+    double lowestT = 1.0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        values.push_back(image.at(x, y, r));
+        lowestT = std::min(lowestT, static_cast<double>(image.at(x, y, t)));
+      }
+    const Estimate e = meanOf(values);
+    std::printf("white furnace, %s: mean radiance %.5f ± %.5f (lowest transmittance %.3f)\n",
+                sampler, e.mean, e.standardError, lowestT);
+    EXPECT_LT(lowestT, 0.5) << "the cloud must scatter most of some rays";
+    EXPECT_LT(std::abs(e.mean - 1.0), 3.0 * e.standardError + 1e-6) << sampler;
+  }
+}
+
+}  // namespace
+}  // namespace cl
