@@ -142,7 +142,7 @@ int runRender(const mpi::Communicator& world, Options options) {
   if (extent) {
     const Bounds brick = brickBounds(tree, world.rank());
     volume = mpi::collectively(
-        world, [&] { return volumeData(config.volume, *extent, bricks ? &brick : nullptr); });
+        world, [&] { return volumeData(config.volume, *extent, bricks ? &brick : nullptr, world.rank()); });
     spdlog::info("volume: {} voxels in this rank's block ({}×{}×{}), sampler {}", 
                  volume->block.values.size(), volume->block.size.x, volume->block.size.y,
                  volume->block.size.z, samplerName(config.volume.sampler));

@@ -75,7 +75,7 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   b.boxHi = glm::vec4(data.traced.hi, settings.extinction * globalMax);
   b.albedo = glm::vec4(settings.albedo, settings.g);
   b.emission = glm::vec4(settings.emission, settings.step > 0.0f ? settings.step : v.voxelSize);
-  b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 : 0);
+  b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 + data.brick : 0);
   b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
   float depthSpan = 1.0f;
   b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, depthSpan);

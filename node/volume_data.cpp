@@ -5,10 +5,11 @@
 namespace cl {
 
 VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
-                      const Bounds* brick) {
+                      const Bounds* brick, int brickIndex) {
   VolumeData v;
   v.whole = extent.bounds;
   v.brickMode = brick != nullptr;
+  v.brick = brickIndex;
   v.traced = brick ? intersect(*brick, extent.bounds) : extent.bounds;
   if (v.traced.empty()) {
     v.traced = Bounds{v.whole.lo, v.whole.lo};

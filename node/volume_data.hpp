@@ -10,12 +10,13 @@ struct VolumeData {
   Bounds traced;  // volume ∩ brick (all of the volume in tile mode); empty-volume: a point
   Bounds whole;
   bool brickMode = false;
+  int brick = 0;  // brick mode: which brick (its random streams are its own)
 };
 
 // `brick` null: tile mode, the whole volume. A brick that the volume misses gets a box of no
 // volume (a point) and one voxel of nothing, so that it still takes part in the collectives.
 // Throws InputError for a bad file (loadVolumeBlock).
 [[nodiscard]] VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
-                                    const Bounds* brick);
+                                    const Bounds* brick, int brickIndex = 0);
 
 }  // namespace cl

@@ -48,7 +48,7 @@ struct alignas(16) VolumeBlock {
   glm::vec4 boxHi{0.0f};         // w: the global majorant σ̄ (extinction units)
   glm::vec4 albedo{0.0f};        // rgb: single-scattering albedo; w: HG g
   glm::vec4 emission{0.0f};      // rgb: emission; w: raymarch step (world)
-  glm::ivec4 cells{0};           // xyz: majorant cells; w: 1 in brick mode
+  glm::ivec4 cells{0};           // xyz: majorant cells; w: 0 tile mode, 1 + brick in brick mode
   glm::ivec4 counts{0};          // x: max bounces, y: seed, z: first sample of the batch, w: batch
   glm::mat4 lightMap{1.0f};      // world → light-map texture coordinates [0, 1]³
   glm::vec4 lightStep{0.0f};     // x: quadrature step of the light map (world); y: its depth span

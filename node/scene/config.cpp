@@ -156,25 +156,25 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   VolumeSettings v;
   v.source = volumeSourceFromName(r.string("volume.type", volumeSourceName(v.source),
                                            {"none", "file", "box", "ramp", "shell", "cloud"}));
-  if (!v.enabled()) return v;
-  if (v.source == VolumeSource::kFile) {
+  // Every key is read (and checked) whatever the type, so that `--set volume.type="none"` turns a
+  // configured volume off without making its other keys unknown.
+  if (v.source == VolumeSource::kFile || r.has("volume.file")) {
     const std::string file = r.string("volume.file", std::nullopt);
     if (file.empty()) r.fail("volume.file", "must not be empty");
     const std::filesystem::path path(file);
     v.file = (path.is_absolute() ? path : baseDir / path).lexically_normal().string();
-    v.grid = r.string("volume.grid", v.grid);
-    if (v.grid.empty()) r.fail("volume.grid", "must not be empty");
-  } else {
-    v.lo = r.vec3("volume.min", v.lo, -kBig, kBig);
-    v.hi = r.vec3("volume.max", v.hi, -kBig, kBig);
-    for (int a = 0; a < 3; ++a)
-      if (!(v.hi[a] > v.lo[a])) r.fail("volume.max", "must exceed volume.min on every axis");
-    const glm::vec3 extent = v.hi - v.lo;
-    const float longest = std::max({extent.x, extent.y, extent.z});
-    v.voxelSize = static_cast<float>(
-        r.real("volume.voxel_size", longest / 64.0f, longest / 1024.0, longest, true));
-    v.density = static_cast<float>(r.real("volume.density", v.density, 0.0, 1e6));
   }
+  v.grid = r.string("volume.grid", v.grid);
+  if (v.grid.empty()) r.fail("volume.grid", "must not be empty");
+  v.lo = r.vec3("volume.min", v.lo, -kBig, kBig);
+  v.hi = r.vec3("volume.max", v.hi, -kBig, kBig);
+  for (int a = 0; a < 3; ++a)
+    if (!(v.hi[a] > v.lo[a])) r.fail("volume.max", "must exceed volume.min on every axis");
+  const glm::vec3 extent = v.hi - v.lo;
+  const float longest = std::max({extent.x, extent.y, extent.z});
+  v.voxelSize = static_cast<float>(
+      r.real("volume.voxel_size", longest / 64.0f, longest / 1024.0, longest, true));
+  v.density = static_cast<float>(r.real("volume.density", v.density, 0.0, 1e6));
   v.extinction = static_cast<float>(r.real("volume.extinction", v.extinction, 0.0, 1e6));
   v.albedo = r.scalarOrVec3("volume.albedo", v.albedo, 0.0f, 1.0f, false);
   v.g = static_cast<float>(r.real("volume.g", v.g, -0.99, 0.99));

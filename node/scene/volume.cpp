@@ -100,11 +100,16 @@ openvdb::FloatGrid::Ptr proceduralGrid(ProceduralVolume kind, const Bounds& boun
             v = r > 0.85f && r < 0.95f ? density : 0.0f;
             break;
           }
-          case ProceduralVolume::kCloud: {  // fBm, four octaves, fading out towards the edge
+          case ProceduralVolume::kCloud: {
+            // fBm, four octaves, above a threshold that falls towards the centre, inside an
+            // ellipsoid window that reaches 0 before the box's faces (no straight edges).
             float n = 0.0f, amplitude = 0.5f, frequency = 2.0f;
             for (int o = 0; o < 4; ++o, amplitude *= 0.5f, frequency *= 2.0f)
               n += amplitude * valueNoise(q * frequency + glm::vec3(17.0f * o));
-            v = density * std::max(0.0f, n - 0.35f + 0.5f * (1.0f - glm::length(q))) * 2.0f;
+            const float r = glm::length(q);
+            float window = std::clamp((0.95f - r) / 0.5f, 0.0f, 1.0f);
+            window = window * window * (3.0f - 2.0f * window);
+            v = density * 3.0f * std::max(0.0f, n - 0.55f + 0.35f * window) * window;
             break;
           }
         }

@@ -9,7 +9,7 @@ layout(std140, binding = 4) uniform VolumeParams {
   vec4 boxHi;         // w: the global majorant σ̄ of the box (extinction units)
   vec4 albedo;        // rgb: single-scattering albedo, w: HG g
   vec4 emission;      // rgb: emission, w: raymarch step (world)
-  ivec4 cells;        // xyz: majorant cells, w: 1 in brick mode
+  ivec4 cells;        // xyz: majorant cells, w: 0 in tile mode, 1 + brick in brick mode
   ivec4 counts;       // x: max bounces, y: seed, z: first sample of this batch, w: batch size
   mat4 lightMap;      // world → light-map texture coordinates [0, 1]³
   vec4 lightStep;     // x: the light map's quadrature step (world), y: its depth span (world)

@@ -34,7 +34,7 @@ float sunTransmittance(vec3 x, inout Rng rng) {
   vec3 s = frame.sunDirection.xyz;
   vec2 seg = clipToBox(x, s, 0.0, kNoCollision);
   float T = transmittance(x, s, seg.x, seg.y, rng);
-  if (vol.cells.w == 1) {
+  if (vol.cells.w > 0) {
     // The bricks between x and the sun: all bricks' optical depth up to x's depth along the
     // light, less this brick's own share (which ratio tracking has just covered exactly).
     vec3 uvw = (vol.lightMap * vec4(x, 1.0)).xyz;
@@ -62,7 +62,7 @@ vec3 radiance(vec3 o, vec3 d, vec2 seg, inout Rng rng) {
     float phase = henyeyGreenstein(dot(d, frame.sunDirection.xyz), vol.albedo.w);
     L += throughput * frame.sunIrradiance.rgb * phase * sunTransmittance(x, rng);
     ++bounces;
-    if (vol.cells.w == 1) break;
+    if (vol.cells.w > 0) break;
     if (bounces >= 3) {
       float q = max(max(throughput.r, throughput.g), throughput.b);
       if (next(rng) >= q) break;
@@ -92,7 +92,10 @@ void main() {
   int batch = vol.counts.w;
   if (seg.y > seg.x) {
     for (int k = 0; k < batch; ++k) {
-      Rng rng = makeRng(uvec4(pixel, vol.counts.z + k, vol.counts.y));
+      // Streams per pixel, sample and brick: the bricks' estimates of one pixel are independent,
+      // so the expectation of their over-composite is the composite of their expectations.
+      uint sampleKey = uint(vol.counts.z + k) | (uint(vol.cells.w) << 20);
+      Rng rng = makeRng(uvec4(pixel, sampleKey, vol.counts.y));
       acc.a += transmittance(eye, dir, seg.x, seg.y, rng);
       acc.rgb += radiance(eye, dir, seg, rng);
     }
