@@ -14,6 +14,11 @@ struct BandWithHalo {
   Fragment pixels;  // rows.width × rows.height
 };
 
+// Collective: the full-width rows `wanted` of the frame (empty: none) from the ranks that own
+// them in `part` (as composite() left it) — e.g. another composite's bands.
+[[nodiscard]] BandWithHalo fetchRows(const mpi::Communicator& comm, const Composited& part,
+                                     const Region& wanted);
+
 // Collective. `part` as composite() left it (bands of whole rows); `height` the frame's. A rank
 // that owns nothing gets an empty result.
 [[nodiscard]] BandWithHalo exchangeHalo(const mpi::Communicator& comm, const Composited& part,

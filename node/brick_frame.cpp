@@ -35,8 +35,14 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   // 2. G-buffer of this brick over the whole frame, 3. depth-composited into owned bands.
   compositor::Fragment gbuffer = renderer.renderGBufferFragment();
   laps.lap("gbuffer", true);
+  // The plan fixed once (auto picks by the bytes): the volume's composite below runs the same.
+  const compositor::Plan plan = compositor::planComposite(
+      comm.size(), config.compositor, gbuffer.pixelCount() * gbuffer.layout().pixelBytes());
+  compositor::CompositeSettings settings = config.compositor;
+  settings.strategy = plan.strategy;
+  if (plan.strategy == compositor::Strategy::kRadixK) settings.radixFactors = plan.factors;
   const compositor::Composited band = compositor::composite(
-      comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, config.compositor);
+      comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, settings);
   laps.lap("composite", false);
   out.compositePlan = band.stats.plan;
   out.compositeBytes = band.stats.bytesSent;
@@ -68,9 +74,11 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
     const glm::vec3 eye = config.camera.position;
     const compositor::Composited joined =
         compositor::composite(comm, std::move(part), compositor::Operator::kOver,
-                              tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
-    CL_CHECK(joined.owned == band.owned);
-    composeVolume(shaded, joined.pixels, 0);
+                              tree.frontToBack({eye.x, eye.y, eye.z}), settings);
+    // The over-composite's bands follow the brick order, not the ranks: its rows for this
+    // rank's band from their owners.
+    const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);
+    if (!band.owned.empty()) composeVolume(shaded, rows.pixels, 0);
     out.compositeBytes += joined.stats.bytesSent;
     laps.lap("volume-composite", false);
   }

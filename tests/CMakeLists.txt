@@ -62,6 +62,7 @@ endforeach()
 # One launch on 4 ranks renders with sub-communicators of 1, 2, 3 and 4 ranks.
 clusterlight_mpi_test(mpi.tile_invariance.n4 4 "TileInvariance.*" 300)
 clusterlight_mpi_test(mpi.brick_invariance.n4 4 "BrickInvariance.*" 600)
+clusterlight_mpi_test(mpi.volume_brick_invariance.n3 3 "VolumeBrickInvariance.*" 300)
 
 # --- the executable end to end: exit statuses, messages, files -------------------------------------
 add_executable(exr_equal tools/exr_equal.cpp)

@@ -1,6 +1,7 @@
 // The design's invariant: N ranks give the one-rank image — in tile mode bit for bit, every channel
-// (colour, depth, normal, albedo, ao, transfer) of the default scene at a size no rank count
-// divides, for every ambient method (its samples read across tile and band borders: the halo).
+// (colour, depth, normal, albedo, ao, transfer, volume) of the default scene at a size no rank
+// count divides, for every ambient method (its samples read across tile and band borders: the
+// halo); in brick mode exactly for the surfaces, and within the Monte Carlo error for the volume.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "node/frame.hpp"
 #include "node/output.hpp"
 #include "node/scene/scene.hpp"
+#include "node/volume_data.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
 namespace cl {
@@ -46,8 +48,12 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
         parseConfig(defaultConfigText(), kDefaultConfigName,
                     {"image.width=203", "image.height=157", "sun.shadow_map_size=1024",
                      std::string("ao.method=\"") + method + "\""});
-    const Scene scene = buildScene(config);
-    Renderer renderer(config, scene, scene.bounds);
+    // The whole volume on every rank, as in tile mode.
+    Scene scene = buildScene(config);
+    const VolumeExtent extent = volumeExtent(config.volume);
+    scene.bounds.extend(extent.bounds);
+    const VolumeData volume = volumeData(config.volume, extent, nullptr);
+    Renderer renderer(config, scene, scene.bounds, &volume);
 
     compositor::Image reference;
     double referenceLogAverage = 0.0;
@@ -79,16 +85,18 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
     }
     if (world.rank() == 0) {
       // The image has substance: sky, surfaces, and occluded corners in the ao channel.
-      int sky = 0, surface = 0, occluded = 0;
-      const int ao = reference.channelIndex("ao");
+      int sky = 0, surface = 0, occluded = 0, cloud = 0;
+      const int ao = reference.channelIndex("ao"), t = reference.channelIndex("volume.T");
       for (int y = 0; y < reference.height(); ++y)
         for (int x = 0; x < reference.width(); ++x) {
           (std::isinf(reference.at(x, y, 4)) ? sky : surface)++;
           occluded += reference.at(x, y, ao) < 0.8f;
+          cloud += reference.at(x, y, t) < 0.9f;
         }
       EXPECT_GT(sky, 1000);
       EXPECT_GT(surface, 10000);
       EXPECT_GT(occluded, 100) << method;
+      EXPECT_GT(cloud, 200) << "the cloud must be in view";
     }
   }
 }
@@ -104,7 +112,7 @@ namespace {
 // that differs must be such a tie (the two depths within 1e-5 relative), and they are counted.
 // The ambient pass reads a halo of the composited G-buffer from neighbouring bands, so a depth tie
 // would also change the AO of pixels around it: the count of ties must be 0 for the rest to be
-// compared exactly, and on this scene it is.
+// compared exactly, and on this scene it is. Without the volume (the next test is its own).
 TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
   const mpi::Communicator world = mpi::Communicator::world();
   (void)testing::MpiGlEnvironment::context();
@@ -112,7 +120,8 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
     const Config config =
         parseConfig(defaultConfigText(), kDefaultConfigName,
                     {"image.width=203", "image.height=157", "sun.shadow_map_size=1024",
-                     "render.mode=\"bricks\"", std::string("ao.method=\"") + method + "\""});
+                     "render.mode=\"bricks\"", "volume.type=\"none\"",
+                     std::string("ao.method=\"") + method + "\""});
     const Scene scene = buildScene(config);
     compositor::Image reference;
     {
@@ -133,10 +142,11 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
         if (!comm.valid()) continue;
         Config c = config;
         c.compositor.strategy = strategy;
-        const Scene brick = brickScene(scene, brickTree(scene, n), comm.rank());
+        const mpi::KdTree tree = brickTree(scene, n);
+        const Scene brick = brickScene(scene, tree, comm.rank());
         EXPECT_LT(brick.triangleCount(), scene.triangleCount());
         Renderer renderer(c, brick, scene.bounds);
-        const FrameResult frame = renderBrickFrame(comm, renderer, c);
+        const FrameResult frame = renderBrickFrame(comm, renderer, c, tree);
         if (comm.rank() != 0) continue;
         std::size_t differing = 0, ties = 0;
         for (int y = 0; y < reference.height(); ++y)
@@ -161,6 +171,95 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
         EXPECT_EQ(differing, 0u) << label << ": pixels that differ from 1 rank";
         std::printf("bricks, %s: %zu pixels differ from 1 rank (%s), %zu depth ties\n",
                     label.c_str(), differing, frame.compositePlan.c_str(), ties);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cl
+
+namespace cl {
+namespace {
+
+struct Estimate {
+  double mean = 0.0, standardError = 0.0;
+};
+
+Estimate meanOf(const std::vector<double>& v) {
+  double sum = 0.0, sq = 0.0;
+  for (double x : v) sum += x, sq += x * x;
+  const double n = static_cast<double>(v.size());
+  const double mean = sum / n;
+  return {mean, std::sqrt(std::max(sq / n - mean * mean, 0.0) / (n - 1.0))};
+}
+
+// Brick mode's volume: each rank traces its brick's part of the cloud (single scattering, the sun
+// across the other bricks through the summed light map), joined with over in front-to-back order.
+// Against one rank in brick mode (the whole cloud, exact single scattering): the per-pixel
+// differences of the two independent estimates must have mean 0 within 3 standard errors, over
+// the pixels the cloud covers and over each of its halves.
+TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
+  const mpi::Communicator world = mpi::Communicator::world();
+  (void)testing::MpiGlEnvironment::context();
+  const Config config = parseConfig(
+      defaultConfigText(), kDefaultConfigName,
+      {"image.width=240", "image.height=135", "sun.shadow_map_size=1024", "render.mode=\"bricks\"",
+       "volume.samples=64", "ao.method=\"off\"", "fog.enabled=false"});
+  Scene scene = buildScene(config);
+  const VolumeExtent extent = volumeExtent(config.volume);
+  scene.bounds.extend(extent.bounds);
+  auto render = [&](const mpi::Communicator& comm) {
+    const mpi::KdTree tree = brickTree(scene, comm.size(), &extent.bounds);
+    const Scene brick = brickScene(scene, tree, comm.rank());
+    const Bounds box = brickBounds(tree, comm.rank());
+    const VolumeData volume = volumeData(config.volume, extent, &box, comm.rank());
+    // The bricks split the cloud: every rank holds a part of it.
+    const int tracing = comm.allreduce(volume.traced.hi.x > volume.traced.lo.x ? 1 : 0,
+                                       mpi::ReduceOp::kSum);
+    EXPECT_EQ(tracing, comm.size());
+    Renderer renderer(config, brick, scene.bounds, &volume);
+    return renderBrickFrame(comm, renderer, config, tree).image;
+  };
+  compositor::Image reference;
+  {
+    const mpi::Communicator one = testing::firstRanks(world, 1);
+    if (one.valid()) reference = render(one);
+  }
+  for (int n = 2; n <= std::min(world.size(), 3); ++n) {
+    const mpi::Communicator comm = testing::firstRanks(world, n);
+    if (!comm.valid()) continue;
+    const compositor::Image image = render(comm);
+    if (comm.rank() != 0) continue;
+    // The cloud's pixels, and the middle of their columns (the halves: the bricks split it).
+    const int t = reference.channelIndex("volume.T");
+    int x0 = reference.width(), x1 = 0;
+    auto inCloud = [&](int x, int y) {
+      return reference.at(x, y, t) < 0.99f || image.at(x, y, t) < 0.99f;
+    };
+    for (int y = 0; y < reference.height(); ++y)
+      for (int x = 0; x < reference.width(); ++x)
+        if (inCloud(x, y)) x0 = std::min(x0, x), x1 = std::max(x1, x);
+    const int middle = (x0 + x1) / 2;
+    for (const char* channel : {"volume.R", "volume.B", "volume.T", "G"}) {
+      const int c = reference.channelIndex(channel);
+      for (int half = -1; half < 2; ++half) {
+        std::vector<double> d;
+        for (int y = 0; y < reference.height(); ++y)
+          for (int x = 0; x < reference.width(); ++x) {
+            if (!inCloud(x, y)) continue;
+            if (half >= 0 && (x > middle) != (half == 1)) continue;
+            d.push_back(static_cast<double>(image.at(x, y, c)) - reference.at(x, y, c));
+          }
+        // No ASSERT: the other ranks go on to the next collective.
+        EXPECT_GT(d.size(), 100u) << "the cloud must cover enough of the image";
+        if (d.size() < 3) continue;
+        const Estimate e = meanOf(d);
+        std::printf("bricks, %d ranks, %s, %s: mean difference from 1 rank %+.6f ± %.6f over %zu "
+                    "pixels\n",
+                    n, channel, half < 0 ? "cloud" : (half == 0 ? "left half" : "right half"),
+                    e.mean, e.standardError, d.size());
+        EXPECT_LT(std::abs(e.mean), 3.0 * e.standardError) << n << " ranks, " << channel;
       }
     }
   }
