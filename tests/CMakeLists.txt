@@ -68,6 +68,9 @@ clusterlight_mpi_test(mpi.volume_brick_invariance.n3 3 "VolumeBrickInvariance.*"
 add_executable(exr_equal tools/exr_equal.cpp)
 target_link_libraries(exr_equal PRIVATE OpenImageIO::OpenImageIO clusterlight_warnings)
 
+add_executable(make_test_volumes tools/make_test_volumes.cpp)
+target_link_libraries(make_test_volumes PRIVATE clusterlight_node OpenVDB::openvdb clusterlight_warnings)
+
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
 file(MAKE_DIRECTORY ${CLI_OUT})
 set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -152,9 +155,46 @@ foreach(n 1 2)
   clusterlight_cli_test(cli.bad_ao_method.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set ao.method="ssao" -o ${out} EXPECT_STDERR "ao.method: 'ssao' is not one of"
     ONCE NO_FILES ${out} ${pngout})
+  # Volumes: each message names the file and the grid, on every rank.
+  set(vdb ${CLI_OUT}/volumes)
+  foreach(case "missing|${vdb}/no_such.vdb|density|no_such.vdb: volume file not found"
+                "no_grid|${vdb}/cloud.vdb|smoke|cloud.vdb: no grid named 'smoke'"
+                "wrong_type|${vdb}/vector.vdb|density|vector.vdb: grid 'density' is vec3s, not float"
+                "nan|${vdb}/nan.vdb|density|nan.vdb: grid 'density' has density nan at voxel [(]3, 4, 5[)]"
+                "negative|${vdb}/negative.vdb|density|negative.vdb: grid 'density' has density -0.5")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 label)
+    list(GET parts 1 file)
+    list(GET parts 2 grid)
+    list(GET parts 3 message)
+    clusterlight_cli_test(cli.bad_volume_${label}.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 20
+      ARGS render --set volume.type="file" --set volume.file="${file}" --set volume.grid="${grid}"
+           -o ${out}
+      EXPECT_STDERR "${message}" NO_FILES ${out} ${pngout})
+    set_tests_properties(cli.bad_volume_${label}.n${n} PROPERTIES FIXTURES_REQUIRED test_volumes)
+  endforeach()
+  clusterlight_cli_test(cli.bad_volume_sampler.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set volume.sampler="delta" -o ${out}
+    EXPECT_STDERR "volume.sampler: 'delta' is not one of" ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.bad_volume_albedo.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set volume.albedo=1.5 -o ${out}
+    EXPECT_STDERR "volume.albedo: 1.5 is out of range" ONCE NO_FILES ${out} ${pngout})
   clusterlight_cli_test(cli.reference_bad_config.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS reference ao --set ao.radius=-1 -o ${CLI_OUT}/ref_bad.exr EXPECT_STDERR "ao.radius: -1 is out of range" ONCE
     NO_FILES ${CLI_OUT}/ref_bad.exr)
+endforeach()
+
+# The test volumes (good and bad OpenVDB files) for the CLI tests.
+add_test(NAME cli.make_test_volumes COMMAND make_test_volumes ${CLI_OUT}/volumes)
+set_tests_properties(cli.make_test_volumes PROPERTIES FIXTURES_SETUP test_volumes TIMEOUT 60)
+# A volume from a file, rendered on 2 ranks in tile and brick mode.
+foreach(mode tiles bricks)
+  clusterlight_cli_test(cli.render_vdb_${mode}.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
+    ARGS render --mode ${mode} --set image.width=160 --set image.height=90
+         --set volume.type="file" --set volume.file="${CLI_OUT}/volumes/cloud.vdb"
+         -o ${CLI_OUT}/vdb_${mode}.exr --stats ${CLI_OUT}/vdb_${mode}.json
+    EXPECT_STDOUT "wrote .*vdb_${mode}.exr" FILES ${CLI_OUT}/vdb_${mode}.exr)
+  set_tests_properties(cli.render_vdb_${mode}.n2 PROPERTIES FIXTURES_REQUIRED test_volumes)
 endforeach()
 
 # The Embree reference end to end, rows split over 2 ranks.
@@ -181,16 +221,23 @@ add_test(NAME cli.render_default.1_vs_3_ranks
          COMMAND exr_equal ${CLI_OUT}/default_n1.exr ${CLI_OUT}/default_n3.exr)
 set_tests_properties(cli.render_default.1_vs_3_ranks PROPERTIES
                      FIXTURES_REQUIRED "render_default_n1;render_default_n3" TIMEOUT 30)
-# Brick mode through the CLI: 4 ranks with binary swap give the 1-rank tile image.
+# Brick mode through the CLI: 4 ranks with binary swap give the 1-rank tile image of the surfaces
+# (the volume in brick mode is single scattering, its own test: mpi.volume_brick_invariance).
+clusterlight_cli_test(cli.render_surfaces.n1 RANKS 1 EXPECT_EXIT 0 MAX_SECONDS 120
+  ARGS render --set volume.type="none" --set image.width=203 --set image.height=157
+       -o ${CLI_OUT}/surfaces_n1.exr
+  EXPECT_STDOUT "wrote .*surfaces_n1.exr" FILES ${CLI_OUT}/surfaces_n1.exr)
+set_tests_properties(cli.render_surfaces.n1 PROPERTIES FIXTURES_SETUP render_surfaces_n1)
 clusterlight_cli_test(cli.render_bricks.n4 RANKS 4 EXPECT_EXIT 0 MAX_SECONDS 120
-  ARGS render --mode bricks --strategy binary-swap --set image.width=203 --set image.height=157
+  ARGS render --mode bricks --strategy binary-swap --set volume.type="none"
+       --set image.width=203 --set image.height=157
        -o ${CLI_OUT}/bricks_n4.exr --stats ${CLI_OUT}/bricks_n4.json
   EXPECT_STDOUT "bricks mode" FILES ${CLI_OUT}/bricks_n4.exr ${CLI_OUT}/bricks_n4.json)
 set_tests_properties(cli.render_bricks.n4 PROPERTIES FIXTURES_SETUP render_bricks_n4)
 add_test(NAME cli.render_bricks.4_vs_1_rank
-         COMMAND exr_equal ${CLI_OUT}/default_n1.exr ${CLI_OUT}/bricks_n4.exr)
+         COMMAND exr_equal ${CLI_OUT}/surfaces_n1.exr ${CLI_OUT}/bricks_n4.exr)
 set_tests_properties(cli.render_bricks.4_vs_1_rank PROPERTIES
-                     FIXTURES_REQUIRED "render_default_n1;render_bricks_n4" TIMEOUT 30)
+                     FIXTURES_REQUIRED "render_surfaces_n1;render_bricks_n4" TIMEOUT 30)
 clusterlight_cli_test(cli.render_mesh.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
   ARGS render ${DATA}/small_mesh.toml -o ${CLI_OUT}/mesh.exr
   FILES ${CLI_OUT}/mesh.exr ${CLI_OUT}/mesh.png)

@@ -198,12 +198,12 @@ DenseVolume readVdbBlock(const std::string& path, const std::string& gridName, c
   openvdb::io::File file(path);
   openGridFile(path, gridName, file);
   try {
-    // Only the clip box grown by the ghost layer (and a voxel for rounding) is read from the
-    // file: the grid's transform, from its metadata, gives the voxel size for that margin.
-    const double margin = (ghost + 1) * file.readGridMetadata(gridName)->transform().voxelSize()[0];
-    base = file.readGrid(gridName,
-                         openvdb::BBoxd(openvdb::Vec3d(clip.lo.x, clip.lo.y, clip.lo.z) - margin,
-                                        openvdb::Vec3d(clip.hi.x, clip.hi.y, clip.hi.z) + margin));
+    // The file is opened with delayed loading (File::open's default): readGrid reads the tree's
+    // topology, and a leaf's voxel values only when the block below first touches it — so only
+    // the clip box (plus the ghost layer) is read. Not readGrid(name, bbox): its clipped read
+    // replaces non-finite values (a NaN came back as its neighbours' 1.0), which must be
+    // reported, not hidden.
+    base = file.readGrid(gridName);
     file.close();
   } catch (const openvdb::Exception& e) {
     throw InputError(path + ": cannot read the OpenVDB file (" + e.what() + ")");
