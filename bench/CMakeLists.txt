@@ -12,3 +12,6 @@ target_compile_definitions(ao_quality PRIVATE CLUSTERLIGHT_SOURCE_DIR="${PROJECT
 
 add_executable(post post.cpp)
 target_link_libraries(post PRIVATE clusterlight_node clusterlight_warnings)
+
+add_executable(freepath freepath.cpp)
+target_link_libraries(freepath PRIVATE clusterlight_node clusterlight_warnings)

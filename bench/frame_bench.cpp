@@ -16,6 +16,7 @@
 #include "node/gl/egl_context.hpp"
 #include "node/memory.hpp"
 #include "node/scene/scene.hpp"
+#include "node/volume_data.hpp"
 
 using cl::bench::median;
 using cl::bench::pointToPointSeconds;
@@ -36,8 +37,12 @@ int main(int argc, char** argv) {
     const cl::Config config =
         cl::parseConfig(cl::defaultConfigText(), cl::kDefaultConfigName,
                         {"image.width=" + std::to_string(w), "image.height=" + std::to_string(h)});
-    const cl::Scene scene = cl::buildScene(config);
-    cl::Renderer renderer(config, scene, scene.bounds);
+    // The scene and its cloud, all of it on every rank (tile mode).
+    cl::Scene scene = cl::buildScene(config);
+    const cl::VolumeExtent extent = cl::volumeExtent(config.volume);
+    scene.bounds.extend(extent.bounds);
+    const cl::VolumeData volume = cl::volumeData(config.volume, extent, nullptr);
+    cl::Renderer renderer(config, scene, scene.bounds, &volume);
     std::map<std::string, std::vector<double>> times;
     std::vector<std::string> order;
     std::uint64_t bytes = 0;

@@ -41,9 +41,9 @@ struct MajorantCost {
 [[nodiscard]] MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels,
                                         double opticalPerVoxel);
 
-// A DDA step costs about this fraction of a density look-up (a texel fetch of the majorant
-// against a filtered 3D fetch and the acceptance test).
-inline constexpr double kDdaStepCost = 0.5;
+// A DDA step costs about as much as a density look-up: bench/freepath's times on llvmpipe fit
+// t ≈ a·look-ups + b·steps with b/a ≈ 1.0 (README, "Free-path sampling").
+inline constexpr double kDdaStepCost = 1.0;
 
 // The cell size among 1, 2, 4, …, 64 voxels with the lowest modelled cost.
 [[nodiscard]] int chooseCellVoxels(const DenseVolume& volume, double opticalPerVoxel);

@@ -230,5 +230,44 @@ TEST(Config, FogBloomAndTonemapSettingsAndTheirErrors) {
   EXPECT_NE(errorOf("[tonemap]\nwhite = inf\n").find("tonemap.white"), std::string::npos);
 }
 
+TEST(Config, VolumeSettingsAndTheirErrors) {
+  const Config c = parseConfig(
+      "[volume]\ntype = \"cloud\"\nmin = [0, 0, 0]\nmax = [2, 1, 1]\ndensity = 3\n"
+      "albedo = [0.9, 0.8, 0.7]\ng = -0.2\nsampler = \"woodcock\"\nsamples = 8\nbounces = 1\n",
+      "v.toml");
+  EXPECT_TRUE(c.volume.enabled());
+  EXPECT_EQ(c.volume.source, VolumeSource::kCloud);
+  EXPECT_EQ(c.volume.sampler, FreePathSampler::kWoodcock);
+  EXPECT_FLOAT_EQ(c.volume.voxelSize, 2.0f / 64.0f);  // longest side / 64
+  EXPECT_FLOAT_EQ(c.volume.albedo.z, 0.7f);
+  EXPECT_EQ(c.volume.bounces, 1);
+  const Config f = parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n",
+                               "/data/scenes/v.toml");
+  EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config
+  EXPECT_EQ(f.volume.grid, "density");
+  EXPECT_FALSE(parseConfig("", "none.toml").volume.enabled());
+  // Turned off from the command line, its other keys still known (and checked).
+  EXPECT_FALSE(parseConfig("[volume]\ntype = \"box\"\ndensity = 2\n", "v.toml",
+                           {"volume.type=\"none\""})
+                   .volume.enabled());
+  EXPECT_NE(errorOf("[volume]\ntype = \"fog\"\n").find("volume.type: 'fog' is not one of"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"file\"\n").find("volume.file"), std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nmin = [0, 0, 0]\nmax = [1, 0, 1]\n")
+                .find("volume.max: must exceed volume.min"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nextinction = -1\n").find("volume.extinction"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ndensity = nan\n").find("volume.density"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nsamples = 0\n").find("volume.samples"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ng = 1\n").find("volume.g"), std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nmajorant_cell = -1\n").find("volume.majorant_cell"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ncolour = 1\n").find("volume.colour: unknown key"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace cl

@@ -4,6 +4,8 @@
 
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -126,6 +128,33 @@ TEST(Volume, BadFilesAreBadInput) {
       << message(garbage, "density");
   std::filesystem::remove(path);
   std::filesystem::remove(garbage);
+}
+
+TEST(Volume, CostModelPicksLargeCellsForUniformMediaAndSmallOnesForSparse) {
+  // Uniform: every cell's majorant is the density, so look-ups do not depend on the cell size
+  // and the fewest DDA steps win — the largest cell.
+  DenseVolume uniform;
+  uniform.size = glm::ivec3(64);
+  uniform.values.assign(64 * 64 * 64, 1.0f);
+  EXPECT_EQ(chooseCellVoxels(uniform, 0.05), 64);
+  const MajorantCost u4 = majorantCost(uniform, 4, 0.05), u16 = majorantCost(uniform, 16, 0.05);
+  EXPECT_NEAR(u4.lookups, u16.lookups, 1e-9);
+  EXPECT_GT(u4.cells, u16.cells);
+  // One dense voxel block in emptiness: the global majorant costs 100× the medium's depth, small
+  // cells skip the emptiness.
+  DenseVolume sparse = uniform;
+  std::fill(sparse.values.begin(), sparse.values.end(), 0.0f);
+  for (int k = 28; k < 36; ++k)
+    for (int j = 28; j < 36; ++j)
+      for (int i = 28; i < 36; ++i) sparse.values[(k * 64 + j) * 64 + i] = 100.0f;
+  const int cell = chooseCellVoxels(sparse, 0.05);
+  EXPECT_LE(cell, 8);
+  const MajorantCost global = majorantCost(sparse, 0, 0.05), grid = majorantCost(sparse, cell, 0.05);
+  std::printf("sparse block: global majorant %.3f look-ups per chord, %d-voxel cells %.3f (+%.1f "
+              "steps); the medium's own depth %.3f\n",
+              global.lookups, cell, grid.lookups, grid.cells, grid.mediumDepth);
+  EXPECT_GT(global.lookups, 10.0 * grid.lookups);
+  EXPECT_GE(grid.lookups, grid.mediumDepth);  // a majorant bounds the medium
 }
 
 }  // namespace
