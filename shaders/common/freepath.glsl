@@ -38,13 +38,15 @@ Dda ddaStart(vec3 o, vec3 d, float t) {
   return g;
 }
 
-// Steps into the next cell; false once the ray leaves the grid.
+// Steps into the next cell; false once the ray leaves the grid. Branchless: the axis of the
+// nearest crossing as a mask (no dynamic indexing of vector components).
 bool ddaAdvance(inout Dda g) {
-  int k = g.tMax.x < g.tMax.y ? (g.tMax.x < g.tMax.z ? 0 : 2) : (g.tMax.y < g.tMax.z ? 1 : 2);
-  g.cell[k] += g.stepDir[k];
-  g.tMax[k] += g.tDelta[k];
+  bvec3 axis = lessThanEqual(g.tMax, min(g.tMax.yzx, g.tMax.zxy));
+  axis = bvec3(axis.x, axis.y && !axis.x, axis.z && !axis.x && !axis.y);  // one axis on ties
+  g.cell += ivec3(axis) * g.stepDir;
+  g.tMax += vec3(axis) * g.tDelta;
   ++nDda;
-  return g.cell[k] >= 0 && g.cell[k] < vol.cells[k];
+  return all(greaterThanEqual(g.cell, ivec3(0))) && all(lessThan(g.cell, vol.cells.xyz));
 }
 
 float cellExit(Dda g) { return min(min(g.tMax.x, g.tMax.y), g.tMax.z); }
