@@ -98,8 +98,10 @@ std::vector<ProbeRay> chords(const Bounds& box, int count) {
   while (static_cast<int>(out.size()) < count) {
     const float z = 2 * uniform() - 1, phi = 6.2831853f * uniform();
     const float r = std::sqrt(std::max(0.0f, 1 - z * z));
-    const glm::vec3 o = c + 3.0f * glm::length(half) * glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
-    const glm::vec3 target = box.lo + glm::vec3(uniform(), uniform(), uniform()) * (box.hi - box.lo);
+    const glm::vec3 o =
+        c + 3.0f * glm::length(half) * glm::vec3(r * std::cos(phi), r * std::sin(phi), z);
+    const glm::vec3 target =
+        box.lo + glm::vec3(uniform(), uniform(), uniform()) * (box.hi - box.lo);
     const glm::vec3 d = glm::normalize(target - o);
     float t0 = 0.0f, t1 = 1e30f;
     for (int k = 0; k < 3; ++k) {
@@ -149,9 +151,10 @@ int main(int argc, char** argv) {
   std::ofstream csv(out / "freepath.csv");
   csv << "medium,sampler,cell_voxels,lookups_per_path,tentative_per_path,dda_per_path,"
          "tentative_per_real,ideal_tentative_per_real,ms,mean_transmittance\n";
-  std::printf("\n| medium | sampler | cell | look-ups/path | tentative/path | DDA steps/path | "
-              "tentative/real | ideal ∫m/∫σ | ms | look-ups ÷ | time ÷ |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\n| medium | sampler | cell | look-ups/path | tentative/path | DDA steps/path | "
+      "tentative/real | ideal ∫m/∫σ | ms | look-ups ÷ | time ÷ |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   constexpr int kSamples = 1 << 19;
   for (const Medium& base : {cloud(), blobs()}) {
     const DenseVolume& v = base.data.block;
@@ -183,7 +186,8 @@ int main(int argc, char** argv) {
       const double lookups = static_cast<double>(c.lookups) / paths;
       const double tentative = static_cast<double>(c.tentative) / paths;
       const double dda = static_cast<double>(c.ddaSteps) / paths;
-      const double perReal = static_cast<double>(c.tentative) / std::max<double>(c.realCollisions, 1);
+      const double perReal =
+          static_cast<double>(c.tentative) / std::max<double>(c.realCollisions, 1);
       const Depths depth = chordDepths(m, rays, cell);
       const double meanT =
           std::accumulate(best.transmittance.begin(), best.transmittance.end(), 0.0) / kSamples;
@@ -195,8 +199,8 @@ int main(int argc, char** argv) {
                   base.name.c_str(), sampler.c_str(), cellText.c_str(), lookups, tentative, dda,
                   perReal, depth.majorant / depth.medium, best.milliseconds,
                   woodcockLookups / lookups, woodcockMs / best.milliseconds);
-      csv << base.name << "," << sampler << "," << cell << "," << lookups << "," << tentative
-          << "," << dda << "," << perReal << "," << depth.majorant / depth.medium << ","
+      csv << base.name << "," << sampler << "," << cell << "," << lookups << "," << tentative << ","
+          << dda << "," << perReal << "," << depth.majorant / depth.medium << ","
           << best.milliseconds << "," << meanT << "\n";
     }
   }

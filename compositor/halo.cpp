@@ -24,7 +24,8 @@ Rows intersect(Rows a, Rows b) {
 
 }  // namespace
 
-BandWithHalo fetchRows(const mpi::Communicator& comm, const Composited& part, const Region& wanted) {
+BandWithHalo fetchRows(const mpi::Communicator& comm, const Composited& part,
+                       const Region& wanted) {
   const int P = comm.size(), me = comm.rank();
   // Full-width rows: the frame's width, from whichever of the two this rank has.
   const int width = std::max(part.owned.width, wanted.width);
@@ -52,8 +53,7 @@ BandWithHalo fetchRows(const mpi::Communicator& comm, const Composited& part, co
     out.pixels = Fragment(width, out.rows.height, layout);
     const Rows local = intersect(want, mine);
     if (!local.empty())
-      std::memcpy(out.pixels.pixel(0, local.y0 - want.y0),
-                  part.pixels.pixel(0, local.y0 - mine.y0),
+      std::memcpy(out.pixels.pixel(0, local.y0 - want.y0), part.pixels.pixel(0, local.y0 - mine.y0),
                   static_cast<std::size_t>(local.y1 - local.y0) * rowBytes);
   }
   mpi::RequestSet messages(comm);

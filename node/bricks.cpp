@@ -26,8 +26,8 @@ mpi::KdTree brickTree(const Scene& scene, int bricks, const Bounds* volume) {
   std::vector<double> weights(points.size(), 1.0);
   if (volume && !volume->empty()) {
     constexpr int kLattice = 8;
-    const double each =
-        std::max<double>(1.0, static_cast<double>(points.size())) / (kLattice * kLattice * kLattice);
+    const double each = std::max<double>(1.0, static_cast<double>(points.size())) /
+                        (kLattice * kLattice * kLattice);
     for (int k = 0; k < kLattice; ++k)
       for (int j = 0; j < kLattice; ++j)
         for (int i = 0; i < kLattice; ++i) {

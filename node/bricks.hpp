@@ -9,8 +9,7 @@ namespace cl {
 // Balanced by triangles and, with a volume, by its box: a lattice of 8³ points over it whose
 // weights add up to the triangle count (half the balance each; the box, not the voxels, so that
 // no rank reads the grid to plan the split).
-[[nodiscard]] mpi::KdTree brickTree(const Scene& scene, int bricks,
-                                    const Bounds* volume = nullptr);
+[[nodiscard]] mpi::KdTree brickTree(const Scene& scene, int bricks, const Bounds* volume = nullptr);
 
 // Brick `brick`'s box, and the intersection of two boxes (empty if they do not meet).
 [[nodiscard]] Bounds brickBounds(const mpi::KdTree& tree, int brick);

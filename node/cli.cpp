@@ -141,9 +141,10 @@ int runRender(const mpi::Communicator& world, Options options) {
   std::optional<VolumeData> volume;
   if (extent) {
     const Bounds brick = brickBounds(tree, world.rank());
-    volume = mpi::collectively(
-        world, [&] { return volumeData(config.volume, *extent, bricks ? &brick : nullptr, world.rank()); });
-    spdlog::info("volume: {} voxels in this rank's block ({}×{}×{}), sampler {}", 
+    volume = mpi::collectively(world, [&] {
+      return volumeData(config.volume, *extent, bricks ? &brick : nullptr, world.rank());
+    });
+    spdlog::info("volume: {} voxels in this rank's block ({}×{}×{}), sampler {}",
                  volume->block.values.size(), volume->block.size.x, volume->block.size.y,
                  volume->block.size.z, samplerName(config.volume.sampler));
   }
@@ -165,8 +166,8 @@ int runRender(const mpi::Communicator& world, Options options) {
                context->info().platform);
 
   // Phase 4: the frame. A failure here may be one rank's alone: it aborts the job (main).
-  const FrameResult frame =
-      bricks ? renderBrickFrame(world, *renderer, config, tree) : renderFrame(world, *renderer, config);
+  const FrameResult frame = bricks ? renderBrickFrame(world, *renderer, config, tree)
+                                   : renderFrame(world, *renderer, config);
 
   const double totalMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

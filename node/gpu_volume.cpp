@@ -63,13 +63,15 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
       counters_(gl::Buffer::create()) {
   const DenseVolume& v = data.block;
   const double opticalPerVoxel = static_cast<double>(settings.extinction) * v.voxelSize;
-  cellVoxels_ = settings.cellVoxels > 0 ? settings.cellVoxels : chooseCellVoxels(v, opticalPerVoxel);
+  cellVoxels_ =
+      settings.cellVoxels > 0 ? settings.cellVoxels : chooseCellVoxels(v, opticalPerVoxel);
   const MajorantGrid grid = buildMajorantGrid(v, cellVoxels_);
   const float globalMax =
       v.values.empty() ? 0.0f : *std::max_element(v.values.begin(), v.values.end());
 
   VolumeBlock& b = block_;
-  b.worldToTexel = glm::vec4(-v.origin / v.voxelSize - glm::vec3(v.first) + 0.5f, 1.0f / v.voxelSize);
+  b.worldToTexel =
+      glm::vec4(-v.origin / v.voxelSize - glm::vec3(v.first) + 0.5f, 1.0f / v.voxelSize);
   b.texels = glm::vec4(glm::vec3(v.size), static_cast<float>(cellVoxels_));
   b.boxLo = glm::vec4(data.traced.lo, settings.extinction);
   b.boxHi = glm::vec4(data.traced.hi, settings.extinction * globalMax);

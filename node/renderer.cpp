@@ -48,7 +48,8 @@ const std::vector<std::string>& frameChannels() {
 }
 
 const compositor::PixelLayout& volumeLayout() {
-  static const compositor::PixelLayout kLayout = compositor::PixelLayout::floats({"R", "G", "B", "A"});
+  static const compositor::PixelLayout kLayout =
+      compositor::PixelLayout::floats({"R", "G", "B", "A"});
   return kLayout;
 }
 
@@ -151,11 +152,13 @@ RegionResult Renderer::render(const Region& region) {
   // the colour at different times (readGBuffer, readShaded); tiles need both at once.
   const Region local{0, 0, region.width, region.height};
   const bool fog = scatter_.settings().enabled;
-  const gl::ReadRequest requests[] = {
-      {lighting_.color(), local, 4},    {gbuffer_.viewDepth(), glRegion, 1},
-      {gbuffer_.normal(), glRegion, 4}, {gbuffer_.albedo(), glRegion, 4},
-      {lighting_.aov(), local, 4},      {fog ? scatter_.scatter() : 0, local, 4},
-      {volume_ ? volume_->accumulated() : 0, local, 4}};
+  const gl::ReadRequest requests[] = {{lighting_.color(), local, 4},
+                                      {gbuffer_.viewDepth(), glRegion, 1},
+                                      {gbuffer_.normal(), glRegion, 4},
+                                      {gbuffer_.albedo(), glRegion, 4},
+                                      {lighting_.aov(), local, 4},
+                                      {fog ? scatter_.scatter() : 0, local, 4},
+                                      {volume_ ? volume_->accumulated() : 0, local, 4}};
   compositor::Image& img = result.image;
   CL_CHECK_EQ(img.channelCount(), kChannels);
   const float inf = std::numeric_limits<float>::infinity();
@@ -165,31 +168,30 @@ RegionResult Renderer::render(const Region& region) {
   const std::size_t volumePlane = used.size();
   if (volume_) used.push_back(requests[6]);
   const float invSamples = volume_ ? 1.0f / static_cast<float>(volume_->samples()) : 0.0f;
-  reader_.read(
-      used, [&](std::span<const std::span<const float>> planes) {
-        for (int y = 0; y < region.height; ++y) {
-          const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-          float* out = img.row(y).data();
-          for (int x = 0; x < region.width; ++x, out += kChannels) {
-            const std::size_t i = glRow + x;
-            for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * i + c];
-            const float depth = planes[1][i];
-            out[4] = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
-            for (int c = 0; c < 3; ++c) out[5 + c] = planes[2][4 * i + c];
-            for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
-            for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
-            for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
-            if (volume_) {
-              const float* acc = &planes[volumePlane][4 * i];
-              const float L[3] = {acc[0] * invSamples, acc[1] * invSamples, acc[2] * invSamples};
-              composePixel(out, L, acc[3] * invSamples);
-            } else {
-              for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = 0.0f;
-              out[kVolumeChannel + 3] = 1.0f;
-            }
-          }
+  reader_.read(used, [&](std::span<const std::span<const float>> planes) {
+    for (int y = 0; y < region.height; ++y) {
+      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
+      float* out = img.row(y).data();
+      for (int x = 0; x < region.width; ++x, out += kChannels) {
+        const std::size_t i = glRow + x;
+        for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * i + c];
+        const float depth = planes[1][i];
+        out[4] = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
+        for (int c = 0; c < 3; ++c) out[5 + c] = planes[2][4 * i + c];
+        for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
+        for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
+        for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
+        if (volume_) {
+          const float* acc = &planes[volumePlane][4 * i];
+          const float L[3] = {acc[0] * invSamples, acc[1] * invSamples, acc[2] * invSamples};
+          composePixel(out, L, acc[3] * invSamples);
+        } else {
+          for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = 0.0f;
+          out[kVolumeChannel + 3] = 1.0f;
         }
-      });
+      }
+    }
+  });
   timer.lap("readback");
   return result;
 }

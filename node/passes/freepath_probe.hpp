@@ -13,7 +13,7 @@ namespace cl {
 struct ProbeRay {
   glm::vec3 origin{0.0f};
   glm::vec3 direction{0.0f, 0.0f, 1.0f};  // unit
-  float t0 = 0.0f, t1 = 0.0f;              // the segment traced
+  float t0 = 0.0f, t1 = 0.0f;             // the segment traced
 };
 
 struct ProbeResult {

@@ -7,10 +7,10 @@
 namespace cl {
 
 LightingPass::LightingPass(const AoSettings& ao, bool volume)
-    : program_(gl::Program::compute(
-          "lighting.comp", {{"AO_ENABLED", ao.method == AoMethod::kOff ? "0" : "1"},
-                            {"AO_TRANSFER", std::to_string(static_cast<int>(ao.transfer))},
-                            {"VOLUME_ENABLED", volume ? "1" : "0"}})) {}
+    : program_(gl::Program::compute("lighting.comp",
+                                    {{"AO_ENABLED", ao.method == AoMethod::kOff ? "0" : "1"},
+                                     {"AO_TRANSFER", std::to_string(static_cast<int>(ao.transfer))},
+                                     {"VOLUME_ENABLED", volume ? "1" : "0"}})) {}
 
 void LightingPass::render(const LightingInputs& in, const Region& glRegion) {
   if (glRegion.empty()) return;

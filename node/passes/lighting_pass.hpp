@@ -1,7 +1,8 @@
 #pragma once
 // Pass 4b: deferred sun + sky lighting on the rank's region into an HDR RGBA32F image of the
 // region's size, the sky through the ambient transfer of the obscurance; beside it the AOVs
-// (O, T.rgb); with a volume, the sun is attenuated by its optical depth map. See shaders/lighting.comp for the formulas.
+// (O, T.rgb); with a volume, the sun is attenuated by its optical depth map. See
+// shaders/lighting.comp for the formulas.
 #include "mpi/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
@@ -11,7 +12,7 @@ namespace cl {
 
 struct LightingInputs {
   GLuint viewDepth, normal, albedo, shadowMap;
-  GLuint obscurance;  // full-frame R32F; ignored when AO is off
+  GLuint obscurance;   // full-frame R32F; ignored when AO is off
   GLuint volumeLight;  // the volume's light-space optical depth (3D); ignored without a volume,
                        // whose parameters must then be bound
 };

@@ -48,8 +48,8 @@ void VolumePass::computeLightShare() {
       2 * std::max(1, static_cast<int>(std::ceil(sliceDepth / volume_.voxelSize())));
   glUniform1i(1, substeps);
   glBindImageTexture(0, share_.id(), 0, GL_TRUE, 0, GL_WRITE_ONLY, GL_R32F);
-  glDispatchCompute(static_cast<GLuint>((mapSize_ + 7) / 8), static_cast<GLuint>((mapSize_ + 7) / 8),
-                    1);
+  glDispatchCompute(static_cast<GLuint>((mapSize_ + 7) / 8),
+                    static_cast<GLuint>((mapSize_ + 7) / 8), 1);
   glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                   GL_TEXTURE_UPDATE_BARRIER_BIT);
   gl::checkGl("volume light map");
@@ -75,8 +75,8 @@ void VolumePass::setLightTotal(std::span<const float> total) {
 void VolumePass::render(const VolumeInputs& in, const Region& glRegion,
                         const VolumeProgress& progress) {
   if (glRegion.width != regionWidth_ || glRegion.height != regionHeight_) {
-    accum_ = gl::makeTexture2D(GL_RGBA32F, std::max(glRegion.width, 1),
-                               std::max(glRegion.height, 1));
+    accum_ =
+        gl::makeTexture2D(GL_RGBA32F, std::max(glRegion.width, 1), std::max(glRegion.height, 1));
     regionWidth_ = glRegion.width;
     regionHeight_ = glRegion.height;
   }

@@ -92,7 +92,8 @@ float storedTrilinear(const DenseVolume& v, const glm::vec3& u) {
 MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel) {
   MajorantCost c;
   c.cellVoxels = cellVoxels;
-  const int s = cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
+  const int s =
+      cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
   const MajorantGrid grid = buildMajorantGrid(volume, s);
   const std::vector<Chord> set = chords(volume, 256);
   constexpr float kStep = 0.25f;  // voxels

@@ -30,10 +30,10 @@ struct MajorantGrid {
 // free path), the expected tentative collisions ∫ m(t) dt with m the cell majorants, and the
 // cells the DDA crosses. Woodcock's single majorant is the grid of one cell.
 struct MajorantCost {
-  int cellVoxels = 0;           // 0: the global majorant (Woodcock)
-  double lookups = 0.0;         // expected tentative collisions (density look-ups) per chord
-  double cells = 0.0;           // DDA steps per chord
-  double mediumDepth = 0.0;     // the medium's own optical depth per chord: the ideal
+  int cellVoxels = 0;        // 0: the global majorant (Woodcock)
+  double lookups = 0.0;      // expected tentative collisions (density look-ups) per chord
+  double cells = 0.0;        // DDA steps per chord
+  double mediumDepth = 0.0;  // the medium's own optical depth per chord: the ideal
   [[nodiscard]] double cost(double stepCost) const { return lookups + stepCost * cells; }
 };
 // `opticalPerVoxel`: σ_t per unit density times the voxel size (optical depth of density 1 over

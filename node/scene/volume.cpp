@@ -66,8 +66,8 @@ namespace {
 
 // The procedural grid over `bounds`, its voxels only where they fall in `clip` (grown by
 // `ghost` voxels): what a rank needs of it, computed through the same grid type as a file's.
-openvdb::FloatGrid::Ptr proceduralGrid(ProceduralVolume kind, const Bounds& bounds,
-                                       float voxelSize, float density, const std::string& gridName,
+openvdb::FloatGrid::Ptr proceduralGrid(ProceduralVolume kind, const Bounds& bounds, float voxelSize,
+                                       float density, const std::string& gridName,
                                        const Bounds& clip, int ghost) {
   initialiseOpenVdb();
   openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);

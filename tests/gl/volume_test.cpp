@@ -127,12 +127,11 @@ TEST(FreePath, HomogeneousTransmittanceIsTheClosedForm) {
     FreePathProbe probe(m.settings, m.data);
     // An axis ray and a diagonal one (the DDA crosses cells on all three axes).
     const glm::vec3 diagonal = glm::normalize(glm::vec3(1.0f, 0.8f, 0.6f));
-    for (const ProbeRay& ray :
-         {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
-          ProbeRay{{0.05f, 0.1f, 0.2f}, diagonal, 0.0f, 1.7f / diagonal.x}}) {
+    for (const ProbeRay& ray : {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
+                                ProbeRay{{0.05f, 0.1f, 0.2f}, diagonal, 0.0f, 1.7f / diagonal.x}}) {
       const ProbeResult r = probe.run({ray}, kSamples);
-      const std::string what = samplerName(sampler) + ", homogeneous, length " +
-                               std::to_string(ray.t1 - ray.t0);
+      const std::string what =
+          samplerName(sampler) + ", homogeneous, length " + std::to_string(ray.t1 - ray.t0);
       expectTransmittance(what.c_str(), r, std::exp(-0.9 * (ray.t1 - ray.t0)));
     }
   }
@@ -165,9 +164,8 @@ TEST(FreePath, DistancesFollowTheAnalyticDistribution) {
       Medium m = medium(source, sampler, ramp ? 1.5f : 0.9f);
       FreePathProbe probe(m.settings, m.data);
       const ProbeResult r = probe.run({ray}, kSamples);
-      const double p = freePathChiSquare(r.distance, 2.0, [&](double t) {
-        return ramp ? 0.375 * t * t : 0.9 * t;
-      });
+      const double p = freePathChiSquare(r.distance, 2.0,
+                                         [&](double t) { return ramp ? 0.375 * t * t : 0.9 * t; });
       std::printf("χ² of free paths, %s, %s: p = %.4f\n", samplerName(sampler).c_str(),
                   ramp ? "ramp" : "homogeneous", p);
       EXPECT_GT(p, 1e-3) << samplerName(sampler) << (ramp ? " ramp" : " homogeneous");
@@ -248,8 +246,8 @@ void expectSameImage(const compositor::Image& a, const compositor::Image& b, con
     std::printf("%s, %s, %s: mean difference %+.6f ± %.6f\n", what, channel,
                 part < 0 ? "whole image" : ("quarter " + std::to_string(part)).c_str(), e.mean,
                 e.standardError);
-    EXPECT_LT(std::abs(e.mean), 3.0 * e.standardError + 1e-7) << what << " " << channel << " "
-                                                                << part;
+    EXPECT_LT(std::abs(e.mean), 3.0 * e.standardError + 1e-7)
+        << what << " " << channel << " " << part;
   }
 }
 
@@ -271,11 +269,11 @@ TEST(VolumeImage, WhiteFurnaceConservesEnergy) {
   // Albedo 1, no sun, a sky of radiance 1 all round and the same behind: every camera ray sees 1,
   // scattered or not, with any number of bounces.
   for (const char* sampler : {"woodcock", "majorant-grid"}) {
-    const Config config = parseConfig(
-        kCloudScene, "cloud.toml",
-        {"volume.albedo=1.0", "sun.color=[0.0, 0.0, 0.0]", "sky.color=[1.0, 1.0, 1.0]",
-         "volume.bounces=1024", "object[0].width=0.001", "object[0].depth=0.001",
-         std::string("volume.sampler=\"") + sampler + "\""});
+    const Config config =
+        parseConfig(kCloudScene, "cloud.toml",
+                    {"volume.albedo=1.0", "sun.color=[0.0, 0.0, 0.0]", "sky.color=[1.0, 1.0, 1.0]",
+                     "volume.bounces=1024", "object[0].width=0.001", "object[0].depth=0.001",
+                     std::string("volume.sampler=\"") + sampler + "\""});
     const compositor::Image image = testing::renderConfig(config);
     const int r = image.channelIndex("R"), t = image.channelIndex("volume.T");
     std::vector<double> values;

@@ -215,8 +215,8 @@ TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
     const Bounds box = brickBounds(tree, comm.rank());
     const VolumeData volume = volumeData(config.volume, extent, &box, comm.rank());
     // The bricks split the cloud: every rank holds a part of it.
-    const int tracing = comm.allreduce(volume.traced.hi.x > volume.traced.lo.x ? 1 : 0,
-                                       mpi::ReduceOp::kSum);
+    const int tracing =
+        comm.allreduce(volume.traced.hi.x > volume.traced.lo.x ? 1 : 0, mpi::ReduceOp::kSum);
     EXPECT_EQ(tracing, comm.size());
     Renderer renderer(config, brick, scene.bounds, &volume);
     return renderBrickFrame(comm, renderer, config, tree).image;
@@ -255,10 +255,11 @@ TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
         EXPECT_GT(d.size(), 100u) << "the cloud must cover enough of the image";
         if (d.size() < 3) continue;
         const Estimate e = meanOf(d);
-        std::printf("bricks, %d ranks, %s, %s: mean difference from 1 rank %+.6f ± %.6f over %zu "
-                    "pixels\n",
-                    n, channel, half < 0 ? "cloud" : (half == 0 ? "left half" : "right half"),
-                    e.mean, e.standardError, d.size());
+        std::printf(
+            "bricks, %d ranks, %s, %s: mean difference from 1 rank %+.6f ± %.6f over %zu "
+            "pixels\n",
+            n, channel, half < 0 ? "cloud" : (half == 0 ? "left half" : "right half"), e.mean,
+            e.standardError, d.size());
         EXPECT_LT(std::abs(e.mean), 3.0 * e.standardError) << n << " ranks, " << channel;
       }
     }

@@ -241,15 +241,15 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
   EXPECT_FLOAT_EQ(c.volume.voxelSize, 2.0f / 64.0f);  // longest side / 64
   EXPECT_FLOAT_EQ(c.volume.albedo.z, 0.7f);
   EXPECT_EQ(c.volume.bounces, 1);
-  const Config f = parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n",
-                               "/data/scenes/v.toml");
+  const Config f =
+      parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n", "/data/scenes/v.toml");
   EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config
   EXPECT_EQ(f.volume.grid, "density");
   EXPECT_FALSE(parseConfig("", "none.toml").volume.enabled());
   // Turned off from the command line, its other keys still known (and checked).
-  EXPECT_FALSE(parseConfig("[volume]\ntype = \"box\"\ndensity = 2\n", "v.toml",
-                           {"volume.type=\"none\""})
-                   .volume.enabled());
+  EXPECT_FALSE(
+      parseConfig("[volume]\ntype = \"box\"\ndensity = 2\n", "v.toml", {"volume.type=\"none\""})
+          .volume.enabled());
   EXPECT_NE(errorOf("[volume]\ntype = \"fog\"\n").find("volume.type: 'fog' is not one of"),
             std::string::npos);
   EXPECT_NE(errorOf("[volume]\ntype = \"file\"\n").find("volume.file"), std::string::npos);

@@ -149,10 +149,12 @@ TEST(Volume, CostModelPicksLargeCellsForUniformMediaAndSmallOnesForSparse) {
       for (int i = 28; i < 36; ++i) sparse.values[(k * 64 + j) * 64 + i] = 100.0f;
   const int cell = chooseCellVoxels(sparse, 0.05);
   EXPECT_LE(cell, 8);
-  const MajorantCost global = majorantCost(sparse, 0, 0.05), grid = majorantCost(sparse, cell, 0.05);
-  std::printf("sparse block: global majorant %.3f look-ups per chord, %d-voxel cells %.3f (+%.1f "
-              "steps); the medium's own depth %.3f\n",
-              global.lookups, cell, grid.lookups, grid.cells, grid.mediumDepth);
+  const MajorantCost global = majorantCost(sparse, 0, 0.05),
+                     grid = majorantCost(sparse, cell, 0.05);
+  std::printf(
+      "sparse block: global majorant %.3f look-ups per chord, %d-voxel cells %.3f (+%.1f "
+      "steps); the medium's own depth %.3f\n",
+      global.lookups, cell, grid.lookups, grid.cells, grid.mediumDepth);
   EXPECT_GT(global.lookups, 10.0 * grid.lookups);
   EXPECT_GE(grid.lookups, grid.mediumDepth);  // a majorant bounds the medium
 }
