@@ -184,6 +184,13 @@ foreach(n 1 2)
     NO_FILES ${CLI_OUT}/ref_bad.exr)
 endforeach()
 
+# A rank that dies (SIGKILL) mid-render: the job ends within 10 s, non-zero, naming rank 1.
+add_test(NAME cli.rank_dies.n2
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/kill_rank.sh ${MPIEXEC_EXECUTABLE}
+                 $<TARGET_FILE:clusterlight> ${CLI_OUT}/killed)
+set_tests_properties(cli.rank_dies.n2 PROPERTIES TIMEOUT 120 PROCESSORS 2
+                                                 ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
+
 # The test volumes (good and bad OpenVDB files) for the CLI tests.
 add_test(NAME cli.make_test_volumes COMMAND make_test_volumes ${CLI_OUT}/volumes)
 set_tests_properties(cli.make_test_volumes PROPERTIES FIXTURES_SETUP test_volumes TIMEOUT 60)
