@@ -1,10 +1,13 @@
 #include "node/output.hpp"
 
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -62,6 +65,15 @@ void checkOutputPath(const std::string& path) {
   if (access(dir.c_str(), W_OK) != 0)
     throw InputError(path + ": the output folder '" + dir.string() + "' is not writable");
   if (fs::is_directory(p, ec)) throw InputError(path + ": is a folder");
+  // Permission bits do not tell root about a read-only file system (or /proc): create a file, now,
+  // rather than learn at the end of a long render that the output cannot be written.
+  const fs::path probe = dir / (".clusterlight-probe-" + std::to_string(getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0)
+    throw InputError(path + ": cannot create files in the output folder '" + dir.string() +
+                     "' (" + std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 std::string pngPathFor(const std::string& exrPath) {

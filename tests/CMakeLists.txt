@@ -99,90 +99,14 @@ function(clusterlight_cli_test name)
   if(T_ONCE)
     list(APPEND defs -DONCE=1)
   endif()
-  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_expect.cmake)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${PROJECT_SOURCE_DIR}/tests/cli/run_expect.cmake)
   math(EXPR timeout "${T_MAX_SECONDS} + 30")
   set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} PROCESSORS ${T_RANKS}
                                           ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
 endfunction()
 
-# Bad input: exit 2 on every rank within a few seconds, one message naming file/line/key, no
-# output left behind — at 1 and 2 ranks.
-foreach(n 1 2)
-  set(out ${CLI_OUT}/bad_n${n}.exr)
-  set(pngout ${CLI_OUT}/bad_n${n}.png)
-  clusterlight_cli_test(cli.bad_option.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --frobnicate -o ${out} EXPECT_STDERR "command line: .*frobnicate" ONCE
-    NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.no_subcommand.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    EXPECT_STDERR "command line: " ONCE)
-  clusterlight_cli_test(cli.bad_set_value.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set image.width=0 -o ${out}
-    EXPECT_STDERR "image.width: 0 is out of range \\[1, 16384\\]" ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.bad_set_syntax.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set image.width -o ${out} EXPECT_STDERR "--set image.width: expected key=value"
-    ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.missing_config.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render ${DATA}/no_such.toml -o ${out} EXPECT_STDERR "no_such.toml: config file not found"
-    ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.unknown_key.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render ${DATA}/unknown_key.toml -o ${out}
-    EXPECT_STDERR "unknown_key.toml:5:1: image.fov: unknown key" ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.missing_mesh.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render ${DATA}/missing_mesh.toml -o ${out}
-    EXPECT_STDERR "missing_mesh.toml:2:1: object\\[0\\].file: .*no_such_mesh.obj: mesh file not found"
-    ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.missing_output_folder.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render -o ${CLI_OUT}/no_such_folder/x.exr EXPECT_STDERR "output folder .* does not exist"
-    ONCE NO_FILES ${CLI_OUT}/no_such_folder/x.exr)
-  clusterlight_cli_test(cli.missing_stats_folder.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render -o ${out} --stats ${CLI_OUT}/no_such_folder/s.json
-    EXPECT_STDERR "stats folder .* does not exist" ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.not_exr.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render -o ${CLI_OUT}/x.tif EXPECT_STDERR "must be an .exr file" ONCE NO_FILES ${CLI_OUT}/x.tif)
-  clusterlight_cli_test(cli.bad_mode.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --mode slices -o ${out} EXPECT_STDERR "render.mode: 'slices' is not one of 'tiles', 'bricks'"
-    ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.bad_radix_factors.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 20
-    ARGS render --mode bricks --strategy radix-k --set compositor.radix_factors=[3] -o ${out}
-    EXPECT_STDERR "radix_factors: the factors multiply to 3, not the rank count ${n}" ONCE
-    NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.bad_ao_radius.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set ao.radius=0 -o ${out} EXPECT_STDERR "ao.radius: 0 is out of range [(]0, 10000" ONCE
-    NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.bad_ao_samples.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set ao.samples=0 -o ${out} EXPECT_STDERR "ao.samples: 0 is out of range \\[1, 256]" ONCE
-    NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.bad_ao_method.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set ao.method="ssao" -o ${out} EXPECT_STDERR "ao.method: 'ssao' is not one of"
-    ONCE NO_FILES ${out} ${pngout})
-  # Volumes: each message names the file and the grid, on every rank.
-  set(vdb ${CLI_OUT}/volumes)
-  foreach(case "missing|${vdb}/no_such.vdb|density|no_such.vdb: volume file not found"
-                "no_grid|${vdb}/cloud.vdb|smoke|cloud.vdb: no grid named 'smoke'"
-                "wrong_type|${vdb}/vector.vdb|density|vector.vdb: grid 'density' is vec3s, not float"
-                "nan|${vdb}/nan.vdb|density|nan.vdb: grid 'density' has density nan at voxel [(]3, 4, 5[)]"
-                "negative|${vdb}/negative.vdb|density|negative.vdb: grid 'density' has density -0.5")
-    string(REPLACE "|" ";" parts "${case}")
-    list(GET parts 0 label)
-    list(GET parts 1 file)
-    list(GET parts 2 grid)
-    list(GET parts 3 message)
-    clusterlight_cli_test(cli.bad_volume_${label}.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 20
-      ARGS render --set volume.type="file" --set volume.file="${file}" --set volume.grid="${grid}"
-           -o ${out}
-      EXPECT_STDERR "${message}" NO_FILES ${out} ${pngout})
-    set_tests_properties(cli.bad_volume_${label}.n${n} PROPERTIES FIXTURES_REQUIRED test_volumes)
-  endforeach()
-  clusterlight_cli_test(cli.bad_volume_sampler.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set volume.sampler="delta" -o ${out}
-    EXPECT_STDERR "volume.sampler: 'delta' is not one of" ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.bad_volume_albedo.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS render --set volume.albedo=1.5 -o ${out}
-    EXPECT_STDERR "volume.albedo: 1.5 is out of range" ONCE NO_FILES ${out} ${pngout})
-  clusterlight_cli_test(cli.reference_bad_config.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
-    ARGS reference ao --set ao.radius=-1 -o ${CLI_OUT}/ref_bad.exr EXPECT_STDERR "ao.radius: -1 is out of range" ONCE
-    NO_FILES ${CLI_OUT}/ref_bad.exr)
-endforeach()
+# The bad-input matrix (tests/robustness): exit 2 on every rank, one message, no output.
+add_subdirectory(robustness)
 
 # A rank that dies (SIGKILL) mid-render: the job ends within 10 s, non-zero, naming rank 1.
 add_test(NAME cli.rank_dies.n2
