@@ -70,8 +70,8 @@ void checkOutputPath(const std::string& path) {
   const fs::path probe = dir / (".clusterlight-probe-" + std::to_string(getpid()));
   const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
   if (fd < 0)
-    throw InputError(path + ": cannot create files in the output folder '" + dir.string() +
-                     "' (" + std::strerror(errno) + ")");
+    throw InputError(path + ": cannot create files in the output folder '" + dir.string() + "' (" +
+                     std::strerror(errno) + ")");
   ::close(fd);
   ::unlink(probe.c_str());
 }
