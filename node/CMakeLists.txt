@@ -58,6 +58,17 @@ clusterlight_embed(TARGET clusterlight_node NAMESPACE cl FUNCTION embeddedShader
 clusterlight_embed(TARGET clusterlight_node NAMESPACE cl FUNCTION embeddedConfigs
   BASE ${PROJECT_SOURCE_DIR}/configs FILES ${PROJECT_SOURCE_DIR}/configs/default.toml)
 
+# The git revision for the EXR metadata, refreshed at every build (cmake/revision.cmake).
+set(CLUSTERLIGHT_GENERATED ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(clusterlight_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+          -DOUT=${CLUSTERLIGHT_GENERATED}/clusterlight_revision.hpp -DVERSION=${PROJECT_VERSION}
+          -P ${PROJECT_SOURCE_DIR}/cmake/revision.cmake
+  BYPRODUCTS ${CLUSTERLIGHT_GENERATED}/clusterlight_revision.hpp
+  COMMENT "git revision")
+add_dependencies(clusterlight_node clusterlight_revision)
+target_include_directories(clusterlight_node PRIVATE ${CLUSTERLIGHT_GENERATED})
+
 add_executable(clusterlight main.cpp)
 target_link_libraries(clusterlight PRIVATE clusterlight_node clusterlight_warnings)
 set_target_properties(clusterlight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

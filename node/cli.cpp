@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "clusterlight_revision.hpp"
 #include "mpi/error_policy.hpp"
 #include "node/brick_frame.hpp"
 #include "node/bricks.hpp"
@@ -182,7 +183,9 @@ int runRender(const mpi::Communicator& world, Options options) {
         {"clusterlight/config", config.resolved.dump()},
         {"clusterlight/ranks", std::to_string(world.size())},
         {"clusterlight/mode", config.render.mode},
-        {"clusterlight/strategy", frame.compositePlan.empty() ? "none" : frame.compositePlan}};
+        {"clusterlight/strategy", frame.compositePlan.empty() ? "none" : frame.compositePlan},
+        {"clusterlight/revision", CLUSTERLIGHT_REVISION},
+        {"clusterlight/version", CLUSTERLIGHT_VERSION}};
     OutputFiles outputs = files;
     outputs.stats = options.stats;
     if (!options.stats.empty()) outputs.statsText = stats.dump(2) + "\n";

@@ -148,6 +148,11 @@ foreach(n 1 3)
     FILES ${CLI_OUT}/default_n${n}.exr ${CLI_OUT}/default_n${n}.png ${CLI_OUT}/default_n${n}.json)
   set_tests_properties(cli.render_default.n${n} PROPERTIES FIXTURES_SETUP render_default_n${n})
 endforeach()
+# The EXR says how it was made: the resolved config, the rank count and the git revision.
+add_test(NAME cli.render_default.metadata
+         COMMAND sh -c "oiiotool --info -v '${CLI_OUT}/default_n3.exr' | grep -q 'clusterlight/ranks: \"3\"' && oiiotool --info -v '${CLI_OUT}/default_n3.exr' | grep -Eq 'clusterlight/revision: \"[0-9a-f]{12}' && oiiotool --info -v '${CLI_OUT}/default_n3.exr' | grep -q 'volume.*seed'")
+set_tests_properties(cli.render_default.metadata PROPERTIES
+                     FIXTURES_REQUIRED render_default_n3 TIMEOUT 30)
 add_test(NAME cli.render_default.1_vs_3_ranks
          COMMAND exr_equal ${CLI_OUT}/default_n1.exr ${CLI_OUT}/default_n3.exr)
 set_tests_properties(cli.render_default.1_vs_3_ranks PROPERTIES
