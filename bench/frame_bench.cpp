@@ -39,10 +39,8 @@ int main(int argc, char** argv) {
                         {"image.width=" + std::to_string(w), "image.height=" + std::to_string(h)});
     // The scene and its cloud, all of it on every rank (tile mode).
     cl::Scene scene = cl::buildScene(config);
-    const cl::VolumeExtent extent = cl::volumeExtent(config.volume);
-    scene.bounds.extend(extent.bounds);
-    const cl::VolumeData volume = cl::volumeData(config.volume, extent, nullptr);
-    cl::Renderer renderer(config, scene, scene.bounds, &volume);
+    const auto volume = cl::wholeVolume(config.volume, scene);
+    cl::Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
     std::map<std::string, std::vector<double>> times;
     std::vector<std::string> order;
     std::uint64_t bytes = 0;

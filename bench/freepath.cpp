@@ -33,6 +33,16 @@ struct Medium {
   VolumeData data;
 };
 
+// A fixed stream of uniform numbers in [0, 1) (64-bit LCG, the top 24 bits): the same media and
+// chords on every run.
+struct Lcg {
+  std::uint64_t state;
+  float operator()() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>(state >> 40) / 16777216.0f;
+  }
+};
+
 Medium cloud() {
   Medium m;
   m.name = "cloud";
@@ -64,11 +74,7 @@ Medium blobs() {
   v.origin = glm::vec3(-2.0f);
   v.first = glm::ivec3(-1);
   v.values.assign(static_cast<std::size_t>(130) * 130 * 130, 0.05f);
-  std::uint64_t state = 12345;
-  auto uniform = [&] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<float>(state >> 40) / 16777216.0f;
-  };
+  Lcg uniform{12345};
   for (int b = 0; b < 24; ++b) {
     const glm::vec3 c(8 + uniform() * 112, 8 + uniform() * 112, 8 + uniform() * 112);
     for (int k = 0; k < 130; ++k)
@@ -88,11 +94,7 @@ Medium blobs() {
 // Chords through the traced box: from a random point on a sphere around it towards a random
 // point inside, clipped to the box.
 std::vector<ProbeRay> chords(const Bounds& box, int count) {
-  std::uint64_t state = 777;
-  auto uniform = [&] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<float>(state >> 40) / 16777216.0f;
-  };
+  Lcg uniform{777};
   std::vector<ProbeRay> out;
   const glm::vec3 c = box.center(), half = 0.5f * (box.hi - box.lo);
   while (static_cast<int>(out.size()) < count) {

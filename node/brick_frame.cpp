@@ -4,7 +4,6 @@
 
 #include "compositor/gather.hpp"
 #include "compositor/halo.hpp"
-#include "mpi/check.hpp"
 #include "node/log_average.hpp"
 #include "node/pass_timer.hpp"
 
@@ -35,14 +34,8 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   // 2. G-buffer of this brick over the whole frame, 3. depth-composited into owned bands.
   compositor::Fragment gbuffer = renderer.renderGBufferFragment();
   laps.lap("gbuffer", true);
-  // The plan fixed once (auto picks by the bytes): the volume's composite below runs the same.
-  const compositor::Plan plan = compositor::planComposite(
-      comm.size(), config.compositor, gbuffer.pixelCount() * gbuffer.layout().pixelBytes());
-  compositor::CompositeSettings settings = config.compositor;
-  settings.strategy = plan.strategy;
-  if (plan.strategy == compositor::Strategy::kRadixK) settings.radixFactors = plan.factors;
   const compositor::Composited band = compositor::composite(
-      comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, settings);
+      comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, config.compositor);
   laps.lap("composite", false);
   out.compositePlan = band.stats.plan;
   out.compositeBytes = band.stats.bytesSent;
@@ -74,9 +67,9 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
     const glm::vec3 eye = config.camera.position;
     const compositor::Composited joined =
         compositor::composite(comm, std::move(part), compositor::Operator::kOver,
-                              tree.frontToBack({eye.x, eye.y, eye.z}), settings);
-    // The over-composite's bands follow the brick order, not the ranks: its rows for this
-    // rank's band from their owners.
+                              tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
+    // The over-composite's bands differ from the G-buffer's (they follow the brick order, and
+    // the plan may differ with the bytes): its rows for this rank's band from their owners.
     const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);
     if (!band.owned.empty()) composeVolume(shaded, rows.pixels, 0);
     out.compositeBytes += joined.stats.bytesSent;

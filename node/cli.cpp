@@ -79,21 +79,21 @@ int runInfo(const mpi::Communicator& world) {
 }
 
 // Rank 0's progress of the volume's samples: a line at most every 2 s, with the time left at the
-// pace so far.
-VolumeProgress volumeProgress() {
-  auto start = std::make_shared<std::chrono::steady_clock::time_point>();
-  auto last = std::make_shared<double>(0.0);
-  return [start, last](int done, int total) {
+// pace so far. (std::function keeps its own copy, which the calls update.)
+struct VolumeProgressLine {
+  std::chrono::steady_clock::time_point start;
+  double last = 0.0;
+  void operator()(int done, int total) {
     const auto now = std::chrono::steady_clock::now();
-    if (done <= 1 || *start == std::chrono::steady_clock::time_point()) *start = now, *last = 0.0;
-    const double elapsed = std::chrono::duration<double>(now - *start).count();
-    if (done < total && elapsed - *last < 2.0) return;
-    *last = elapsed;
+    if (done <= 1) start = now, last = 0.0;  // a render's first batch is one sample
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    if (done < total && elapsed - last < 2.0) return;
+    last = elapsed;
     const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
     spdlog::info("volume: {}/{} samples per pixel, {:.1f} s, about {:.1f} s left", done, total,
                  elapsed, left);
-  };
-}
+  }
+};
 
 int runRender(const mpi::Communicator& world, Options options) {
   const auto start = std::chrono::steady_clock::now();
@@ -162,7 +162,7 @@ int runRender(const mpi::Communicator& world, Options options) {
         std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose || kDebugBuild});
     renderer = std::make_unique<Renderer>(config, drawn, scene.bounds, volume ? &*volume : nullptr);
   });
-  if (isRoot && !options.quiet && volume) renderer->setProgress(volumeProgress());
+  if (isRoot && !options.quiet && volume) renderer->setProgress(VolumeProgressLine{});
   spdlog::info("GL: {} ({}, EGL {})", context->info().renderer, context->info().version,
                context->info().platform);
 

@@ -13,18 +13,6 @@ namespace cl {
 
 namespace {
 
-gl::Texture makeTexture3D(const glm::ivec3& size, const float* values, GLenum filter) {
-  gl::Texture t = gl::Texture::create(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, GL_R32F, size.x, size.y, size.z);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage3D(t.id(), 0, 0, 0, 0, size.x, size.y, size.z, GL_RED, GL_FLOAT, values);
-  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, filter);
-  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, filter);
-  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-    glTextureParameteri(t.id(), wrap, GL_CLAMP_TO_EDGE);
-  return t;
-}
-
 // World → light-map coordinates over `whole`: w along the sun's rays (0 on the sun side), u and v
 // across them, each spanning the box's projection.
 glm::mat4 lightMapMatrix(const Bounds& whole, const glm::vec3& sun, glm::mat4& inverse,
@@ -79,16 +67,15 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   b.emission = glm::vec4(settings.emission, settings.step > 0.0f ? settings.step : v.voxelSize);
   b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 + data.brick : 0);
   b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
-  float depthSpan = 1.0f;
-  b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, depthSpan);
-  b.lightStep = glm::vec4(v.voxelSize * 0.5f, depthSpan, 0.0f, 0.0f);
+  b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, lightDepth_);
   glNamedBufferStorage(params_.id(), sizeof(VolumeBlock), &block_, GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferStorage(counters_.id(), 10 * sizeof(std::uint32_t), nullptr,
                        GL_DYNAMIC_STORAGE_BIT | GL_MAP_READ_BIT);
   clearCounters();
 
-  density_ = makeTexture3D(v.size, v.values.data(), GL_LINEAR);
-  majorant_ = makeTexture3D(grid.cells, grid.max.data(), GL_NEAREST);
+  density_ = gl::makeTexture3D(v.size.x, v.size.y, v.size.z, GL_LINEAR, v.values.data());
+  majorant_ =
+      gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, grid.max.data());
   gl::checkGl("uploading the volume");
 }
 

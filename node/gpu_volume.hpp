@@ -30,6 +30,8 @@ class GpuVolume {
   [[nodiscard]] const VolumeBlock& block() const { return block_; }
   [[nodiscard]] int cellVoxels() const { return cellVoxels_; }
   [[nodiscard]] const glm::mat4& mapToWorld() const { return mapToWorld_; }
+  // The light map's extent along the light (world units).
+  [[nodiscard]] float lightDepth() const { return lightDepth_; }
   [[nodiscard]] float voxelSize() const { return voxelSize_; }
   [[nodiscard]] const VolumeSettings& settings() const { return settings_; }
 
@@ -37,6 +39,7 @@ class GpuVolume {
   VolumeSettings settings_;
   VolumeBlock block_;
   glm::mat4 mapToWorld_{1.0f};
+  float lightDepth_ = 1.0f;
   float voxelSize_ = 1.0f;
   int cellVoxels_ = 1;
   gl::Buffer params_, counters_;

@@ -66,6 +66,9 @@ void composePixel(float* out, const float* L, float T) {
   out[kVolumeChannel + 3] = T;
 }
 
+// No medium: L = 0, T = 1 (the colour unchanged, the AOVs set).
+constexpr float kNoMedium[3] = {0.0f, 0.0f, 0.0f};
+
 }  // namespace
 
 void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow) {
@@ -186,8 +189,7 @@ RegionResult Renderer::render(const Region& region) {
           const float L[3] = {acc[0] * invSamples, acc[1] * invSamples, acc[2] * invSamples};
           composePixel(out, L, acc[3] * invSamples);
         } else {
-          for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = 0.0f;
-          out[kVolumeChannel + 3] = 1.0f;
+          composePixel(out, kNoMedium, 1.0f);
         }
       }
     }
@@ -260,8 +262,7 @@ compositor::Image Renderer::readShaded(const Region& region, const compositor::F
             for (int c = 0; c < 7; ++c) out[4 + c] = px[c];
             for (int c = 0; c < 4; ++c) out[11 + c] = planes[1][4 * (glRow + x) + c];
             for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[2][4 * (glRow + x) + c] : 0.0f;
-            for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = 0.0f;
-            out[kVolumeChannel + 3] = 1.0f;
+            composePixel(out, kNoMedium, 1.0f);  // brick mode joins the volume later
           }
         }
       });

@@ -22,4 +22,11 @@ VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent
   return v;
 }
 
+std::optional<VolumeData> wholeVolume(const VolumeSettings& settings, Scene& scene) {
+  if (!settings.enabled()) return std::nullopt;
+  const VolumeExtent extent = volumeExtent(settings);
+  scene.bounds.extend(extent.bounds);
+  return volumeData(settings, extent, nullptr);
+}
+
 }  // namespace cl

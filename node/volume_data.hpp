@@ -1,6 +1,9 @@
 #pragma once
 // What a rank traces of the volume: its block (the brick's part, or all of it, plus a ghost layer
 // for trilinear look-ups), the box it traces that block in, and the whole volume's box.
+#include <optional>
+
+#include "node/scene/scene.hpp"
 #include "node/scene/volume.hpp"
 
 namespace cl {
@@ -18,5 +21,9 @@ struct VolumeData {
 // Throws InputError for a bad file (loadVolumeBlock).
 [[nodiscard]] VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
                                     const Bounds* brick, int brickIndex = 0);
+
+// Tile mode on one process: the config's whole volume (none without one), its box joined to
+// `scene`'s bounds, as the CLI does on every rank.
+[[nodiscard]] std::optional<VolumeData> wholeVolume(const VolumeSettings& settings, Scene& scene);
 
 }  // namespace cl

@@ -98,4 +98,21 @@ inline Texture makeTexture2D(GLenum internalFormat, int width, int height) {
   return t;
 }
 
+// A 3D single-channel float texture (R32F) of one level, clamped at its edges, `filter` for both
+// minification and magnification; `values` (x fastest) fill it if given.
+inline Texture makeTexture3D(int width, int height, int depth, GLenum filter,
+                             const float* values = nullptr) {
+  Texture t = Texture::create(GL_TEXTURE_3D);
+  glTextureStorage3D(t.id(), 1, GL_R32F, width, height, depth);
+  if (values) {
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage3D(t.id(), 0, 0, 0, 0, width, height, depth, GL_RED, GL_FLOAT, values);
+  }
+  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, filter);
+  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, filter);
+  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+    glTextureParameteri(t.id(), wrap, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
 }  // namespace cl::gl

@@ -29,7 +29,6 @@ class FreePathProbe {
   FreePathProbe(const VolumeSettings& settings, const VolumeData& data);
   // `samples` samples; sample i traces rays[i mod rays.size()] with its own random stream.
   [[nodiscard]] ProbeResult run(const std::vector<ProbeRay>& rays, int samples, int seed = 1);
-  [[nodiscard]] const GpuVolume& volume() const { return volume_; }
 
  private:
   GpuVolume volume_;

@@ -51,9 +51,8 @@ struct alignas(16) VolumeBlock {
   glm::ivec4 cells{0};           // xyz: majorant cells; w: 0 tile mode, 1 + brick in brick mode
   glm::ivec4 counts{0};          // x: max bounces, y: seed, z: first sample of the batch, w: batch
   glm::mat4 lightMap{1.0f};      // world → light-map texture coordinates [0, 1]³
-  glm::vec4 lightStep{0.0f};     // x: quadrature step of the light map (world); y: its depth span
 };
-static_assert(sizeof(VolumeBlock) == 8 * 16 + 64 + 16, "std140 layout of VolumeParams");
+static_assert(sizeof(VolumeBlock) == 8 * 16 + 64, "std140 layout of VolumeParams");
 inline constexpr unsigned kVolumeParamsBinding = 4;
 
 }  // namespace cl

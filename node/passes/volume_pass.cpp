@@ -15,16 +15,6 @@ gl::Defines samplerDefines(const VolumeSettings& s) {
   return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(s.sampler))}};
 }
 
-gl::Texture makeMap(int size, int slices) {
-  gl::Texture t = gl::Texture::create(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, GL_R32F, size, size, slices);
-  glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-    glTextureParameteri(t.id(), wrap, GL_CLAMP_TO_EDGE);
-  return t;
-}
-
 }  // namespace
 
 VolumePass::VolumePass(const VolumeSettings& settings, const VolumeData& data,
@@ -32,7 +22,8 @@ VolumePass::VolumePass(const VolumeSettings& settings, const VolumeData& data,
     : volume_(settings, data, sunDirection),
       trace_(gl::Program::compute("volume/volume.comp", samplerDefines(settings))),
       lightMap_(gl::Program::compute("volume/light_map.comp", samplerDefines(settings))),
-      share_(makeMap(settings.lightMapSize, settings.lightMapSlices)),
+      share_(gl::makeTexture3D(settings.lightMapSize, settings.lightMapSize,
+                               settings.lightMapSlices, GL_LINEAR)),
       mapSize_(settings.lightMapSize),
       mapSlices_(settings.lightMapSlices) {
   gl::checkGl("creating the volume pass");
@@ -43,7 +34,7 @@ void VolumePass::computeLightShare() {
   lightMap_.use();
   glUniformMatrix4fv(0, 1, GL_FALSE, &volume_.mapToWorld()[0][0]);
   // Substeps per slice: even, each at most half a voxel.
-  const float sliceDepth = volume_.block().lightStep.y / static_cast<float>(mapSlices_);
+  const float sliceDepth = volume_.lightDepth() / static_cast<float>(mapSlices_);
   const int substeps =
       2 * std::max(1, static_cast<int>(std::ceil(sliceDepth / volume_.voxelSize())));
   glUniform1i(1, substeps);
@@ -65,7 +56,7 @@ std::vector<float> VolumePass::readLightShare() const {
 }
 
 void VolumePass::setLightTotal(std::span<const float> total) {
-  if (!total_.id()) total_ = makeMap(mapSize_, mapSlices_);
+  if (!total_.id()) total_ = gl::makeTexture3D(mapSize_, mapSize_, mapSlices_, GL_LINEAR);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage3D(total_.id(), 0, 0, 0, 0, mapSize_, mapSize_, mapSlices_, GL_RED, GL_FLOAT,
                       total.data());

@@ -73,20 +73,6 @@ std::vector<Chord> chords(const DenseVolume& volume, int count) {
   return out;
 }
 
-float storedTrilinear(const DenseVolume& v, const glm::vec3& u) {
-  const glm::vec3 f = glm::floor(u), t = u - f;
-  const glm::ivec3 i(f);
-  float sum = 0.0f;
-  for (int dz = 0; dz <= 1; ++dz)
-    for (int dy = 0; dy <= 1; ++dy)
-      for (int dx = 0; dx <= 1; ++dx) {
-        const glm::ivec3 c = glm::clamp(i + glm::ivec3(dx, dy, dz), glm::ivec3(0), v.size - 1);
-        sum += (dx ? t.x : 1.0f - t.x) * (dy ? t.y : 1.0f - t.y) * (dz ? t.z : 1.0f - t.z) *
-               v.at(c.x, c.y, c.z);
-      }
-  return sum;
-}
-
 }  // namespace
 
 MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel) {
@@ -103,7 +89,7 @@ MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opti
     int cells = 0;
     for (float t = 0.5f * kStep; t < ch.length && tau < 1.0; t += kStep) {
       const glm::vec3 u = ch.origin + t * ch.direction;
-      tau += storedTrilinear(volume, u) * kStep * opticalPerVoxel;
+      tau += volume.trilinearStored(u) * kStep * opticalPerVoxel;
       const glm::ivec3 cell = grid.cellOf(u);
       lookups += grid.at(cell.x, cell.y, cell.z) * kStep * opticalPerVoxel;
       if (cell != last) ++cells, last = cell;

@@ -45,8 +45,7 @@ float valueNoise(const glm::vec3& p) {
 
 }  // namespace
 
-float DenseVolume::trilinear(const glm::vec3& world) const {
-  const glm::vec3 u = toStored(world);
+float DenseVolume::trilinearStored(const glm::vec3& u) const {
   const glm::vec3 f = glm::floor(u), t = u - f;
   const int x = static_cast<int>(f.x), y = static_cast<int>(f.y), z = static_cast<int>(f.z);
   auto value = [&](int i, int j, int k) {

@@ -27,8 +27,12 @@ struct DenseVolume {
   [[nodiscard]] glm::vec3 toStored(const glm::vec3& world) const {
     return (world - origin) / voxelSize - glm::vec3(first);
   }
-  // Trilinear density at a world position (0 outside the stored block).
-  [[nodiscard]] float trilinear(const glm::vec3& world) const;
+  // Trilinear density at a world position, and at continuous stored coordinates (0 outside the
+  // stored block).
+  [[nodiscard]] float trilinear(const glm::vec3& world) const {
+    return trilinearStored(toStored(world));
+  }
+  [[nodiscard]] float trilinearStored(const glm::vec3& u) const;
 };
 
 // Procedural media, built as OpenVDB grids of voxel size `voxelSize` over `bounds`.

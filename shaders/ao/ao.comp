@@ -8,6 +8,7 @@
 // Each sample reads one texel of depth and one of normal (texelFetch; surfaceDepth()).
 #include "common/frame.glsl"
 #include "common/ao_params.glsl"
+#include "common/basis.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
 

@@ -17,14 +17,6 @@ vec2 projectToWindow(vec3 q) {
   return (ndc * 0.5 + 0.5) * vec2(frame.imageSize.xy);
 }
 
-// An orthonormal frame with n as its z axis (Duff et al. 2017).
-mat3 frameAround(vec3 n) {
-  float s = n.z >= 0.0 ? 1.0 : -1.0;
-  float a = -1.0 / (s + n.z);
-  float b = n.x * n.y * a;
-  return mat3(vec3(1.0 + s * n.x * n.x * a, s * b, -s * n.x), vec3(b, s + n.y * n.y * a, -n.y), n);
-}
-
 // Interleaved sampling: the pixel's place in the n×n pattern (full-frame window coordinates, so
 // it does not depend on the tile or band a rank owns) gives a rotation and a jitter in [0, 1).
 vec2 interleaveOffsets(ivec2 pixel) {

@@ -1,3 +1,5 @@
+#include "common/basis.glsl"
+
 // Henyey–Greenstein phase function, normalised over the sphere; cosTheta between the propagation
 // directions before and after scattering.
 float henyeyGreenstein(float cosTheta, float g) {
@@ -16,11 +18,5 @@ vec3 sampleHenyeyGreenstein(vec3 dir, float g, float u1, float u2) {
   }
   float sinTheta = sqrt(max(0.0, 1.0 - cosTheta * cosTheta));
   float phi = 6.28318530718 * u2;
-  // An orthonormal frame about dir (Duff et al. 2017).
-  float sgn = dir.z >= 0.0 ? 1.0 : -1.0;
-  float a = -1.0 / (sgn + dir.z);
-  float b = dir.x * dir.y * a;
-  vec3 t = vec3(1.0 + sgn * dir.x * dir.x * a, sgn * b, -sgn * dir.x);
-  vec3 bt = vec3(b, sgn + dir.y * dir.y * a, -dir.y);
-  return normalize(sinTheta * (cos(phi) * t + sin(phi) * bt) + cosTheta * dir);
+  return normalize(frameAround(dir) * vec3(sinTheta * cos(phi), sinTheta * sin(phi), cosTheta));
 }

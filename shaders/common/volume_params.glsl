@@ -12,7 +12,6 @@ layout(std140, binding = 4) uniform VolumeParams {
   ivec4 cells;        // xyz: majorant cells, w: 0 in tile mode, 1 + brick in brick mode
   ivec4 counts;       // x: max bounces, y: seed, z: first sample of this batch, w: batch size
   mat4 lightMap;      // world → light-map texture coordinates [0, 1]³
-  vec4 lightStep;     // x: the light map's quadrature step (world), y: its depth span (world)
 }
 vol;
 

@@ -15,14 +15,8 @@ namespace cl::testing {
 // One rank, tile mode, the whole image (with the config's volume, if any).
 inline RegionResult renderConfigResult(const Config& config) {
   Scene scene = buildScene(config);
-  if (!config.volume.enabled()) {
-    Renderer renderer(config, scene, scene.bounds);
-    return renderer.render({0, 0, config.image.width, config.image.height});
-  }
-  const VolumeExtent extent = volumeExtent(config.volume);
-  scene.bounds.extend(extent.bounds);
-  const VolumeData volume = volumeData(config.volume, extent, nullptr);
-  Renderer renderer(config, scene, scene.bounds, &volume);
+  const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
+  Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
   return renderer.render({0, 0, config.image.width, config.image.height});
 }
 

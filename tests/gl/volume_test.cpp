@@ -13,6 +13,7 @@
 
 #include "node/passes/freepath_probe.hpp"
 #include "node/scene/config.hpp"
+#include "tests/common/estimate.hpp"
 #include "tests/gl/gl_environment.hpp"
 #include "tests/gl/render_helpers.hpp"
 
@@ -42,17 +43,8 @@ Medium medium(VolumeSource source, FreePathSampler sampler, float extinction, in
   return m;
 }
 
-struct Estimate {
-  double mean = 0.0, standardError = 0.0;
-};
-
-Estimate meanOf(const std::vector<double>& v) {
-  double sum = 0.0, sq = 0.0;
-  for (double x : v) sum += x, sq += x * x;
-  const double n = static_cast<double>(v.size());
-  const double mean = sum / n;
-  return {mean, std::sqrt(std::max(sq / n - mean * mean, 0.0) / (n - 1.0))};
-}
+using testing::Estimate;
+using testing::meanOf;
 
 // Upper tail of χ² with k degrees of freedom (Wilson–Hilferty: (χ²/k)^⅓ is nearly normal).
 double chiSquareTail(double chi2, int k) {

@@ -17,6 +17,7 @@
 #include "node/output.hpp"
 #include "node/scene/scene.hpp"
 #include "node/volume_data.hpp"
+#include "tests/common/estimate.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
 namespace cl {
@@ -50,10 +51,8 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
                      std::string("ao.method=\"") + method + "\""});
     // The whole volume on every rank, as in tile mode.
     Scene scene = buildScene(config);
-    const VolumeExtent extent = volumeExtent(config.volume);
-    scene.bounds.extend(extent.bounds);
-    const VolumeData volume = volumeData(config.volume, extent, nullptr);
-    Renderer renderer(config, scene, scene.bounds, &volume);
+    const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
+    Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
 
     compositor::Image reference;
     double referenceLogAverage = 0.0;
@@ -182,17 +181,8 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
 namespace cl {
 namespace {
 
-struct Estimate {
-  double mean = 0.0, standardError = 0.0;
-};
-
-Estimate meanOf(const std::vector<double>& v) {
-  double sum = 0.0, sq = 0.0;
-  for (double x : v) sum += x, sq += x * x;
-  const double n = static_cast<double>(v.size());
-  const double mean = sum / n;
-  return {mean, std::sqrt(std::max(sq / n - mean * mean, 0.0) / (n - 1.0))};
-}
+using testing::Estimate;
+using testing::meanOf;
 
 // Brick mode's volume: each rank traces its brick's part of the cloud (single scattering, the sun
 // across the other bricks through the summed light map), joined with over in front-to-back order.
