@@ -9,10 +9,19 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# Sanitizer builds (scripts/sanitize, scripts/fuzz): undefined behaviour ends the process like an
+# address error, so a test or a fuzzer cannot run past it.
 option(CLUSTERLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-if(CLUSTERLIGHT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+option(CLUSTERLIGHT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang), with ASan and UBSan" OFF)
+if(CLUSTERLIGHT_SANITIZE OR CLUSTERLIGHT_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(CLUSTERLIGHT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CLUSTERLIGHT_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Dependencies: Debian 12 packages only, found by CMake or pkg-config (scripts/deps installs them).

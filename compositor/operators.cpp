@@ -114,6 +114,10 @@ std::string operatorName(Operator op) {
 void checkLayoutFor(Operator op, const PixelLayout& layout) {
   if (op == Operator::kDepthNearest && layout.depth() < 0)
     throw InternalError("depth compositing needs a Z channel");
+  // An inactive pixel (the identity) has Z = +inf, which a sum would not leave alone (found by
+  // tests/fuzz/run_length_fuzz): sums carry no depth.
+  if (op == Operator::kSum && layout.depth() >= 0)
+    throw InternalError("sum compositing carries no Z channel");
   if (op == Operator::kOver) {
     const Rgba c = rgbaOf(layout);
     for (int i = 0; i < 4; ++i)

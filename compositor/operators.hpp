@@ -19,7 +19,7 @@ enum class Operator { kDepthNearest, kOver, kSum };
 [[nodiscard]] std::string operatorName(Operator op);
 
 // Throws InternalError if the layout cannot carry the operator (depth needs "Z"; over needs
-// R, G, B, A of one type and nothing else).
+// R, G, B, A of one type and nothing else; sum no "Z").
 void checkLayoutFor(Operator op, const PixelLayout& layout);
 
 void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, const std::byte* back,

@@ -10,9 +10,12 @@ add_library(clusterlight_node STATIC
   logging.cpp
   memory.cpp
   output.cpp
+  progress.cpp
   renderer.cpp
+  resources.cpp
   stats.cpp
   gl/egl_context.cpp
+  gl/limits.cpp
   gl/program.cpp
   gl/readback.cpp
   gl/shader_source.cpp
@@ -30,6 +33,7 @@ add_library(clusterlight_node STATIC
   reference/image_metrics.cpp
   reference/reference_command.cpp
   scene/camera.cpp
+  scene/camera_path.cpp
   scene/config.cpp
   scene/config_reader.cpp
   scene/majorant_grid.cpp

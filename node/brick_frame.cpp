@@ -13,7 +13,7 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
                              const Config& config, const mpi::KdTree& tree, int root) {
   const std::uint64_t sentBefore = comm.bytesSent();
   FrameResult out;
-  PassTimer laps(out.passes);
+  PassTimer laps(out.passes, &renderer.passObserver());
 
   // 1. Shadow map of this brick, then the minimum over all bricks: the map of the whole scene.
   renderer.renderShadowMap();

@@ -14,16 +14,21 @@
 
 #include "clusterlight_revision.hpp"
 #include "mpi/error_policy.hpp"
+#include "mpi/tile_grid.hpp"
 #include "node/brick_frame.hpp"
 #include "node/bricks.hpp"
 #include "node/config_file.hpp"
 #include "node/frame.hpp"
 #include "node/gl/egl_context.hpp"
+#include "node/gl/limits.hpp"
 #include "node/logging.hpp"
 #include "node/output.hpp"
 #include "node/passes/post_pass.hpp"
+#include "node/progress.hpp"
 #include "node/reference/reference_command.hpp"
 #include "node/renderer.hpp"
+#include "node/resources.hpp"
+#include "node/scene/camera_path.hpp"
 #include "node/scene/config.hpp"
 #include "node/scene/scene.hpp"
 #include "node/scene/volume.hpp"
@@ -61,15 +66,24 @@ int runInfo(const mpi::Communicator& world) {
   const std::string line = mpi::collectively(world, [&] {
     gl::EglContext context({local, false});
     const auto& i = context.info();
-    char buffer[1024];
+    const gl::Limits l = gl::queryLimits(i);
+    char buffer[1536];
     std::snprintf(
         buffer, sizeof buffer,
-        "rank %d/%d  local rank %d  EGL %s%s  GL vendor: %s | renderer: %s | version: %s",
+        "rank %d/%d  local rank %d  EGL %s%s  GL vendor: %s | renderer: %s | version: %s\n"
+        "  limits: 2D textures %d, 3D textures %d, framebuffer %d×%d, viewport %d×%d; "
+        "memory: %s",
         world.rank(), world.size(), local, i.platform.c_str(),
         i.deviceIndex >= 0
             ? (" " + std::to_string(i.deviceIndex) + "/" + std::to_string(i.deviceCount)).c_str()
             : "",
-        i.vendor.c_str(), i.renderer.c_str(), i.version.c_str());
+        i.vendor.c_str(), i.renderer.c_str(), i.version.c_str(), l.maxTexture2D, l.maxTexture3D,
+        l.maxFramebufferWidth, l.maxFramebufferHeight, l.maxViewportWidth, l.maxViewportHeight,
+        l.memory < 0 ? "not reported"
+                     : (formatBytes(l.memory) + " available" +
+                        (l.memoryTotal > 0 ? " of " + formatBytes(l.memoryTotal) : "") + " (" +
+                        l.memorySource + ")")
+                           .c_str());
     return std::string(buffer);
   });
   const auto lines = world.gather(line, 0);
@@ -78,22 +92,21 @@ int runInfo(const mpi::Communicator& world) {
   return kExitOk;
 }
 
-// Rank 0's progress of the volume's samples: a line at most every 2 s, with the time left at the
-// pace so far. (std::function keeps its own copy, which the calls update.)
-struct VolumeProgressLine {
-  std::chrono::steady_clock::time_point start;
-  double last = 0.0;
-  void operator()(int done, int total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (done <= 1) start = now, last = 0.0;  // a render's first batch is one sample
-    const double elapsed = std::chrono::duration<double>(now - start).count();
-    if (done < total && elapsed - last < 2.0) return;
-    last = elapsed;
-    const double left = done > 0 ? elapsed * (total - done) / done : 0.0;
-    spdlog::info("volume: {}/{} samples per pixel, {:.1f} s, about {:.1f} s left", done, total,
-                 elapsed, left);
-  }
-};
+// Where frame `index` of a sequence of `frames` goes: OUT.exr itself for a still, OUT.0007.exr
+// (and OUT.0007.png) in a sequence.
+std::string framePath(const std::string& exr, int index, int frames) {
+  if (frames == 1) return exr;
+  char suffix[16];
+  std::snprintf(suffix, sizeof suffix, ".%04d", index);
+  const std::filesystem::path p(exr);
+  return (p.parent_path() / (p.stem().string() + suffix + p.extension().string())).string();
+}
+
+std::string vec3Text(const glm::vec3& v) {
+  char text[96];
+  std::snprintf(text, sizeof text, "[%g, %g, %g]", v.x, v.y, v.z);
+  return text;
+}
 
 int runRender(const mpi::Communicator& world, Options options) {
   const auto start = std::chrono::steady_clock::now();
@@ -106,11 +119,10 @@ int runRender(const mpi::Communicator& world, Options options) {
         options.config.empty() ? "default" : std::filesystem::path(options.config).stem().string();
     options.output = "out/" + stem + ".exr";
   }
-  const OutputFiles files{options.output, pngPathFor(options.output), {}, {}};
   if (!options.mode.empty()) options.sets.push_back("render.mode=" + options.mode);
   if (!options.strategy.empty()) options.sets.push_back("compositor.strategy=" + options.strategy);
   const Config config = loadConfig(world, options.config, options.sets, [&] {
-    checkOutputPath(files.exr);
+    checkOutputPath(options.output);
     if (!options.stats.empty()) {
       const std::filesystem::path dir = std::filesystem::path(options.stats).parent_path();
       if (!dir.empty() && !std::filesystem::is_directory(dir))
@@ -118,7 +130,9 @@ int runRender(const mpi::Communicator& world, Options options) {
                          "' does not exist");
     }
   });
+  const int frames = config.sequence.frames;
 
+  // Phase 2: the scene on every rank.
   Scene scene = mpi::collectively(world, [&] {
     // The compositing plan must fit the rank count (radix-k factors): bad input, found now.
     if (config.render.mode == "bricks")
@@ -139,72 +153,135 @@ int runRender(const mpi::Communicator& world, Options options) {
       brickTree(scene, bricks ? world.size() : 1, extent ? &extent->bounds : nullptr);
   const Scene mine = bricks ? brickScene(scene, tree, world.rank()) : Scene();
   const Scene& drawn = bricks ? mine : scene;
+  const Bounds brick = brickBounds(tree, world.rank());
+  spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}{}", configName,
+               config.image.width, config.image.height, config.objects.size(),
+               scene.triangleCount(), world.size(), config.render.mode,
+               frames > 1 ? ", " + std::to_string(frames) + " frames" : std::string());
+
+  // Phase 3: the GL context on every rank; its limits and each node's memory checked before
+  // anything large is allocated.
+  const int local = localRankOf(world);
+  std::unique_ptr<gl::EglContext> context;
+  mpi::collectively(world, [&] {
+    context =
+        std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose || kDebugBuild});
+  });
+  const gl::ContextInfo& glInfo = context->info();
+  spdlog::info("GL: {} ({}, EGL {})", glInfo.renderer, glInfo.version, glInfo.platform);
+  const gl::Limits limits = queryLimits(glInfo);
+  // A band of the frame in brick mode (its halo aside), a tile in tile mode.
+  const Region region = bricks ? Region{0, 0, config.image.width,
+                                        (config.image.height + world.size() - 1) / world.size()}
+                               : mpi::tileRegions(world.size(), config.image.width,
+                                                  config.image.height)[world.rank()];
+  const glm::ivec3 voxels =
+      extent ? blockVoxels(*extent, bricks ? &brick : nullptr) : glm::ivec3(0);
+  const int downsample =
+      checkResources(world, glInfo, limits, config,
+                     frameMemory(config, region, bricks, isRoot, drawn.triangleCount()), voxels);
+
+  // Phase 4: this rank's block of the volume.
   std::optional<VolumeData> volume;
   if (extent) {
-    const Bounds brick = brickBounds(tree, world.rank());
     volume = mpi::collectively(world, [&] {
-      return volumeData(config.volume, *extent, bricks ? &brick : nullptr, world.rank());
+      return volumeData(config.volume, *extent, bricks ? &brick : nullptr, world.rank(),
+                        downsample);
     });
+    if (downsample > 1 && isRoot)
+      spdlog::warn(
+          "volume: downsampled by {} to voxel size {} (the block of {}×{}×{} voxels "
+          "exceeds GL_MAX_3D_TEXTURE_SIZE {} or its share of the memory)",
+          downsample, volume->block.voxelSize, voxels.x, voxels.y, voxels.z, limits.maxTexture3D);
     spdlog::info("volume: {} voxels in this rank's block ({}×{}×{}), sampler {}",
                  volume->block.values.size(), volume->block.size.x, volume->block.size.y,
                  volume->block.size.z, samplerName(config.volume.sampler));
   }
-  spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}", configName,
-               config.image.width, config.image.height, config.objects.size(),
-               scene.triangleCount(), world.size(), config.render.mode);
 
-  // Phase 3: GL context and programs on every rank.
-  const int local = localRankOf(world);
-  std::unique_ptr<gl::EglContext> context;
+  // Phase 5: programs and GPU resources, once for all frames.
   std::unique_ptr<Renderer> renderer;
+  std::unique_ptr<PostPass> post;
   mpi::collectively(world, [&] {
-    context =
-        std::make_unique<gl::EglContext>(gl::ContextOptions{local, options.verbose || kDebugBuild});
     renderer = std::make_unique<Renderer>(config, drawn, scene.bounds, volume ? &*volume : nullptr);
+    // Post-processing on the gathered frame, on the root (node/passes/post_pass.hpp says why).
+    if (isRoot)
+      post = std::make_unique<PostPass>(config.bloom, config.tonemap, config.image.width,
+                                        config.image.height, config.dof, config.camera.fovYDegrees);
   });
-  if (isRoot && !options.quiet && volume) renderer->setProgress(VolumeProgressLine{});
-  spdlog::info("GL: {} ({}, EGL {})", context->info().renderer, context->info().version,
-               context->info().platform);
-
-  // Phase 4: the frame. A failure here may be one rank's alone: it aborts the job (main).
-  const FrameResult frame = bricks ? renderBrickFrame(world, *renderer, config, tree)
-                                   : renderFrame(world, *renderer, config);
-
-  const double totalMs =
+  Progress progress(isRoot && !options.quiet);
+  if (isRoot)
+    renderer->setProgress([&](const std::string& pass) { progress.passDone(pass); },
+                          [&](int done, int total) { progress.volumeSamples(done, total); });
+  const double setupMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::ordered_json stats =
-      gatherStats(world, rankStats(world, local, context->info(), frame, drawn.triangleCount()),
-                  config, scene.triangleCount(), totalMs);
 
-  // Phase 5: the root writes the files; every rank learns whether it worked.
-  mpi::collectively(world, [&] {
-    if (!isRoot) return;
-    const std::vector<std::pair<std::string, std::string>> attributes = {
-        {"clusterlight/config", config.resolved.dump()},
-        {"clusterlight/ranks", std::to_string(world.size())},
-        {"clusterlight/mode", config.render.mode},
-        {"clusterlight/strategy", frame.compositePlan.empty() ? "none" : frame.compositePlan},
-        {"clusterlight/revision", CLUSTERLIGHT_REVISION},
-        {"clusterlight/version", CLUSTERLIGHT_VERSION}};
-    OutputFiles outputs = files;
-    outputs.stats = options.stats;
-    if (!options.stats.empty()) outputs.statsText = stats.dump(2) + "\n";
-    // Post-processing on the gathered frame (node/passes/post_pass.hpp says why here).
-    PostPass post(config.bloom, config.tonemap, config.image.width, config.image.height, config.dof,
-                  config.camera.fovYDegrees);
-    const compositor::Image display = post.run(frame.image, frame.logAverage);
-    writeOutputs(frame.image, outputs, &display, attributes);
-  });
+  // Phase 6: the frames. A failure while rendering may be one rank's alone: it aborts the job
+  // (main). Writing is a collective phase: every rank learns whether it worked.
+  const std::vector<std::pair<std::string, std::string>> jobAttributes = {
+      {"clusterlight/config", config.resolved.dump()},
+      {"clusterlight/ranks", std::to_string(world.size())},
+      {"clusterlight/mode", config.render.mode},
+      {"clusterlight/samples",
+       "ao " + std::to_string(config.ao.samples) +
+           (config.volume.enabled() ? ", volume " + std::to_string(config.volume.samples) : "")},
+      {"clusterlight/seed", std::to_string(config.volume.seed)},
+      {"clusterlight/revision", CLUSTERLIGHT_REVISION},
+      {"clusterlight/version", CLUSTERLIGHT_VERSION}};
+  Config current = config;
+  std::vector<FrameRecord> records;
+  for (int f = 0; f < frames; ++f) {
+    current.camera = cameraAt(config.camera, config.sequence, f);
+    renderer->setCamera(current.camera);
+    progress.frameStarted(f, frames);
+    const auto frameStart = std::chrono::steady_clock::now();
+    FrameResult frame = bricks ? renderBrickFrame(world, *renderer, current, tree)
+                               : renderFrame(world, *renderer, current);
+    FrameRecord record = frameRecord(frame, msSince(frameStart));
+    const std::string exr = framePath(options.output, f, frames);
+    mpi::collectively(world, [&] {
+      if (!isRoot) return;
+      auto attributes = jobAttributes;
+      attributes.emplace_back("clusterlight/strategy",
+                              frame.compositePlan.empty() ? "none" : frame.compositePlan);
+      attributes.emplace_back("clusterlight/frame",
+                              std::to_string(f) + "/" + std::to_string(frames));
+      attributes.emplace_back("clusterlight/camera",
+                              "position " + vec3Text(current.camera.position) + ", look_at " +
+                                  vec3Text(current.camera.lookAt));
+      const auto postStart = std::chrono::steady_clock::now();
+      post->setFieldOfView(current.camera.fovYDegrees);
+      const compositor::Image display = post->run(frame.image, frame.logAverage);
+      record.postMs = msSince(postStart);
+      const auto writeStart = std::chrono::steady_clock::now();
+      writeOutputs(frame.image, {exr, pngPathFor(exr), {}, {}}, &display, attributes);
+      record.writeMs = msSince(writeStart);
+    });
+    records.push_back(std::move(record));
+    progress.frameDone();
+  }
+
+  const double totalMs = msSince(start);
+  const nlohmann::ordered_json stats =
+      gatherStats(world, rankStats(world, local, glInfo, records, drawn.triangleCount()), records,
+                  config, scene.triangleCount(), setupMs, totalMs);
+  if (!options.stats.empty())
+    mpi::collectively(world, [&] {
+      if (isRoot) writeTextFile(options.stats, stats.dump(2) + "\n");
+    });
 
   if (isRoot && !options.quiet) {
-    std::printf("wrote %s and %s (%d×%d, %d rank%s, %s mode)\n", files.exr.c_str(),
-                files.png.c_str(), config.image.width, config.image.height, world.size(),
-                world.size() == 1 ? "" : "s", config.render.mode.c_str());
-    // The slowest rank sets each pass's time.
-    std::printf("%-10s %12s\n", "pass", "max ms");
-    for (const auto& [name, ms] : slowestPasses(stats))
-      std::printf("%-10s %12.2f\n", name.c_str(), ms);
-    std::printf("%-10s %12.2f  (launch to written files, on rank 0)\n", "total", totalMs);
+    if (frames == 1)
+      std::printf("wrote %s and %s (%d×%d, %d rank%s, %s mode)\n", options.output.c_str(),
+                  pngPathFor(options.output).c_str(), config.image.width, config.image.height,
+                  world.size(), world.size() == 1 ? "" : "s", config.render.mode.c_str());
+    else
+      std::printf("wrote %s … %s and their PNGs (%d frames, %d×%d, %d rank%s, %s mode)\n",
+                  framePath(options.output, 0, frames).c_str(),
+                  framePath(options.output, frames - 1, frames).c_str(), frames, config.image.width,
+                  config.image.height, world.size(), world.size() == 1 ? "" : "s",
+                  config.render.mode.c_str());
+    printPassTable(stats);
+    std::printf("%-12s %12.2f  (launch to written files, on rank 0)\n", "total", totalMs);
     if (!options.stats.empty()) std::printf("stats: %s\n", options.stats.c_str());
     std::fflush(stdout);
   }

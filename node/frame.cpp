@@ -18,7 +18,7 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   out.volume = tile.volume;
 
   // "wait" is load imbalance (time until the slowest rank is done), "gather" the transfer itself.
-  PassTimer laps(out.passes);
+  PassTimer laps(out.passes, &renderer.passObserver());
   comm.barrier();
   laps.lap("wait", false);
   // After the wait, so its all-reduce does not hide the imbalance.

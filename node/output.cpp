@@ -129,6 +129,12 @@ void writeTemporaryText(const std::string& temp, const std::string& path, const 
 
 }  // namespace
 
+void writeTextFile(const std::string& path, const std::string& text) {
+  const std::string temp = temporaryName(path);
+  writeTemporaryText(temp, path, text);
+  commit(temp, path);
+}
+
 void writeOutputs(const compositor::Image& image, const OutputFiles& files,
                   const compositor::Image* display,
                   const std::vector<std::pair<std::string, std::string>>& attributes) {

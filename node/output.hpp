@@ -22,6 +22,9 @@ void checkOutputPath(const std::string& path);
 [[nodiscard]] std::vector<unsigned char> toneMapSrgb8(const compositor::Image& image,
                                                       float exposure);
 
+// Writes `text` to `path` under a temporary name, renamed when complete. InputError on failure.
+void writeTextFile(const std::string& path, const std::string& text);
+
 struct OutputFiles {
   std::string exr, png;
   std::string stats;      // optional: the --stats JSON file

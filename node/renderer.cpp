@@ -15,17 +15,22 @@ namespace cl {
 
 namespace {
 
-FrameConstants makeConstants(const Config& config, const Bounds& bounds) {
-  const CameraMatrices cam = cameraMatrices(config.camera, config.image.width, config.image.height);
-  FrameConstants c;
+// The camera's part of the constants.
+void setCameraConstants(FrameConstants& c, const CameraSettings& camera, int width, int height) {
+  const CameraMatrices cam = cameraMatrices(camera, width, height);
   c.view = cam.view;
   c.viewProjection = cam.projection * cam.view;
   c.inverseView = cam.inverseView;
+  c.cameraParams = glm::vec4(cam.tanHalfFovY * cam.aspect, cam.tanHalfFovY, 0.0f, 0.0f);
+}
+
+FrameConstants makeConstants(const Config& config, const Bounds& bounds) {
+  FrameConstants c;
+  setCameraConstants(c, config.camera, config.image.width, config.image.height);
   c.lightViewProjection = sunViewProjection(config.sun.direction, bounds);
   c.sunDirection = glm::vec4(config.sun.direction, 0.0f);
   c.sunIrradiance = glm::vec4(config.sun.irradiance, 0.0f);
   c.skyRadiance = glm::vec4(config.skyRadiance, 0.0f);
-  c.cameraParams = glm::vec4(cam.tanHalfFovY * cam.aspect, cam.tanHalfFovY, 0.0f, 0.0f);
   // Shadow-map texel footprint in world units: the orthographic window spans the bounding sphere.
   const float span = 2.0f * std::max(bounds.radius(), 1e-3f) * 1.01f;
   const float texelWorld = span / static_cast<float>(config.sun.shadowMapSize);
@@ -101,13 +106,20 @@ Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& world
       ao_(config.ao, config.image.width, config.image.height),
       lighting_(config.ao, volume != nullptr),
       scatter_(config.fog, config.image.width, config.image.height) {
-  glNamedBufferStorage(constantsBuffer_.id(), sizeof(FrameConstants), &constants_, 0);
+  glNamedBufferStorage(constantsBuffer_.id(), sizeof(FrameConstants), &constants_,
+                       GL_DYNAMIC_STORAGE_BIT);
   if (volume) {
     volume_ = std::make_unique<VolumePass>(config.volume, *volume, config.sun.direction);
     bindConstants();
     volume_->computeLightShare();
   }
   gl::checkGl("creating the renderer");
+}
+
+void Renderer::setCamera(const CameraSettings& camera) {
+  setCameraConstants(constants_, camera, width_, height_);
+  glNamedBufferSubData(constantsBuffer_.id(), 0, sizeof(FrameConstants), &constants_);
+  gl::checkGl("updating the camera");
 }
 
 void Renderer::bindConstants() const {
@@ -137,7 +149,7 @@ RegionResult Renderer::render(const Region& region) {
   const Region glRegion = toGl(region);
   bindConstants();
 
-  PassTimer timer(result.passes);
+  PassTimer timer(result.passes, &passObserver_);
   shadow_.render(scene_);
   timer.lap("shadow");
   // The tile and its halo: the ambient pass reads the G-buffer around the tile.

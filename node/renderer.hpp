@@ -1,6 +1,7 @@
 #pragma once
 // One rank's renderer: the GL resources for a configured scene, and the passes that turn them into
 // the rank's region of the frame (DESIGN.md, "One frame").
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -30,6 +31,9 @@ struct PassTime {
   std::string name;
   double milliseconds = 0.0;
 };
+
+// Told of each pass as it ends (rank 0's progress display).
+using PassObserver = std::function<void(const std::string& pass)>;
 
 struct RegionResult {
   compositor::Image image;  // the region, rows from the top, channels of frameChannels()
@@ -61,6 +65,9 @@ class Renderer {
   Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds,
            const VolumeData* volume = nullptr);
 
+  // The next frames' camera (a sequence); the scene, the sun and the volume stay.
+  void setCamera(const CameraSettings& camera);
+
   // Tile mode: every pass on `region` (image coordinates, origin top-left).
   [[nodiscard]] RegionResult render(const Region& region);
 
@@ -88,8 +95,11 @@ class Renderer {
   void setVolumeLightTotal(std::span<const float> total) { volume_->setLightTotal(total); }
   [[nodiscard]] compositor::Fragment renderVolumeFragment(std::span<const float> viewDepth,
                                                           VolumeCounters& counters);
-  // Reports the volume's progress (rank 0 only sets one).
-  void setProgress(VolumeProgress progress) { progress_ = std::move(progress); }
+  // Reports the passes and the volume's samples as they are done (rank 0 only sets these).
+  void setProgress(PassObserver passes, VolumeProgress volume) {
+    passObserver_ = std::move(passes), progress_ = std::move(volume);
+  }
+  [[nodiscard]] const PassObserver& passObserver() const { return passObserver_; }
 
  private:
   [[nodiscard]] Region toGl(const Region& region) const {
@@ -117,6 +127,7 @@ class Renderer {
   ScatterPass scatter_;
   std::unique_ptr<VolumePass> volume_;
   VolumeProgress progress_;
+  PassObserver passObserver_;
   gl::PixelReader reader_;
 };
 

@@ -1,16 +1,31 @@
 #include "node/volume_data.hpp"
 
+#include <glm/common.hpp>
+
 #include "node/bricks.hpp"
 
 namespace cl {
 
+namespace {
+Bounds tracedBox(const VolumeExtent& extent, const Bounds* brick) {
+  return brick ? intersect(*brick, extent.bounds) : extent.bounds;
+}
+}  // namespace
+
+glm::ivec3 blockVoxels(const VolumeExtent& extent, const Bounds* brick) {
+  const Bounds traced = tracedBox(extent, brick);
+  if (traced.empty()) return glm::ivec3(1);
+  // The voxels the box spans, one more for the far corner, and the ghost layer each side.
+  return glm::ivec3(glm::ceil((traced.hi - traced.lo) / extent.voxelSize)) + 1 + 2;
+}
+
 VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
-                      const Bounds* brick, int brickIndex) {
+                      const Bounds* brick, int brickIndex, int downsample) {
   VolumeData v;
   v.whole = extent.bounds;
   v.brickMode = brick != nullptr;
   v.brick = brickIndex;
-  v.traced = brick ? intersect(*brick, extent.bounds) : extent.bounds;
+  v.traced = tracedBox(extent, brick);
   if (v.traced.empty()) {
     v.traced = Bounds{v.whole.lo, v.whole.lo};
     v.block.size = glm::ivec3(1);
@@ -18,7 +33,13 @@ VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent
     v.block.voxelSize = extent.voxelSize;
     return v;
   }
-  v.block = loadVolumeBlock(settings, v.traced);
+  if (downsample == 1) {
+    v.block = loadVolumeBlock(settings, v.traced);
+  } else {
+    // The coarse samples' filter reaches 3 coarse voxels past the box: read that far.
+    v.block =
+        cl::downsample(loadVolumeBlock(settings, v.traced, 3 * downsample), downsample, v.traced);
+  }
   return v;
 }
 

@@ -18,9 +18,15 @@ struct VolumeData {
 
 // `brick` null: tile mode, the whole volume. A brick that the volume misses gets a box of no
 // volume (a point) and one voxel of nothing, so that it still takes part in the collectives.
-// Throws InputError for a bad file (loadVolumeBlock).
+// `downsample` > 1: the block is read with a wider ghost layer and resampled at that many times
+// the voxel size (node/scene/volume.hpp, downsample()). Throws InputError for a bad file
+// (loadVolumeBlock).
 [[nodiscard]] VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
-                                    const Bounds* brick, int brickIndex = 0);
+                                    const Bounds* brick, int brickIndex = 0, int downsample = 1);
+
+// The voxels per axis of the block volumeData() reads at full resolution (before any voxel is
+// read: for the resource checks), and the bytes it takes on the host.
+[[nodiscard]] glm::ivec3 blockVoxels(const VolumeExtent& extent, const Bounds* brick);
 
 // Tile mode on one process: the config's whole volume (none without one), its box joined to
 // `scene`'s bounds, as the CLI does on every rank.

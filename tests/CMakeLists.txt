@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+if(CLUSTERLIGHT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # Every MPI run (tests and CLI checks) gets these: Open MPI as root, more ranks than cores, and
 # one llvmpipe thread per rank.
 set(CLUSTERLIGHT_TEST_ENV
@@ -8,17 +12,19 @@ set(CLUSTERLIGHT_TEST_ENV
 
 # --- unit tests: no GL, no MPI -------------------------------------------------------------------
 add_executable(unit_tests
+  unit/camera_path_test.cpp
   unit/compositor_test.cpp
   unit/config_test.cpp
   unit/image_test.cpp
   unit/kd_tree_test.cpp
   unit/mesh_import_test.cpp
   unit/procedural_test.cpp
+  unit/resources_test.cpp
   unit/shader_source_test.cpp
   unit/tile_grid_test.cpp
   unit/volume_test.cpp)
 target_link_libraries(unit_tests PRIVATE clusterlight_node GTest::gtest_main clusterlight_warnings)
-gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS unit)
 
 # --- GL tests: one process, one EGL context (llvmpipe on CI) --------------------------------------
 add_executable(gl_tests
@@ -49,7 +55,7 @@ function(clusterlight_mpi_test name ranks filter timeout)
   add_test(NAME ${name}
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:mpi_tests> --gtest_filter=${filter} ${MPIEXEC_POSTFLAGS})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} PROCESSORS ${ranks}
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} PROCESSORS ${ranks} LABELS mpi
                                           ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
 endfunction()
 foreach(n 1 2 3 4)
@@ -136,7 +142,7 @@ clusterlight_cli_test(cli.reference_ao.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 120
 
 clusterlight_cli_test(cli.help RANKS 1 EXPECT_EXIT 0 ARGS render --help EXPECT_STDOUT "--set")
 clusterlight_cli_test(cli.info.n2 RANKS 2 EXPECT_EXIT 0 ARGS info
-  EXPECT_STDOUT "rank 0/2  local rank 0 .*GL vendor: .*version: 4\\.[5-9].*\nrank 1/2  local rank 1 ")
+  EXPECT_STDOUT "rank 0/2  local rank 0 .*GL vendor: .*version: 4\\.[5-9].*\n  limits: 2D textures [0-9]+, 3D textures [0-9]+, .*memory: .*\nrank 1/2  local rank 1 ")
 
 # Rendering end to end: the default scene at 203×157 on 1 and 3 ranks gives identical files, and
 # a scene with an imported mesh renders on 2 ranks.
@@ -174,6 +180,47 @@ add_test(NAME cli.render_bricks.4_vs_1_rank
          COMMAND exr_equal ${CLI_OUT}/surfaces_n1.exr ${CLI_OUT}/bricks_n4.exr)
 set_tests_properties(cli.render_bricks.4_vs_1_rank PROPERTIES
                      FIXTURES_REQUIRED "render_surfaces_n1;render_bricks_n4" TIMEOUT 30)
+# Sequences: one launch renders tests/data/sequence.toml's 5 frames (scene, shaders and volume
+# loaded once); frame 2, at a keyframe, must equal a still from that keyframe's camera, in tile
+# mode on 2 ranks and in brick mode on 3 — nothing of one frame leaks into the next.
+set(SEQ ${DATA}/sequence.toml)
+set(KEY2 --set sequence.frames=1 --set sequence.path="orbit" --set camera.position=[1.5,2.0,6.5]
+         --set camera.look_at=[0.25,1.0,0.0])
+foreach(mode tiles bricks)
+  if(mode STREQUAL "tiles")
+    set(n 2)
+  else()
+    set(n 3)
+  endif()
+  set(frames)
+  foreach(f 0000 0001 0002 0003 0004)
+    list(APPEND frames ${CLI_OUT}/seq_${mode}.${f}.exr ${CLI_OUT}/seq_${mode}.${f}.png)
+  endforeach()
+  clusterlight_cli_test(cli.sequence_${mode}.n${n} RANKS ${n} EXPECT_EXIT 0 MAX_SECONDS 120
+    ARGS render ${SEQ} --mode ${mode} -o ${CLI_OUT}/seq_${mode}.exr --stats ${CLI_OUT}/seq_${mode}.json
+    EXPECT_STDOUT "wrote .*seq_${mode}.0000.exr … .*seq_${mode}.0004.exr.*first ms +steady ms.*steady state: [0-9.]+ frames/s rendered"
+    FILES ${frames} ${CLI_OUT}/seq_${mode}.json NO_FILES ${CLI_OUT}/seq_${mode}.exr)
+  set_tests_properties(cli.sequence_${mode}.n${n} PROPERTIES FIXTURES_SETUP sequence_${mode})
+  clusterlight_cli_test(cli.sequence_still_${mode}.n${n} RANKS ${n} EXPECT_EXIT 0 MAX_SECONDS 60
+    ARGS render ${SEQ} --mode ${mode} ${KEY2} -o ${CLI_OUT}/still_${mode}.exr
+    FILES ${CLI_OUT}/still_${mode}.exr)
+  set_tests_properties(cli.sequence_still_${mode}.n${n} PROPERTIES FIXTURES_SETUP still_${mode})
+  add_test(NAME cli.sequence_${mode}.frame_2_is_the_still
+           COMMAND exr_equal ${CLI_OUT}/seq_${mode}.0002.exr ${CLI_OUT}/still_${mode}.exr)
+  set_tests_properties(cli.sequence_${mode}.frame_2_is_the_still PROPERTIES
+                       FIXTURES_REQUIRED "sequence_${mode};still_${mode}" TIMEOUT 30)
+endforeach()
+# The stats split the first frame from the steady state, per pass.
+add_test(NAME cli.sequence_tiles.stats
+         COMMAND sh -c "grep -q '\"steady_state\"' '${CLI_OUT}/seq_tiles.json' && grep -q '\"frames_per_second\"' '${CLI_OUT}/seq_tiles.json' && grep -q '\"per_frame_passes_ms\"' '${CLI_OUT}/seq_tiles.json'")
+set_tests_properties(cli.sequence_tiles.stats PROPERTIES FIXTURES_REQUIRED sequence_tiles TIMEOUT 30)
+# A volume longer than GL_MAX_3D_TEXTURE_SIZE voxels (llvmpipe: 2048) is downsampled, with a
+# warning, and renders.
+clusterlight_cli_test(cli.volume_downsampled.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
+  ARGS render ${SEQ} --set sequence.frames=1 --set sequence.path="orbit" --set volume.type="box"
+       --set volume.min=[-12.0,1.0,-0.05] --set volume.max=[12.0,1.1,0.05]
+       --set volume.voxel_size=0.01 -o ${CLI_OUT}/downsampled.exr
+  EXPECT_STDERR "volume: downsampled by 2 to voxel size 0.02" FILES ${CLI_OUT}/downsampled.exr)
 clusterlight_cli_test(cli.render_mesh.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
   ARGS render ${DATA}/small_mesh.toml -o ${CLI_OUT}/mesh.exr
   FILES ${CLI_OUT}/mesh.exr ${CLI_OUT}/mesh.png)

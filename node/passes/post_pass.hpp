@@ -21,6 +21,8 @@ class PostPass {
   // field); returns the display-referred
   // linear R, G, B (before the sRGB encoding), rows from the top.
   [[nodiscard]] compositor::Image run(const compositor::Image& hdr, double logAverage);
+  // The camera's vertical field of view for the next frames (a sequence's keyframes change it).
+  void setFieldOfView(float fovYDegrees) { fovY_ = fovYDegrees; }
   // The bloom's blur alone on an RGB image (for tests and bench/post): one separable pass each way.
   [[nodiscard]] compositor::Image blur(const compositor::Image& rgb);
   [[nodiscard]] const FilterKernel& kernel() const { return kernel_; }

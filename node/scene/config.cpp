@@ -8,6 +8,7 @@
 
 #include "mpi/errors.hpp"
 #include "node/embedded_file.hpp"
+#include "node/scene/camera_path.hpp"
 #include "node/scene/config_reader.hpp"
 
 namespace cl {
@@ -15,13 +16,24 @@ namespace cl {
 namespace {
 
 constexpr float kBig = 1.0e6f;
-constexpr int kMaxImageSize = 16384;
+// Sanity bounds; what a GPU can render is checked against its GL limits (node/resources.hpp).
+constexpr int kMaxImageSize = 32768;
+constexpr int kMaxFrames = 1000000;
 
 ImageSettings readImage(ConfigReader& r) {
   ImageSettings s;
   s.width = static_cast<int>(r.integer("image.width", s.width, 1, kMaxImageSize));
   s.height = static_cast<int>(r.integer("image.height", s.height, 1, kMaxImageSize));
   return s;
+}
+
+// Why a sequence's camera has no view (look_at at the eye, or looking along up), or null.
+const char* cameraProblem(const CameraSettings& s) {
+  const glm::vec3 forward = s.lookAt - s.position;
+  if (!(glm::length(forward) >= 1e-6f)) return "look_at must differ from the camera's position";
+  if (!(glm::length(glm::cross(glm::normalize(forward), glm::normalize(s.up))) >= 1e-4f))
+    return "camera.up must not be parallel to the view direction";
+  return nullptr;
 }
 
 CameraSettings readCamera(ConfigReader& r) {
@@ -41,13 +53,43 @@ CameraSettings readCamera(ConfigReader& r) {
   return s;
 }
 
+SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
+  SequenceSettings s;
+  s.frames = static_cast<int>(r.integer("sequence.frames", s.frames, 1, kMaxFrames));
+  s.path = r.string("sequence.path", s.path, {"orbit", "keyframes"});
+  s.orbitDegrees = static_cast<float>(r.real("sequence.degrees", s.orbitDegrees, -3600.0, 3600.0));
+  // Keyframes are read (and checked) whichever the path, so that --set sequence.path switches.
+  const std::size_t count = r.tableCount("sequence.keyframe");
+  if (s.path == "keyframes" && count == 0)
+    r.fail("sequence.keyframe", "path \"keyframes\" needs [[sequence.keyframe]]s");
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string p = "sequence.keyframe[" + std::to_string(i) + "]";
+    Keyframe k;
+    k.frame = static_cast<int>(r.integer(p + ".frame", std::nullopt, 0, kMaxFrames - 1));
+    if (!s.keyframes.empty() && k.frame <= s.keyframes.back().frame)
+      r.fail(p + ".frame", "must be greater than the keyframe before's (" +
+                               std::to_string(s.keyframes.back().frame) + ")");
+    k.position = r.vec3(p + ".position", camera.position, -kBig, kBig);
+    k.lookAt = r.vec3(p + ".look_at", camera.lookAt, -kBig, kBig);
+    k.fovYDegrees = static_cast<float>(r.real(p + ".fov_y", camera.fovYDegrees, 0.0, 179.0, true));
+    s.keyframes.push_back(k);
+  }
+  // Every frame's camera must be a camera (a spline can pass through its look_at).
+  for (int f = 0; f < s.frames; ++f)
+    if (const char* problem = cameraProblem(cameraAt(camera, s, f)))
+      r.fail(s.path == "orbit" ? "sequence.degrees" : "sequence.keyframe",
+             "the camera of frame " + std::to_string(f) + ": " + problem);
+  return s;
+}
+
 SunSettings readSun(ConfigReader& r) {
   SunSettings s;
   s.direction = r.vec3("sun.direction", s.direction, -kBig, kBig);
   if (glm::length(s.direction) < 1e-6f) r.fail("sun.direction", "must not be zero");
   s.direction = glm::normalize(s.direction);
   s.irradiance = r.vec3("sun.color", s.irradiance, 0.0f, kBig);
-  s.shadowMapSize = static_cast<int>(r.integer("sun.shadow_map_size", s.shadowMapSize, 16, 16384));
+  s.shadowMapSize =
+      static_cast<int>(r.integer("sun.shadow_map_size", s.shadowMapSize, 16, kMaxImageSize));
   return s;
 }
 
@@ -173,7 +215,7 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   const glm::vec3 extent = v.hi - v.lo;
   const float longest = std::max({extent.x, extent.y, extent.z});
   v.voxelSize = static_cast<float>(
-      r.real("volume.voxel_size", longest / 64.0f, longest / 1024.0, longest, true));
+      r.real("volume.voxel_size", longest / 64.0f, longest / 8192.0, longest, true));
   v.density = static_cast<float>(r.real("volume.density", v.density, 0.0, 1e6));
   v.extinction = static_cast<float>(r.real("volume.extinction", v.extinction, 0.0, 1e6));
   v.albedo = r.scalarOrVec3("volume.albedo", v.albedo, 0.0f, 1.0f, false);
@@ -211,6 +253,7 @@ Config parseConfig(const std::string& text, const std::string& file,
   c.file = file;
   c.image = readImage(r);
   c.camera = readCamera(r);
+  c.sequence = readSequence(r, c.camera);
   c.sun = readSun(r);
   c.skyRadiance = r.vec3("sky.color", c.skyRadiance, 0.0f, kBig);
   c.tonemap.exposure =

@@ -29,6 +29,20 @@ struct CameraSettings {
   float farPlane = 500.0f;
 };
 
+// A camera path: many frames from one launch (node/scene/camera_path.hpp).
+struct Keyframe {
+  int frame = 0;
+  glm::vec3 position{0.0f};
+  glm::vec3 lookAt{0.0f};
+  float fovYDegrees = 50.0f;
+};
+struct SequenceSettings {
+  int frames = 1;               // 1: a still of [camera]
+  std::string path = "orbit";   // orbit | keyframes
+  float orbitDegrees = 360.0f;  // orbit: the turn over all frames, about camera.up through look_at
+  std::vector<Keyframe> keyframes;  // keyframes: in increasing frame order
+};
+
 struct SunSettings {
   glm::vec3 direction{0.4f, 0.8f, 0.3f};  // towards the sun, normalised on load
   glm::vec3 irradiance{3.0f};             // at normal incidence, per channel
@@ -97,6 +111,7 @@ struct Config {
   std::string file;  // where it came from ("<embedded default.toml>" for the default)
   ImageSettings image;
   CameraSettings camera;
+  SequenceSettings sequence;
   SunSettings sun;
   glm::vec3 skyRadiance{0.25f, 0.3f, 0.4f};
   TonemapSettings tonemap;

@@ -27,7 +27,10 @@ std::vector<Segment> splitPath(std::string_view path) {
     if (bracket != std::string_view::npos && part.back() == ']') {
       s.key = std::string(part.substr(0, bracket));
       const std::string digits(part.substr(bracket + 1, part.size() - bracket - 2));
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+      // At most 9 digits: no config has a billion objects, and std::stoul would throw
+      // std::out_of_range past 2^64 (found by tests/fuzz/config_fuzz).
+      if (digits.empty() || digits.size() > 9 ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
         throw InputError("invalid key path '" + std::string(path) + "'");
       s.index = std::stoul(digits);
     } else {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "mpi/check.hpp"
 #include "mpi/errors.hpp"
 
 namespace cl {
@@ -59,6 +60,65 @@ float DenseVolume::trilinearStored(const glm::vec3& u) const {
         sum += (dx ? t.x : 1.0f - t.x) * (dy ? t.y : 1.0f - t.y) * (dz ? t.z : 1.0f - t.z) *
                value(x + dx, y + dy, z + dz);
   return sum;
+}
+
+namespace {
+
+// One axis of downsample(): `in` (size `inSize`, first index `inFirst`) to `outSize` samples
+// from `outFirst` along `axis`, the other axes unchanged.
+std::vector<float> downsampleAxis(const std::vector<float>& in, glm::ivec3 inSize,
+                                  glm::ivec3 inFirst, int axis, int outFirst, int outSize,
+                                  int factor) {
+  glm::ivec3 outDims = inSize;
+  outDims[axis] = outSize;
+  const std::size_t stride = axis == 0   ? 1
+                             : axis == 1 ? static_cast<std::size_t>(inSize.x)
+                                         : static_cast<std::size_t>(inSize.x) * inSize.y;
+  const int half = factor / 2;
+  const bool even = factor % 2 == 0;
+  std::vector<float> out(static_cast<std::size_t>(outDims.x) * outDims.y * outDims.z);
+  for (int k = 0; k < outDims.z; ++k)
+    for (int j = 0; j < outDims.y; ++j)
+      for (int i = 0; i < outDims.x; ++i) {
+        glm::ivec3 at(i, j, k);
+        const int centre = factor * (outFirst + at[axis]) - inFirst[axis];  // stored fine index
+        at[axis] = 0;
+        const std::size_t base =
+            (static_cast<std::size_t>(at.z) * inSize.y + at.y) * inSize.x + at.x;
+        double sum = 0.0;
+        for (int d = -half; d <= half; ++d) {
+          const int s = centre + d;
+          if (s < 0 || s >= inSize[axis]) continue;
+          const double w = even && (d == -half || d == half) ? 0.5 : 1.0;
+          sum += w * in[base + static_cast<std::size_t>(s) * stride];
+        }
+        out[(static_cast<std::size_t>(k) * outDims.y + j) * outDims.x + i] =
+            static_cast<float>(sum / factor);
+      }
+  return out;
+}
+
+}  // namespace
+
+DenseVolume downsample(const DenseVolume& fine, int factor, const Bounds& clip, int ghost) {
+  CL_CHECK_GE(factor, 1);
+  if (factor == 1) return fine;
+  DenseVolume out;
+  out.voxelSize = fine.voxelSize * static_cast<float>(factor);
+  out.origin = fine.origin;
+  const glm::vec3 lo = (clip.lo - out.origin) / out.voxelSize;
+  const glm::vec3 hi = (clip.hi - out.origin) / out.voxelSize;
+  out.first = glm::ivec3(glm::floor(lo)) - ghost;
+  out.size = glm::ivec3(glm::ceil(hi)) + ghost - out.first + 1;
+  std::vector<float> values = fine.values;
+  glm::ivec3 size = fine.size;
+  for (int axis = 0; axis < 3; ++axis) {  // each pass reads its own axis in fine indices
+    values =
+        downsampleAxis(values, size, fine.first, axis, out.first[axis], out.size[axis], factor);
+    size[axis] = out.size[axis];
+  }
+  out.values = std::move(values);
+  return out;
 }
 
 namespace {

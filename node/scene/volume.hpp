@@ -35,6 +35,14 @@ struct DenseVolume {
   [[nodiscard]] float trilinearStored(const glm::vec3& u) const;
 };
 
+// `fine` resampled at `factor` times its voxel size over `clip` plus `ghost` coarse voxels each
+// side. Coarse sample G lies where fine sample factor·G does; its value is the mean over a box of
+// `factor` fine voxels centred there (per axis: weights 1, and ½ at the two ends when the factor
+// is even), so a linear ramp is kept and the total density is kept up to the edges. Fine samples
+// outside the block count as 0: load the fine block with a ghost of at least 3·factor voxels.
+[[nodiscard]] DenseVolume downsample(const DenseVolume& fine, int factor, const Bounds& clip,
+                                     int ghost = 1);
+
 // Procedural media, built as OpenVDB grids of voxel size `voxelSize` over `bounds`.
 enum class ProceduralVolume { kHomogeneousBox, kLinearRamp, kThinShell, kCloud };
 

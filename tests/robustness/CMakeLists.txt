@@ -2,9 +2,10 @@
 # rank gone: mpirun returns only then), one message naming the file, line and key or the path
 # (ONCE: reported once, not per rank), and no output file left behind. The cases: the command
 # line, the config (syntax, unknown keys, types, ranges, non-finite values, image sizes, required
-# keys), meshes (missing, unreadable, empty, degenerate, non-finite), volumes (missing, no grid,
-# wrong type, NaN or negative densities, bad box, non-finite settings) and the output (missing,
-# unwritable or not an .exr). The files they read are beside this list and in ../data.
+# keys, key paths), resources (image and shadow map beyond the GL's limits, a frame beyond the
+# node's memory), sequences (frame count, keyframes), meshes (missing, unreadable, empty,
+# degenerate, non-finite), volumes (missing, no grid, wrong type, NaN or negative densities, bad
+# box, non-finite settings) and the output (missing, unwritable or not an .exr). The files they read are beside this list and in ../data.
 # Bad input: exit 2 on every rank within a few seconds, one message naming file/line/key, no
 # output left behind — at 1 and 2 ranks.
 foreach(n 1 2)
@@ -17,7 +18,7 @@ foreach(n 1 2)
     EXPECT_STDERR "command line: " ONCE)
   clusterlight_cli_test(cli.bad_set_value.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set image.width=0 -o ${out}
-    EXPECT_STDERR "image.width: 0 is out of range \\[1, 16384\\]" ONCE NO_FILES ${out} ${pngout})
+    EXPECT_STDERR "image.width: 0 is out of range \\[1, 32768\\]" ONCE NO_FILES ${out} ${pngout})
   clusterlight_cli_test(cli.bad_set_syntax.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set image.width -o ${out} EXPECT_STDERR "--set image.width: expected key=value"
     ONCE NO_FILES ${out} ${pngout})
@@ -95,7 +96,7 @@ foreach(n 1 2)
     EXPECT_STDERR "camera.fov_y: expected a finite number, got nan" ONCE NO_FILES ${out} ${pngout})
   clusterlight_cli_test(cli.bad_huge_image.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set image.height=100000 -o ${out}
-    EXPECT_STDERR "image.height: 100000 is out of range \\[1, 16384\\]" ONCE NO_FILES ${out} ${pngout})
+    EXPECT_STDERR "image.height: 100000 is out of range \\[1, 32768\\]" ONCE NO_FILES ${out} ${pngout})
   clusterlight_cli_test(cli.bad_shadow_map.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set sun.shadow_map_size=3 -o ${out}
     EXPECT_STDERR "sun.shadow_map_size: 3 is out of range" ONCE NO_FILES ${out} ${pngout})
@@ -145,5 +146,31 @@ foreach(n 1 2)
   clusterlight_cli_test(cli.output_is_a_folder.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render -o ${CLI_OUT}/a_folder.exr EXPECT_STDERR "a_folder.exr: is a folder" ONCE
     NO_FILES ${CLI_OUT}/a_folder.png)
+  # --- resources, checked before anything large is allocated ---
+  clusterlight_cli_test(cli.image_beyond_gl_limit.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set image.width=20000 --set image.height=100 -o ${out}
+    EXPECT_STDERR "image.width: 20000 exceeds what .* can render" ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.shadow_map_beyond_gl_limit.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set sun.shadow_map_size=30000 -o ${out}
+    EXPECT_STDERR "sun.shadow_map_size: 30000 exceeds what .* can render" ONCE
+    NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.image_beyond_memory.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set image.width=16384 --set image.height=16384 -o ${out}
+    EXPECT_STDERR "image.width × image.height = 16384×16384.*: the ${n} rank.* on this node need at least [0-9.]+ GiB of host memory.*, more than the [0-9.]+ GiB available"
+    ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.bad_key_index.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set object[99999999999999999999].radius=1 -o ${out}
+    EXPECT_STDERR "invalid key path" ONCE NO_FILES ${out} ${pngout})
+  # --- sequences ---
+  clusterlight_cli_test(cli.bad_frame_count.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set sequence.frames=0 -o ${out}
+    EXPECT_STDERR "sequence.frames: 0 is out of range" ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.keyframes_missing.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set sequence.frames=3 --set sequence.path="keyframes" -o ${out}
+    EXPECT_STDERR "sequence.keyframe: path .keyframes. needs" ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.keyframes_not_increasing.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render ${CMAKE_CURRENT_SOURCE_DIR}/keyframes_not_increasing.toml -o ${out}
+    EXPECT_STDERR "keyframes_not_increasing.toml:15:9: sequence.keyframe.1..frame: must be greater"
+    ONCE NO_FILES ${out} ${pngout} ${CLI_OUT}/bad_n${n}.0000.exr)
 endforeach()
 

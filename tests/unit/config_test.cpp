@@ -67,7 +67,7 @@ TEST(Config, WrongTypeNamesKeyAndTypes) {
 }
 
 TEST(Config, OutOfRangeAndNonFinite) {
-  EXPECT_NE(errorOf("[image]\nwidth = 0\n").find("image.width: 0 is out of range [1, 16384]"),
+  EXPECT_NE(errorOf("[image]\nwidth = 0\n").find("image.width: 0 is out of range [1, 32768]"),
             std::string::npos);
   EXPECT_NE(errorOf("[image]\nheight = 100000\n").find("out of range"), std::string::npos);
   EXPECT_NE(errorOf("[camera]\nfov_y = 180.0\n").find("camera.fov_y"), std::string::npos);
@@ -142,6 +142,9 @@ TEST(Config, BadOverridesNameTheOption) {
             std::string::npos);
   EXPECT_NE(errorOf("", {"camera.position=[1, 2"}).find("invalid TOML value"), std::string::npos);
   EXPECT_NE(errorOf("", {"image.depth=3"}).find("image.depth: unknown key"), std::string::npos);
+  // An index past 2^64 was a std::out_of_range, not an InputError (tests/fuzz/config_fuzz).
+  EXPECT_NE(errorOf("", {"object[99999999999999999999].radius=1"}).find("invalid key path"),
+            std::string::npos);
 }
 
 TEST(Config, MeshPathsAreRelativeToTheConfigFile) {

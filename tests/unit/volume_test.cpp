@@ -5,6 +5,7 @@
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -157,6 +158,67 @@ TEST(Volume, CostModelPicksLargeCellsForUniformMediaAndSmallOnesForSparse) {
       global.lookups, cell, grid.lookups, grid.cells, grid.mediumDepth);
   EXPECT_GT(global.lookups, 10.0 * grid.lookups);
   EXPECT_GE(grid.lookups, grid.mediumDepth);  // a majorant bounds the medium
+}
+
+// A dense block of `size` voxels from `first`, voxel size h, values f(global index).
+template <class F>
+DenseVolume denseOf(glm::ivec3 first, glm::ivec3 size, float h, F f) {
+  DenseVolume v;
+  v.first = first, v.size = size, v.voxelSize = h, v.origin = glm::vec3(0.25f, -0.5f, 1.0f);
+  v.values.resize(static_cast<std::size_t>(size.x) * size.y * size.z);
+  for (int k = 0; k < size.z; ++k)
+    for (int j = 0; j < size.y; ++j)
+      for (int i = 0; i < size.x; ++i)
+        v.values[(static_cast<std::size_t>(k) * size.y + j) * size.x + i] =
+            f(first + glm::ivec3(i, j, k));
+  return v;
+}
+
+TEST(Downsample, KeepsConstantsAndRampsAndTheTotalDensity) {
+  const float h = 0.1f;
+  const glm::ivec3 first(-40, -30, -35), size(96, 80, 84);
+  // Coarse samples lie where fine samples lie (world = origin + index · voxel size), so a ramp in
+  // the index is kept exactly away from the block's edges, for odd and even factors.
+  auto ramp = [](glm::ivec3 g) { return 2.0f + 0.01f * g.x - 0.02f * g.y + 0.005f * g.z; };
+  const DenseVolume fine = denseOf(first, size, h, ramp);
+  const glm::vec3 o = fine.origin;
+  const Bounds clip = box(o + h * glm::vec3(-10.0f), o + h * glm::vec3(20.0f, 15.0f, 12.0f));
+  for (int f : {2, 3, 4}) {
+    const DenseVolume coarse = downsample(fine, f, clip);
+    EXPECT_FLOAT_EQ(coarse.voxelSize, f * h);
+    EXPECT_EQ(coarse.origin, fine.origin);
+    for (int k = 0; k < coarse.size.z; ++k)
+      for (int j = 0; j < coarse.size.y; ++j)
+        for (int i = 0; i < coarse.size.x; ++i) {
+          const glm::ivec3 g = coarse.first + glm::ivec3(i, j, k);
+          ASSERT_NEAR(coarse.at(i, j, k), ramp(f * g), 2e-5f) << f << " " << g.x << "," << g.y;
+        }
+    // The coarse block covers the clip box and its ghost layer.
+    const glm::vec3 lo = coarse.toStored(clip.lo), hi = coarse.toStored(clip.hi);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(lo[a], 1.0f);
+      EXPECT_LE(hi[a], coarse.size[a] - 2.0f);
+    }
+  }
+  // The total density of a blob well inside the block is kept (each fine voxel's weights over
+  // the coarse samples sum to 1 per axis).
+  auto blob = [](glm::ivec3 g) {
+    const float r2 = static_cast<float>(g.x * g.x + g.y * g.y + g.z * g.z);
+    return r2 < 100.0f ? 1.0f + 0.1f * static_cast<float>(g.x % 3) : 0.0f;
+  };
+  const DenseVolume blobs = denseOf(first, size, h, blob);
+  double fineMass = 0.0;
+  for (float v : blobs.values) fineMass += v;
+  fineMass *= static_cast<double>(h) * h * h;
+  const Bounds wide = box(o + h * glm::vec3(-20.0f), o + h * glm::vec3(20.0f));
+  for (int f : {2, 3, 5}) {
+    const DenseVolume coarse = downsample(blobs, f, wide);
+    double coarseMass = 0.0;
+    for (float v : coarse.values) coarseMass += v;
+    coarseMass *= std::pow(static_cast<double>(coarse.voxelSize), 3.0);
+    EXPECT_NEAR(coarseMass / fineMass, 1.0, 1e-5) << f;
+  }
+  EXPECT_EQ(downsample(fine, 1, clip).values, fine.values);
 }
 
 }  // namespace
