@@ -10,9 +10,11 @@ namespace cl::compositor {
 void fillIdentity(const PixelLayout& layout, std::byte* bytes, std::size_t count) {
   const auto& id = layout.identity();
   const std::size_t total = count * layout.pixelBytes();
+  // Nothing to fill: an empty band's buffer may be null, which memset must not get (UBSan).
+  if (total == 0) return;
   const bool zero =
       std::all_of(id.begin(), id.end(), [](std::byte b) { return b == std::byte{0}; });
-  if (zero || total == 0) {
+  if (zero) {
     std::memset(bytes, 0, total);
     return;
   }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "mpi/check.hpp"
 
@@ -25,9 +26,13 @@ Rgba rgbaOf(const PixelLayout& layout) {
 }
 
 // Depth-nearest over `pixels`: take the contribution where it is nearer (behind: strictly; in
-// front: ties too). The pixel size is a template parameter for the common layouts, and the pixel
-// is moved as 32-bit words selected without a branch: depths of neighbouring fragments often
-// alternate unpredictably, and a mispredicted branch per pixel costs more than the select.
+// front: ties too, except at +inf, where "nothing in front" must leave the accumulator alone —
+// tests/fuzz/run_length_fuzz found the identity replacing a pixel at +inf with attributes). The
+// pixel size is a template parameter for the common layouts, and the pixel is moved as 32-bit words
+// selected without a branch: depths of neighbouring fragments often alternate unpredictably, and a
+// mispredicted branch per pixel costs more than the select.
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
 template <std::size_t Stride, bool ContributionInFront>
 void depthKernel(std::size_t z, std::size_t, std::byte* acc, const std::byte* other,
                  std::size_t pixels) {
@@ -37,7 +42,7 @@ void depthKernel(std::size_t z, std::size_t, std::byte* acc, const std::byte* ot
     float za, zo;
     std::memcpy(&za, acc + z, 4);
     std::memcpy(&zo, other + z, 4);
-    const bool take = ContributionInFront ? zo <= za : zo < za;
+    const bool take = ContributionInFront ? zo < za || (zo == za && zo != kInf) : zo < za;
     const std::uint32_t mask = 0u - static_cast<std::uint32_t>(take);
     std::uint32_t a[kWords], o[kWords];
     std::memcpy(a, acc, Stride);
@@ -55,7 +60,7 @@ void depthKernelAnyStride(std::size_t z, std::size_t stride, std::byte* acc, con
     float za, zo;
     std::memcpy(&za, acc + z, 4);
     std::memcpy(&zo, other + z, 4);
-    const bool take = ContributionInFront ? zo <= za : zo < za;
+    const bool take = ContributionInFront ? zo < za || (zo == za && zo != kInf) : zo < za;
     if (take) std::memcpy(acc, other, stride);
   }
 }

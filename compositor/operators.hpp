@@ -2,7 +2,7 @@
 // The compositing operators. Each folds a contribution that lies *behind* into an accumulator that
 // lies in front, pixel by pixel, in place:
 //  - depth-nearest: keep every channel of the pixel with the smaller "Z"; a tie keeps the front
-//  one;
+//    one, except at Z = +inf (nothing there), where it keeps the accumulator;
 //  - over (premultiplied RGBA): acc = acc + back·(1 − acc.A), computed in float, stored in the
 //    channel's type;
 //  - sum: acc = acc + back in every channel (Monte Carlo contributions).

@@ -69,6 +69,9 @@ endforeach()
 clusterlight_mpi_test(mpi.tile_invariance.n4 4 "TileInvariance.*" 300)
 clusterlight_mpi_test(mpi.brick_invariance.n4 4 "BrickInvariance.*" 600)
 clusterlight_mpi_test(mpi.volume_brick_invariance.n3 3 "VolumeBrickInvariance.*" 300)
+# These three render through GL as well (scripts/sanitize runs them without leak checks).
+set_tests_properties(mpi.tile_invariance.n4 mpi.brick_invariance.n4 mpi.volume_brick_invariance.n3
+                     PROPERTIES LABELS "mpi;gl")
 
 # --- the executable end to end: exit statuses, messages, files -------------------------------------
 add_executable(exr_equal tools/exr_equal.cpp)

@@ -70,25 +70,16 @@ bool samePixels(const PixelLayout& layout, const std::byte* a, const std::byte* 
   return true;
 }
 
-// The accumulator's pixels within what a rank renders: finite colour and attributes, a finite
-// depth or +inf, and at +inf the identity (the G-buffer is cleared to zeros where nothing is
-// drawn). On such pixels the identity changes nothing. Outside that domain it can: an infinite
-// alpha turns acc + 0·(1 − A) into NaN, and a depth tie at +inf in front (the fuzzer's first
-// finding) keeps the identity over an accumulator at +inf with non-zero attributes.
+// The accumulator's colour within what a rank renders: finite. On such pixels the identity
+// changes nothing; an infinite alpha would turn acc + 0·(1 − A) into NaN. (The first finding,
+// a depth tie at +inf in front that let the identity replace an accumulator with attributes, was
+// fixed in the operator, not here.)
 void makeRenderable(const PixelLayout& layout, std::byte* pixels, std::size_t count) {
-  for (std::size_t i = 0; i < count; ++i) {
-    std::byte* px = pixels + i * layout.pixelBytes();
+  for (std::size_t i = 0; i < count; ++i)
     for (int c = 0; c < layout.count(); ++c) {
-      const float v = layout.get(px, c);
-      if (c == layout.depth()) {
-        if (std::isnan(v) || v < 0.0f) layout.set(px, c, INFINITY);
-      } else if (!std::isfinite(v)) {
-        layout.set(px, c, 0.0f);
-      }
+      std::byte* px = pixels + i * layout.pixelBytes();
+      if (c != layout.depth() && !std::isfinite(layout.get(px, c))) layout.set(px, c, 0.0f);
     }
-    if (layout.depth() >= 0 && std::isinf(layout.get(px, layout.depth())))
-      std::memcpy(px, layout.identity().data(), layout.pixelBytes());
-  }
 }
 
 void require(bool property, const char* what) {

@@ -47,6 +47,15 @@ TEST(Operators, OverDepthAndSumClosedForms) {
 
   compositeBehind(Operator::kSum, zl, n.bytes().data(), m.bytes().data(), 2);
   EXPECT_EQ(n.get(0, 0, 1), 14.0f);
+
+  // Nothing in front (the identity, Z = +inf) leaves the accumulator alone even where it is at
+  // +inf too: a tie at +inf keeps the accumulator (tests/fuzz/run_length_fuzz's first finding).
+  Fragment acc(1, 1, zl), nothing(1, 1, zl);
+  acc.set(0, 0, 1, 3.0f);  // Z = +inf, an attribute set
+  compositeInFront(Operator::kDepthNearest, zl, acc.bytes().data(), nothing.bytes().data(), 1);
+  EXPECT_EQ(acc.get(0, 0, 1), 3.0f);
+  // A sum carries no depth: the identity's +inf would not be neutral.
+  EXPECT_THROW(checkLayoutFor(Operator::kSum, zl), InternalError);
 }
 
 TEST(RunLength, RoundTripAndSizes) {
