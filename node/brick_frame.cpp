@@ -22,9 +22,9 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   comm.allreduce(std::span<float>(depths), mpi::ReduceOp::kMin);
   renderer.uploadShadowMap(depths);
   laps.lap("shadow-min", true);
-  if (renderer.hasVolume()) {
+  if (renderer.hasVolume() && !renderer.hasVolumeLightTotal()) {
     // Optical depth is additive and the bricks partition space: the sum of the shares is the
-    // whole volume's light map.
+    // whole volume's light map. The sun and the volume stay, so a sequence sums them once.
     std::vector<float> light = renderer.volumeLightShare();
     comm.allreduce(std::span<float>(light), mpi::ReduceOp::kSum);
     renderer.setVolumeLightTotal(light);

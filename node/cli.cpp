@@ -212,8 +212,7 @@ int runRender(const mpi::Communicator& world, Options options) {
   if (isRoot)
     renderer->setProgress([&](const std::string& pass) { progress.passDone(pass); },
                           [&](int done, int total) { progress.volumeSamples(done, total); });
-  const double setupMs =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double setupMs = msSince(start);
 
   // Phase 6: the frames. A failure while rendering may be one rank's alone: it aborts the job
   // (main). Writing is a collective phase: every rank learns whether it worked.
@@ -236,7 +235,8 @@ int runRender(const mpi::Communicator& world, Options options) {
     const auto frameStart = std::chrono::steady_clock::now();
     FrameResult frame = bricks ? renderBrickFrame(world, *renderer, current, tree)
                                : renderFrame(world, *renderer, current);
-    FrameRecord record = frameRecord(frame, msSince(frameStart));
+    FrameRecord record;
+    record.wallMs = msSince(frameStart);
     const std::string exr = framePath(options.output, f, frames);
     mpi::collectively(world, [&] {
       if (!isRoot) return;
@@ -253,9 +253,11 @@ int runRender(const mpi::Communicator& world, Options options) {
       const compositor::Image display = post->run(frame.image, frame.logAverage);
       record.postMs = msSince(postStart);
       const auto writeStart = std::chrono::steady_clock::now();
-      writeOutputs(frame.image, {exr, pngPathFor(exr), {}, {}}, &display, attributes);
+      writeOutputs(frame.image, {exr, pngPathFor(exr)}, &display, attributes);
       record.writeMs = msSince(writeStart);
     });
+    frame.image = compositor::Image();  // written: the record keeps the figures
+    record.result = std::move(frame);
     records.push_back(std::move(record));
     progress.frameDone();
   }

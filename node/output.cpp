@@ -164,11 +164,6 @@ void writeOutputs(const compositor::Image& image, const OutputFiles& files,
       writeWithOiio("png", written.back().first, pngSpec, OIIO::TypeDesc::UINT8, srgb.data(),
                     files.png);
     }
-
-    if (!files.stats.empty()) {
-      written.emplace_back(temporaryName(files.stats), files.stats);
-      writeTemporaryText(written.back().first, files.stats, files.statsText);
-    }
   } catch (...) {
     cleanUp();
     throw;

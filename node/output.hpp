@@ -27,12 +27,10 @@ void writeTextFile(const std::string& path, const std::string& text);
 
 struct OutputFiles {
   std::string exr, png;
-  std::string stats;      // optional: the --stats JSON file
-  std::string statsText;  // its contents
 };
-// Writes every channel of `image` as float EXR (with `attributes` as string metadata), the PNG
+// Writes every channel of `image` as float EXR (with `attributes` as string metadata) and the PNG
 // (unless files.png is empty) — `display`'s display-referred linear R, G, B sRGB-encoded, or
-// without it toneMapSrgb8(image, 1) — and the stats file; all appear together or none does.
+// without it toneMapSrgb8(image, 1); both appear together or neither does.
 // Throws InputError on I/O failure.
 void writeOutputs(const compositor::Image& image, const OutputFiles& files,
                   const compositor::Image* display,

@@ -93,6 +93,7 @@ class Renderer {
   [[nodiscard]] bool hasVolume() const { return volume_ != nullptr; }
   [[nodiscard]] std::vector<float> volumeLightShare() const { return volume_->readLightShare(); }
   void setVolumeLightTotal(std::span<const float> total) { volume_->setLightTotal(total); }
+  [[nodiscard]] bool hasVolumeLightTotal() const { return volume_->hasLightTotal(); }
   [[nodiscard]] compositor::Fragment renderVolumeFragment(std::span<const float> viewDepth,
                                                           VolumeCounters& counters);
   // Reports the passes and the volume's samples as they are done (rank 0 only sets these).

@@ -6,18 +6,14 @@
 #include "mpi/error_policy.hpp"
 #include "mpi/errors.hpp"
 #include "node/memory.hpp"
+#include "node/renderer.hpp"
 
 namespace cl {
 
-namespace {
-
-constexpr std::int64_t kFrameChannelBytes = 22 * 4;    // frameChannels(), float
-constexpr std::int64_t kGBufferFragmentBytes = 7 * 4;  // gbufferLayout()
-
-}  // namespace
-
 MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks, bool root,
                        std::size_t triangles) {
+  const auto frameBytes = static_cast<std::int64_t>(frameChannels().size() * 4);
+  const auto gbufferBytes = static_cast<std::int64_t>(gbufferLayout().pixelBytes());
   const std::int64_t P = std::int64_t{config.image.width} * config.image.height;
   const std::int64_t R = std::int64_t{region.width} * region.height;
   const std::int64_t S = config.sun.shadowMapSize;
@@ -38,9 +34,9 @@ MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks, 
   // Host: the region in the frame's channels; brick mode also the composited G-buffer (own and
   // received), the whole depth and the volume fragment; the root the whole frame, its display
   // image (RGBA float) and the PNG's bytes.
-  need.host = R * kFrameChannelBytes;
-  if (bricks) need.host += P * (2 * kGBufferFragmentBytes + 4 + (volume ? 16 : 0));
-  if (root) need.host += P * (kFrameChannelBytes + 16 + 4);
+  need.host = R * frameBytes;
+  if (bricks) need.host += P * (2 * gbufferBytes + 4 + (volume ? 16 : 0));
+  if (root) need.host += P * (frameBytes + 16 + 4);
   return need;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <climits>
 #include <cstdio>
+#include <functional>
 
 namespace cl {
 
@@ -28,41 +29,33 @@ double passSum(const std::vector<PassTime>& passes) {
   return total;
 }
 
-// Adds `passes` (name → ms) to `rows` as the slowest so far, keeping the order of first sight.
-void foldSlowest(std::vector<std::pair<std::string, double>>& rows,
-                 const nlohmann::ordered_json& passes) {
-  for (const auto& item : passes.items()) {
-    const std::string& name = item.key();
-    const double ms = item.value().get<double>();
-    auto row =
-        std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.first == name; });
-    if (row == rows.end())
-      rows.emplace_back(name, ms);
-    else
-      row->second = std::max(row->second, ms);
-  }
+using Rows = std::vector<std::pair<std::string, double>>;
+
+// Combines `ms` into the row of `name` (a name seen first gets a row at the end, so rows keep
+// the order passes ran in).
+template <class Combine>
+void fold(Rows& rows, const std::string& name, double ms, Combine combine) {
+  auto row = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.first == name; });
+  if (row == rows.end())
+    rows.emplace_back(name, ms);
+  else
+    row->second = combine(row->second, ms);
 }
 
-nlohmann::ordered_json rowsJson(const std::vector<std::pair<std::string, double>>& rows) {
+// Adds `passes` (name → ms) to `rows` as the slowest so far.
+void foldSlowest(Rows& rows, const nlohmann::ordered_json& passes) {
+  for (const auto& item : passes.items())
+    fold(rows, item.key(), item.value().get<double>(),
+         [](double a, double b) { return std::max(a, b); });
+}
+
+nlohmann::ordered_json rowsJson(const Rows& rows) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (const auto& [name, ms] : rows) out[name] = ms;
   return out;
 }
 
 }  // namespace
-
-FrameRecord frameRecord(const FrameResult& frame, double wallMs) {
-  FrameRecord r;  // everything but the image
-  r.result.region = frame.region;
-  r.result.passes = frame.passes;
-  r.result.bytesSent = frame.bytesSent;
-  r.result.compositePlan = frame.compositePlan;
-  r.result.compositeBytes = frame.compositeBytes;
-  r.result.logAverage = frame.logAverage;
-  r.result.volume = frame.volume;
-  r.wallMs = wallMs;
-  return r;
-}
 
 nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
                                  const gl::ContextInfo& gl, const std::vector<FrameRecord>& frames,
@@ -125,7 +118,7 @@ nlohmann::ordered_json gatherStats(const mpi::Communicator& world,
 
   // Frame k's passes at their slowest rank.
   const std::size_t n = frames.size();
-  std::vector<std::vector<std::pair<std::string, double>>> slowest(n);
+  std::vector<Rows> slowest(n);
   for (const auto& rank : ranks)
     for (std::size_t k = 0; k < n; ++k)
       foldSlowest(slowest[k], n > 1 ? rank["per_frame_passes_ms"][k] : rank["passes_ms"]);
@@ -148,17 +141,10 @@ nlohmann::ordered_json gatherStats(const mpi::Communicator& world,
       {"first_frame", frameJson(0)}};
   if (n > 1) {
     // The steady state: the mean over frames 1 … n−1 of each figure.
-    std::vector<std::pair<std::string, double>> mean;
+    Rows mean;
     double frameMs = 0.0, postMs = 0.0, writeMs = 0.0;
     for (std::size_t k = 1; k < n; ++k) {
-      for (const auto& pass : slowest[k]) {
-        auto row = std::find_if(mean.begin(), mean.end(),
-                                [&](const auto& r) { return r.first == pass.first; });
-        if (row == mean.end())
-          mean.emplace_back(pass);
-        else
-          row->second += pass.second;
-      }
+      for (const auto& [name, ms] : slowest[k]) fold(mean, name, ms, std::plus<>());
       frameMs += frames[k].wallMs, postMs += frames[k].postMs, writeMs += frames[k].writeMs;
     }
     const double steady = static_cast<double>(n - 1);

@@ -18,13 +18,11 @@ namespace cl {
 
 // One frame as one rank saw it.
 struct FrameRecord {
-  FrameResult result;    // without the image: the passes, bytes and counters
+  FrameResult result;    // its image dropped once written: the passes, bytes and counters
   double wallMs = 0.0;   // render to gathered frame, on this rank
   double postMs = 0.0;   // root: post-processing
   double writeMs = 0.0;  // root: writing the EXR and the PNG
 };
-
-[[nodiscard]] FrameRecord frameRecord(const FrameResult& frame, double wallMs);
 
 [[nodiscard]] inline double msSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

@@ -24,8 +24,8 @@ struct VolumeData {
 [[nodiscard]] VolumeData volumeData(const VolumeSettings& settings, const VolumeExtent& extent,
                                     const Bounds* brick, int brickIndex = 0, int downsample = 1);
 
-// The voxels per axis of the block volumeData() reads at full resolution (before any voxel is
-// read: for the resource checks), and the bytes it takes on the host.
+// The voxels per axis of the block volumeData() reads at full resolution, known before any voxel
+// is read (for the resource checks).
 [[nodiscard]] glm::ivec3 blockVoxels(const VolumeExtent& extent, const Bounds* brick);
 
 // Tile mode on one process: the config's whole volume (none without one), its box joined to

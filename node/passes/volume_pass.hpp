@@ -30,6 +30,7 @@ class VolumePass {
   [[nodiscard]] std::vector<float> readLightShare() const;
   // Brick mode: the sum of every brick's share (an all-reduce of readLightShare()).
   void setLightTotal(std::span<const float> total);
+  [[nodiscard]] bool hasLightTotal() const { return total_.id() != 0; }
   // The map surfaces are lit through: the total (brick mode) or the share (tile mode).
   [[nodiscard]] GLuint lightTotal() const { return total_.id() ? total_.id() : share_.id(); }
 

@@ -66,7 +66,7 @@ int runReferenceAo(const mpi::Communicator& world, ReferenceOptions options) {
         {"clusterlight/reference", "ao"},
         {"clusterlight/target_error", std::to_string(options.error)},
         {"clusterlight/max_rays", std::to_string(options.maxRays)}};
-    writeOutputs(image, OutputFiles{options.output, "", {}, {}}, nullptr, attributes);
+    writeOutputs(image, OutputFiles{options.output, ""}, nullptr, attributes);
   });
   if (world.rank() == 0 && !options.quiet) {
     double rayCount = 0.0, worst = 0.0;

@@ -27,13 +27,14 @@ ImageSettings readImage(ConfigReader& r) {
   return s;
 }
 
-// Why a sequence's camera has no view (look_at at the eye, or looking along up), or null.
-const char* cameraProblem(const CameraSettings& s) {
+// Why a camera has no view: its look-at at its eye, or looking along up (a zero up included).
+enum class CameraFault { kNone, kAtEye, kAlongUp };
+CameraFault cameraFault(const CameraSettings& s) {
   const glm::vec3 forward = s.lookAt - s.position;
-  if (!(glm::length(forward) >= 1e-6f)) return "look_at must differ from the camera's position";
+  if (!(glm::length(forward) >= 1e-6f)) return CameraFault::kAtEye;
   if (!(glm::length(glm::cross(glm::normalize(forward), glm::normalize(s.up))) >= 1e-4f))
-    return "camera.up must not be parallel to the view direction";
-  return nullptr;
+    return CameraFault::kAlongUp;
+  return CameraFault::kNone;
 }
 
 CameraSettings readCamera(ConfigReader& r) {
@@ -44,10 +45,10 @@ CameraSettings readCamera(ConfigReader& r) {
   s.fovYDegrees = static_cast<float>(r.real("camera.fov_y", s.fovYDegrees, 0.0, 179.0, true));
   s.nearPlane = static_cast<float>(r.real("camera.near", s.nearPlane, 0.0, kBig, true));
   s.farPlane = static_cast<float>(r.real("camera.far", s.farPlane, 0.0, kBig, true));
-  const glm::vec3 forward = s.lookAt - s.position;
-  if (glm::length(forward) < 1e-6f) r.fail("camera.look_at", "must differ from camera.position");
+  const CameraFault fault = cameraFault(s);
+  if (fault == CameraFault::kAtEye) r.fail("camera.look_at", "must differ from camera.position");
   if (glm::length(s.up) < 1e-6f) r.fail("camera.up", "must not be zero");
-  if (glm::length(glm::cross(glm::normalize(forward), glm::normalize(s.up))) < 1e-4f)
+  if (fault == CameraFault::kAlongUp)
     r.fail("camera.up", "must not be parallel to the view direction");
   if (s.farPlane <= s.nearPlane) r.fail("camera.far", "must be greater than camera.near");
   return s;
@@ -76,9 +77,12 @@ SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
   }
   // Every frame's camera must be a camera (a spline can pass through its look_at).
   for (int f = 0; f < s.frames; ++f)
-    if (const char* problem = cameraProblem(cameraAt(camera, s, f)))
+    if (const CameraFault fault = cameraFault(cameraAt(camera, s, f)); fault != CameraFault::kNone)
       r.fail(s.path == "orbit" ? "sequence.degrees" : "sequence.keyframe",
-             "the camera of frame " + std::to_string(f) + ": " + problem);
+             "the camera of frame " + std::to_string(f) + ": " +
+                 (fault == CameraFault::kAtEye
+                      ? "look_at must differ from the camera's position"
+                      : "camera.up must not be parallel to the view direction"));
   return s;
 }
 

@@ -34,7 +34,7 @@ void writeMismatch(const std::string& name, const compositor::Image& expected,
   for (const auto& [suffix, image] :
        {std::pair{"expected", &expected}, {"actual", &actual}, {"diff", &diff}}) {
     const std::string base = name + "_" + suffix;
-    writeOutputs(*image, {base + ".exr", base + ".png", {}, {}}, nullptr, {});
+    writeOutputs(*image, {base + ".exr", base + ".png"}, nullptr, {});
   }
   std::printf("wrote %s_{expected,actual,diff}.{exr,png}\n", name.c_str());
 }
