@@ -1,6 +1,7 @@
 # Image fragments, compositing operators and strategies, active-pixel encoding, gather. Links mpi
 # (through the communicator interface), never GL.
 add_library(clusterlight_compositor STATIC
+  block_interleave.cpp
   fragment.cpp
   gather.cpp
   halo.cpp

@@ -143,48 +143,68 @@ void Renderer::shade(const Region& glRegion, PassTimer* timer) {
 }
 
 RegionResult Renderer::render(const Region& region) {
+  CL_CHECK(volume_ == nullptr);  // a medium is traced over blocks: the overload below
+  return render(region, compositor::BlockInterleave(width_, height_, 1), 0);
+}
+
+RegionResult Renderer::render(const Region& region, const compositor::BlockInterleave& volumeWork,
+                              int rank) {
+  CL_CHECK_EQ(volumeWork.width(), width_);
+  CL_CHECK_EQ(volumeWork.height(), height_);
   RegionResult result;
   result.image = compositor::Image(region.width, region.height, frameChannels());
-  if (region.empty()) return result;
+  const bool traceVolume = volume_ && volumeWork.count(rank) > 0;
+  if (volume_)
+    result.volumeBlocks = compositor::Fragment(
+        volumeWork.compactWidth(), volumeWork.compactHeight(rank), volumeLayout());
+  if (region.empty() && !traceVolume) return result;
   const Region glRegion = toGl(region);
   bindConstants();
 
   PassTimer timer(result.passes, &passObserver_);
   shadow_.render(scene_);
   timer.lap("shadow");
-  // The tile and its halo: the ambient pass reads the G-buffer around the tile.
-  gbuffer_.render(scene_, glRegion.grownWithin(halo(), width_, height_));
+  // The tile and its halo: the ambient pass reads the G-buffer around the tile. The medium's
+  // blocks lie all over the frame, and each clips its rays at the surfaces: then the whole frame.
+  const Region full{0, 0, width_, height_};
+  gbuffer_.render(scene_, volume_ ? full : glRegion.grownWithin(halo(), width_, height_));
   timer.lap("gbuffer");
-  shade(glRegion, &timer);
+  if (!region.empty()) shade(glRegion, &timer);
   if (volume_) {
-    volume_->render({gbuffer_.viewDepth(), shadow_.depthTexture()}, glRegion, progress_);
+    volume_->renderBlocks({gbuffer_.viewDepth(), shadow_.depthTexture()}, volumeWork, rank,
+                          progress_);
     result.volume = volume_->counters();
     timer.lap("volume");
   }
 
-  // One read-back of colour, AOVs and G-buffer together, interleaved into the frame's channels
-  // straight from the mapped buffer (GL's rows are bottom-up). Brick mode reads the G-buffer and
-  // the colour at different times (readGBuffer, readShaded); tiles need both at once.
+  // One read-back of colour, AOVs, G-buffer and the medium's blocks together, interleaved into
+  // the frame's channels straight from the mapped buffer (GL's rows are bottom-up). Brick mode
+  // reads the G-buffer and the colour at different times (readGBuffer, readShaded); tiles need
+  // both at once.
   const Region local{0, 0, region.width, region.height};
   const bool fog = scatter_.settings().enabled;
+  compositor::Fragment& blocks = result.volumeBlocks;
   const gl::ReadRequest requests[] = {{lighting_.color(), local, 4},
                                       {gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},
                                       {gbuffer_.albedo(), glRegion, 4},
                                       {lighting_.aov(), local, 4},
                                       {fog ? scatter_.scatter() : 0, local, 4},
-                                      {volume_ ? volume_->accumulated() : 0, local, 4}};
+                                      {traceVolume ? volume_->accumulated() : 0,
+                                       {0, 0, blocks.width(), blocks.height()},
+                                       4}};
   compositor::Image& img = result.image;
   CL_CHECK_EQ(img.channelCount(), kChannels);
   const float inf = std::numeric_limits<float>::infinity();
-  // The requests in use: the scatter and volume planes only when there are such passes.
-  std::vector<gl::ReadRequest> used(requests, requests + 5);
-  if (fog) used.push_back(requests[5]);
+  // The requests in use: the region's planes if it has pixels, the scatter plane only with fog,
+  // the medium's if this rank has blocks.
+  std::vector<gl::ReadRequest> used;
+  if (!region.empty()) used.assign(requests, requests + (fog ? 6 : 5));
   const std::size_t volumePlane = used.size();
-  if (volume_) used.push_back(requests[6]);
+  if (traceVolume) used.push_back(requests[6]);
   const float invSamples = volume_ ? 1.0f / static_cast<float>(volume_->samples()) : 0.0f;
   reader_.read(used, [&](std::span<const std::span<const float>> planes) {
-    for (int y = 0; y < region.height; ++y) {
+    for (int y = 0; !region.empty() && y < region.height; ++y) {
       const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
       float* out = img.row(y).data();
       for (int x = 0; x < region.width; ++x, out += kChannels) {
@@ -196,14 +216,17 @@ RegionResult Renderer::render(const Region& region) {
         for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
         for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
         for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
-        if (volume_) {
-          const float* acc = &planes[volumePlane][4 * i];
-          const float L[3] = {acc[0] * invSamples, acc[1] * invSamples, acc[2] * invSamples};
-          composePixel(out, L, acc[3] * invSamples);
-        } else {
-          composePixel(out, kNoMedium, 1.0f);
-        }
+        // A medium is composed once its pixels are redistributed (composeVolume).
+        if (!volume_) composePixel(out, kNoMedium, 1.0f);
       }
+    }
+    if (!traceVolume) return;
+    // The blocks' sums as (L, 1 − T) means; the texture's rows are the compact image's rows.
+    const std::span<const float> acc = planes[volumePlane];
+    auto* px = reinterpret_cast<float*>(blocks.bytes().data());
+    for (std::size_t i = 0; i < blocks.pixelCount(); ++i, px += 4) {
+      for (int c = 0; c < 3; ++c) px[c] = acc[4 * i + c] * invSamples;
+      px[3] = 1.0f - acc[4 * i + 3] * invSamples;
     }
   });
   timer.lap("readback");

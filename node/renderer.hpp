@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "compositor/block_interleave.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/image.hpp"
 #include "mpi/region.hpp"
@@ -39,6 +40,10 @@ struct RegionResult {
   compositor::Image image;  // the region, rows from the top, channels of frameChannels()
   std::vector<PassTime> passes;
   VolumeCounters volume;  // the volume pass's work (zero without a volume)
+  // With a medium: this rank's blocks of it (volumeLayout(), the plan's compact image), and the
+  // image not yet composed with it — renderFrame brings each pixel to its tile (redistribute)
+  // and composes it there (composeVolume).
+  compositor::Fragment volumeBlocks;
 };
 
 // The channels of a rendered frame, as they go into the EXR (documented in configs/README.md).
@@ -68,8 +73,12 @@ class Renderer {
   // The next frames' camera (a sequence); the scene, the sun and the volume stay.
   void setCamera(const CameraSettings& camera);
 
-  // Tile mode: every pass on `region` (image coordinates, origin top-left).
+  // Tile mode: every pass on `region` (image coordinates, origin top-left), and the medium on
+  // `rank`'s blocks of `volumeWork` (the whole frame dealt over the ranks, so that wherever the
+  // medium lies every rank traces its share). Without a medium, the first form does the same.
   [[nodiscard]] RegionResult render(const Region& region);
+  [[nodiscard]] RegionResult render(const Region& region,
+                                    const compositor::BlockInterleave& volumeWork, int rank);
 
   // Brick mode, step by step (node/brick_frame.cpp strings them together):
   void renderShadowMap();

@@ -45,6 +45,7 @@ gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 ENVIRO
 # --- MPI tests: the same gtest binary under mpirun at several rank counts --------------------------
 add_executable(mpi_tests
   mpi/mpi_main.cpp
+  mpi/block_interleave_test.cpp
   mpi/composite_test.cpp
   mpi/error_policy_test.cpp
   mpi/gather_test.cpp
@@ -61,6 +62,7 @@ endfunction()
 foreach(n 1 2 3 4)
   clusterlight_mpi_test(mpi.error_policy.n${n} ${n} "ErrorPolicy.*" 60)
   clusterlight_mpi_test(mpi.gather.n${n} ${n} "Gather.*" 60)
+  clusterlight_mpi_test(mpi.block_interleave.n${n} ${n} "BlockInterleave.*" 60)
 endforeach()
 foreach(n 1 2 3 4 5 7 8)
   clusterlight_mpi_test(mpi.composite.n${n} ${n} "Composite.*" 300)

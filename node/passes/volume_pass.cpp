@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "mpi/check.hpp"
 #include "node/gl/egl_context.hpp"
 
 namespace cl {
@@ -65,14 +66,37 @@ void VolumePass::setLightTotal(std::span<const float> total) {
 
 void VolumePass::render(const VolumeInputs& in, const Region& glRegion,
                         const VolumeProgress& progress) {
-  if (glRegion.width != regionWidth_ || glRegion.height != regionHeight_) {
-    accum_ =
-        gl::makeTexture2D(GL_RGBA32F, std::max(glRegion.width, 1), std::max(glRegion.height, 1));
-    regionWidth_ = glRegion.width;
-    regionHeight_ = glRegion.height;
+  trace(in, glRegion.width, glRegion.height, progress, [&] {
+    trace_.use();
+    glUniform4i(1, 0, 0, 0, 0);
+    trace_.dispatchOver(glRegion);
+  });
+}
+
+void VolumePass::renderBlocks(const VolumeInputs& in, const compositor::BlockInterleave& plan,
+                              int rank, const VolumeProgress& progress) {
+  CL_CHECK_EQ(plan.size(), 8);  // one work group a block
+  const int count = plan.count(rank);
+  const int width = plan.compactWidth(), height = plan.compactHeight(rank);
+  trace(in, width, height, progress, [&] {
+    trace_.use();
+    glUniform4i(1, plan.columns(), plan.ranks(), rank, count);
+    glDispatchCompute(static_cast<GLuint>(plan.columns()),
+                      static_cast<GLuint>((count + plan.columns() - 1) / plan.columns()), 1);
+    glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
+                    GL_PIXEL_BUFFER_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+  });
+}
+
+void VolumePass::trace(const VolumeInputs& in, int width, int height,
+                       const VolumeProgress& progress, const std::function<void()>& dispatch) {
+  if (width != accumWidth_ || height != accumHeight_) {
+    accum_ = gl::makeTexture2D(GL_RGBA32F, std::max(width, 1), std::max(height, 1));
+    accumWidth_ = width;
+    accumHeight_ = height;
   }
   volume_.clearCounters();
-  if (glRegion.empty()) return;
+  if (width <= 0 || height <= 0) return;
   volume_.bind();
   glBindTextureUnit(0, in.viewDepth);
   glBindTextureUnit(3, in.shadowMap);
@@ -87,7 +111,7 @@ void VolumePass::render(const VolumeInputs& in, const Region& glRegion,
     const int n = std::min(batch, total - done);
     const auto start = std::chrono::steady_clock::now();
     volume_.setBatch(done, n);
-    trace_.dispatchOver(glRegion);
+    dispatch();
     glFinish();
     done += n;
     if (progress) progress(done, total);

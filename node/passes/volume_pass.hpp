@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "compositor/block_interleave.hpp"
 #include "mpi/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
@@ -37,16 +38,25 @@ class VolumePass {
   // Every sample of every pixel of `glRegion`, in batches; accumulated() then holds, per pixel of
   // the region (its origin at (0, 0)), Σ L.rgb and Σ T over settings().samples samples.
   void render(const VolumeInputs& in, const Region& glRegion, const VolumeProgress& progress);
+  // The same over `rank`'s blocks of `plan` (8-pixel blocks): accumulated() then holds its compact
+  // image (plan.compactWidth() × plan.compactHeight(rank), texture rows = image rows from the top).
+  void renderBlocks(const VolumeInputs& in, const compositor::BlockInterleave& plan, int rank,
+                    const VolumeProgress& progress);
   [[nodiscard]] GLuint accumulated() const { return accum_.id(); }
   [[nodiscard]] VolumeCounters counters() const { return volume_.readCounters(); }
   [[nodiscard]] const GpuVolume& volume() const { return volume_; }
   [[nodiscard]] int samples() const { return volume_.settings().samples; }
 
  private:
+  // Every sample in batches into an accumulation image of width × height, `dispatch` tracing one
+  // batch.
+  void trace(const VolumeInputs& in, int width, int height, const VolumeProgress& progress,
+             const std::function<void()>& dispatch);
+
   GpuVolume volume_;
   gl::Program trace_, lightMap_;
   gl::Texture accum_, share_, total_;
-  int regionWidth_ = 0, regionHeight_ = 0;
+  int accumWidth_ = 0, accumHeight_ = 0;
   int mapSize_, mapSlices_;
 };
 

@@ -1,5 +1,5 @@
 #version 450 core
-// Path tracing of the participating medium over a region (GL window coordinates): per pixel and
+// Path tracing of the participating medium over a region or a rank's blocks: per pixel and
 // sample, a camera ray from the eye through the pixel centre, clipped to the traced box and to the
 // surface the G-buffer holds there; free paths by VOLUME_SAMPLER (common/freepath.glsl);
 // Henyey–Greenstein scattering; the sun by next-event estimation, its transmittance by ratio
@@ -19,9 +19,28 @@ layout(binding = 0) uniform sampler2D viewDepth;
 layout(binding = 3) uniform sampler2DShadow shadowMap;
 layout(binding = 8) uniform sampler3D lightTotal;  // optical depth from the sun side, all bricks
 layout(binding = 9) uniform sampler3D lightOwn;    // this brick's share of it
-layout(binding = 0, rgba32f) uniform image2D accum;  // region-local: Σ L.rgb, Σ T
+layout(binding = 0, rgba32f) uniform image2D accum;  // Σ L.rgb, Σ T at each pixel's store
 
 layout(location = 0) uniform ivec4 region;
+// (columns, ranks, rank, count): the pixels are this rank's `count` 8×8 blocks of the frame dealt
+// round-robin (compositor/block_interleave.hpp), its j-th block k = j·ranks + rank stored at block
+// (j mod columns, j / columns) of `accum`, rows from the top. ranks = 0: the pixels are `region`,
+// stored at their offset in it.
+layout(location = 1) uniform ivec4 blocks;
+
+// The pixel this invocation traces (GL window coordinates) and where its sums are kept.
+bool assignedPixel(out ivec2 pixel, out ivec2 store) {
+  store = ivec2(gl_GlobalInvocationID.xy);
+  if (blocks.y == 0) {
+    pixel = region.xy + store;
+    return all(lessThan(store, region.zw));
+  }
+  int j = int(gl_WorkGroupID.y) * blocks.x + int(gl_WorkGroupID.x);
+  int k = j * blocks.y + blocks.z;
+  ivec2 image = ivec2(k % blocks.x, k / blocks.x) * 8 + ivec2(gl_LocalInvocationID.xy);
+  pixel = ivec2(image.x, frame.imageSize.y - 1 - image.y);
+  return j < blocks.w && all(lessThan(image, frame.imageSize.xy));
+}
 
 // Whether the sun reaches x past the surfaces (one tap of the shadow map).
 float surfaceShadow(vec3 x) {
@@ -78,9 +97,8 @@ vec3 radiance(vec3 o, vec3 d, vec2 seg, inout Rng rng) {
 }
 
 void main() {
-  ivec2 local = ivec2(gl_GlobalInvocationID.xy);
-  if (any(greaterThanEqual(local, region.zw))) return;
-  ivec2 pixel = region.xy + local;
+  ivec2 pixel, store;
+  if (!assignedPixel(pixel, store)) return;
   float depth = texelFetch(viewDepth, pixel, 0).r;
   vec2 ndc = (vec2(pixel) + 0.5) / vec2(frame.imageSize.xy) * 2.0 - 1.0;
   vec3 viewRay = vec3(ndc * frame.cameraParams.xy, -1.0);  // view depth 1
@@ -88,7 +106,7 @@ void main() {
   vec3 dir = normalize(mat3(frame.inverseView) * viewRay);
   float surface = depth > 0.0 ? depth * length(viewRay) : kNoCollision;
   vec2 seg = clipToBox(eye, dir, 0.0, surface);
-  vec4 acc = vol.counts.z == 0 ? vec4(0.0) : imageLoad(accum, local);
+  vec4 acc = vol.counts.z == 0 ? vec4(0.0) : imageLoad(accum, store);
   int batch = vol.counts.w;
   if (seg.y > seg.x) {
     for (int k = 0; k < batch; ++k) {
@@ -102,6 +120,6 @@ void main() {
   } else {
     acc.a += float(batch);
   }
-  imageStore(accum, local, acc);
+  imageStore(accum, store, acc);
   flushCounters();
 }

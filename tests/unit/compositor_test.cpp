@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <vector>
 
+#include "compositor/block_interleave.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/run_length.hpp"
@@ -102,6 +105,41 @@ TEST(Plans, FactorsAndFolds) {
   EXPECT_THROW((void)planComposite(12, {Strategy::kRadixK, {5, 2}, true}, mb), InputError);
   // The model prefers fewer messages at equal bytes: binary swap at powers of two.
   EXPECT_EQ(planComposite(8, {Strategy::kAuto, {}, true}, mb).strategy, Strategy::kBinarySwap);
+}
+
+// Dealt round-robin, the blocks cover every pixel once; each rank's blocks sit at distinct places
+// inside its compact image; block counts differ by at most one between ranks.
+TEST(BlockInterleave, BlocksCoverTheFrameOnce) {
+  for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}, {800, 450}, {0, 5}})
+    for (int ranks : {1, 2, 3, 7, 16})
+      for (int size : {8, 5}) {
+        const BlockInterleave plan(w, h, ranks, size);
+        std::vector<int> covered(static_cast<std::size_t>(w) * h, 0);
+        int total = 0;
+        for (int r = 0; r < ranks; ++r) {
+          const int count = plan.count(r);
+          EXPECT_LE(std::abs(count - plan.count(0)), 1);
+          total += count;
+          std::vector<int> used(static_cast<std::size_t>(plan.compactWidth()) *
+                                    plan.compactHeight(r),
+                                0);
+          for (int k = r; k < plan.blockCount(); k += ranks) {
+            EXPECT_EQ(plan.owner(k), r);
+            const Region b = plan.block(k);
+            for (int y = 0; y < b.height; ++y)
+              for (int x = 0; x < b.width; ++x) {
+                ++covered[static_cast<std::size_t>(b.y + y) * w + b.x + x];
+                const int cx = plan.compactX(k) + x, cy = plan.compactY(k) + y;
+                ASSERT_LT(cx, plan.compactWidth());
+                ASSERT_LT(cy, plan.compactHeight(r));
+                ++used[static_cast<std::size_t>(cy) * plan.compactWidth() + cx];
+              }
+          }
+          for (int u : used) EXPECT_LE(u, 1);
+        }
+        EXPECT_EQ(total, plan.blockCount());
+        for (int c : covered) EXPECT_EQ(c, 1) << w << "x" << h << ", " << ranks << " ranks";
+      }
 }
 
 }  // namespace

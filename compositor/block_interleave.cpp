@@ -1,0 +1,131 @@
+#include "compositor/block_interleave.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "mpi/check.hpp"
+#include "mpi/requests.hpp"
+
+namespace cl::compositor {
+
+namespace {
+
+constexpr int kTag = 5400;
+
+Region intersect(const Region& a, const Region& b) {
+  const int x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
+  const int x1 = std::min(a.x + a.width, b.x + b.width);
+  const int y1 = std::min(a.y + a.height, b.y + b.height);
+  return {x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0)};
+}
+
+// Calls f(k, piece) for every block k of `source` that meets `region`, in increasing k, with
+// piece = the block ∩ region — the order in which both ends of a message pack and unpack.
+template <class F>
+void forEachPiece(const BlockInterleave& plan, const Region& region, int source, F&& f) {
+  const Region r = intersect(region, {0, 0, plan.width(), plan.height()});
+  if (r.empty()) return;
+  const int s = plan.size(), n = plan.ranks(), columns = plan.columns();
+  for (int by = r.y / s; by <= (r.y + r.height - 1) / s; ++by) {
+    const int bx0 = r.x / s, bx1 = (r.x + r.width - 1) / s;
+    // The first column at or after bx0 whose block index is ≡ source (mod n).
+    const int residue = ((source - (by * columns + bx0)) % n + n) % n;
+    for (int bx = bx0 + residue; bx <= bx1; bx += n) {
+      const int k = by * columns + bx;
+      f(k, intersect(plan.block(k), r));
+    }
+  }
+}
+
+std::size_t pieceBytes(const BlockInterleave& plan, const Region& region, int source,
+                       std::size_t pixelBytes) {
+  std::size_t bytes = 0;
+  forEachPiece(plan, region, source,
+               [&](int, const Region& piece) { bytes += piece.area() * pixelBytes; });
+  return bytes;
+}
+
+// Copies the rows of block k's `piece` out of the compact image to `to`, rows `stride` bytes
+// apart.
+void copyPiece(const BlockInterleave& plan, int k, const Region& piece, const Fragment& compact,
+               std::byte* to, std::size_t stride) {
+  const Region b = plan.block(k);
+  const int cx = plan.compactX(k) + piece.x - b.x, cy = plan.compactY(k) + piece.y - b.y;
+  const std::size_t rowBytes = piece.width * compact.layout().pixelBytes();
+  for (int y = 0; y < piece.height; ++y, to += stride)
+    std::memcpy(to, compact.pixel(cx, cy + y), rowBytes);
+}
+
+}  // namespace
+
+BlockInterleave::BlockInterleave(int width, int height, int ranks, int size)
+    : width_(width), height_(height), ranks_(ranks), size_(size) {
+  CL_CHECK_GE(width, 0);
+  CL_CHECK_GE(height, 0);
+  CL_CHECK_GE(ranks, 1);
+  CL_CHECK_GE(size, 1);
+  columns_ = (width + size - 1) / size;
+  rows_ = (height + size - 1) / size;
+}
+
+int BlockInterleave::count(int rank) const {
+  CL_CHECK(rank >= 0 && rank < ranks_);
+  return blockCount() > rank ? (blockCount() - rank + ranks_ - 1) / ranks_ : 0;
+}
+
+Region BlockInterleave::block(int k) const {
+  const int x = k % columns_ * size_, y = k / columns_ * size_;
+  return {x, y, std::min(size_, width_ - x), std::min(size_, height_ - y)};
+}
+
+int BlockInterleave::compactHeight(int rank) const {
+  return columns_ == 0 ? 0 : (count(rank) + columns_ - 1) / columns_ * size_;
+}
+
+Fragment redistribute(const mpi::Communicator& comm, const BlockInterleave& plan,
+                      const Fragment& compact, std::span<const Region> regions) {
+  const int P = comm.size(), me = comm.rank();
+  CL_CHECK_EQ(plan.ranks(), P);
+  CL_CHECK_EQ(static_cast<int>(regions.size()), P);
+  CL_CHECK_EQ(compact.width(), plan.compactWidth());
+  CL_CHECK_EQ(compact.height(), plan.compactHeight(me));
+  const std::size_t pixelBytes = compact.layout().pixelBytes();
+  const Region& mine = regions[me];
+  Fragment out(mine.width, mine.height, compact.layout());
+  const std::size_t outStride = mine.width * pixelBytes;
+  auto unpack = [&](int source, const std::byte* from) {
+    forEachPiece(plan, mine, source, [&](int, const Region& piece) {
+      const std::size_t rowBytes = piece.width * pixelBytes;
+      for (int y = 0; y < piece.height; ++y, from += rowBytes)
+        std::memcpy(out.pixel(piece.x - mine.x, piece.y - mine.y + y), from, rowBytes);
+    });
+  };
+
+  std::vector<std::vector<std::byte>> outgoing(P), incoming(P);
+  mpi::RequestSet messages(comm);
+  for (int r = 0; r < P; ++r) {
+    if (r == me) continue;
+    incoming[r].resize(pieceBytes(plan, mine, r, pixelBytes));
+    if (!incoming[r].empty()) messages.recv(incoming[r], r, kTag);
+    std::vector<std::byte>& send = outgoing[r];
+    send.resize(pieceBytes(plan, regions[r], me, pixelBytes));
+    if (send.empty()) continue;
+    std::byte* to = send.data();
+    forEachPiece(plan, regions[r], me, [&](int k, const Region& piece) {
+      copyPiece(plan, k, piece, compact, to, piece.width * pixelBytes);
+      to += piece.area() * pixelBytes;
+    });
+    messages.send(send, r, kTag);
+  }
+  // This rank's own blocks in its region while the messages move.
+  forEachPiece(plan, mine, me, [&](int k, const Region& piece) {
+    copyPiece(plan, k, piece, compact, out.pixel(piece.x - mine.x, piece.y - mine.y), outStride);
+  });
+  messages.waitAll();
+  for (int r = 0; r < P; ++r)
+    if (r != me && !incoming[r].empty()) unpack(r, incoming[r].data());
+  return out;
+}
+
+}  // namespace cl::compositor
