@@ -23,7 +23,7 @@ MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks, 
   // ambient (2 × R32F), in-scattering (RGBA32F).
   need.device = P * (4 + 8 + 8 + 4) + P * 8 + P * 16;
   // Region targets: lighting colour and AOVs (RGBA32F each), gathered shafts, volume radiance
-  // (the whole frame in brick mode).
+  // (the whole frame in brick mode; in tile mode the rank's blocks, about a tile's worth).
   need.device += R * 32 + (fog ? R * 16 : 0) + (volume ? (bricks ? P : R) * 16 : 0);
   // The read-back buffer: every plane of a tile at once (25 floats a pixel), or in brick mode the
   // whole frame's G-buffer (9 floats a pixel).
@@ -35,6 +35,8 @@ MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks, 
   // received), the whole depth and the volume fragment; the root the whole frame, its display
   // image (RGBA float) and the PNG's bytes.
   need.host = R * frameBytes;
+  // Tile mode's medium: the rank's blocks, what it sends, and its tile's pixels received.
+  if (volume && !bricks) need.host += 3 * R * 16;
   if (bricks) need.host += P * (2 * gbufferBytes + 4 + (volume ? 16 : 0));
   if (root) need.host += P * (frameBytes + 16 + 4);
   return need;

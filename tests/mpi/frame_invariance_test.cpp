@@ -1,6 +1,7 @@
 // The design's invariant: N ranks give the one-rank image — in tile mode bit for bit, every channel
 // (colour, depth, normal, albedo, ao, transfer, volume) of the default scene at a size no rank
-// count divides, for every ambient method (its samples read across tile and band borders: the
+// halo); in brick mode exactly for the surfaces, and within the Monte Carlo error for the volume;
+// in tile mode the medium's work is shared evenly however little of the frame it covers.
 // halo); in brick mode exactly for the surfaces, and within the Monte Carlo error for the volume.
 #include <gtest/gtest.h>
 
@@ -68,6 +69,16 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
       const mpi::Communicator comm = testing::firstRanks(world, n);
       if (!comm.valid()) continue;
       const FrameResult frame = renderFrame(comm, renderer, config);
+      // The medium's work is shared, though the cloud covers only part of the frame: each
+      // rank's density look-ups within 10 % of an even share (measured: within 2.5 % at 2–4 ranks;
+      // with the frame's tiles alone, the rank whose tile held the cloud did 85 % of it at 2).
+      const auto lookups = static_cast<double>(frame.volume.lookups);
+      const double most = comm.allreduce(lookups, mpi::ReduceOp::kMax);
+      const double least = comm.allreduce(lookups, mpi::ReduceOp::kMin);
+      const double even = comm.allreduce(lookups, mpi::ReduceOp::kSum) / n;
+      EXPECT_GT(even, 0.0);
+      EXPECT_LE(most, 1.1 * even) << method << ", " << n << " ranks";
+      EXPECT_GE(least, 0.9 * even) << method << ", " << n << " ranks";
       if (comm.rank() != 0) continue;
       ASSERT_EQ(frame.image.data().size(), reference.data().size());
       std::size_t differing = 0;
