@@ -1,8 +1,8 @@
 // The design's invariant: N ranks give the one-rank image — in tile mode bit for bit, every channel
 // (colour, depth, normal, albedo, ao, transfer, volume) of the default scene at a size no rank
+// count divides, for every ambient method (its samples read across tile and band borders: the
 // halo); in brick mode exactly for the surfaces, and within the Monte Carlo error for the volume;
 // in tile mode the medium's work is shared evenly however little of the frame it covers.
-// halo); in brick mode exactly for the surfaces, and within the Monte Carlo error for the volume.
 #include <gtest/gtest.h>
 
 #include <algorithm>
