@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "mpi/check.hpp"
@@ -143,8 +144,18 @@ void Renderer::shade(const Region& glRegion, PassTimer* timer) {
 }
 
 RegionResult Renderer::render(const Region& region) {
-  CL_CHECK(volume_ == nullptr);  // a medium is traced over blocks: the overload below
-  return render(region, compositor::BlockInterleave(width_, height_, 1), 0);
+  // One process: its blocks are the whole frame, each at its own place in the compact image, so
+  // the region's medium is the compact image's pixels under the region.
+  RegionResult result = render(region, compositor::BlockInterleave(width_, height_, 1), 0);
+  if (volume_ && !region.empty()) {
+    compositor::Fragment medium(region.width, region.height, volumeLayout());
+    const std::size_t rowBytes = region.width * volumeLayout().pixelBytes();
+    for (int y = 0; y < region.height; ++y)
+      std::memcpy(medium.pixel(0, y), result.volumeBlocks.pixel(region.x, region.y + y), rowBytes);
+    composeVolume(result.image, medium, 0);
+  }
+  result.volumeBlocks = compositor::Fragment();
+  return result;
 }
 
 RegionResult Renderer::render(const Region& region, const compositor::BlockInterleave& volumeWork,

@@ -40,9 +40,9 @@ struct RegionResult {
   compositor::Image image;  // the region, rows from the top, channels of frameChannels()
   std::vector<PassTime> passes;
   VolumeCounters volume;  // the volume pass's work (zero without a volume)
-  // With a medium: this rank's blocks of it (volumeLayout(), the plan's compact image), and the
-  // image not yet composed with it — renderFrame brings each pixel to its tile (redistribute)
-  // and composes it there (composeVolume).
+  // The second render() with a medium: this rank's blocks of it (volumeLayout(), the plan's
+  // compact image), and the image not yet composed with it — renderFrame brings each pixel to
+  // its tile (redistribute) and composes it there (composeVolume).
   compositor::Fragment volumeBlocks;
 };
 
@@ -75,7 +75,8 @@ class Renderer {
 
   // Tile mode: every pass on `region` (image coordinates, origin top-left), and the medium on
   // `rank`'s blocks of `volumeWork` (the whole frame dealt over the ranks, so that wherever the
-  // medium lies every rank traces its share). Without a medium, the first form does the same.
+  // medium lies every rank traces its share). The first form, for one process, composes the medium
+  // itself.
   [[nodiscard]] RegionResult render(const Region& region);
   [[nodiscard]] RegionResult render(const Region& region,
                                     const compositor::BlockInterleave& volumeWork, int rank);
