@@ -1,7 +1,8 @@
 // bench/freepath: the work of free-path sampling per path (thesis 3.1 against 3.2) on the GPU's own
 // sampler code (shaders/common/freepath.glsl, through the probe): density look-ups, tentative
 // collisions and DDA steps per path, and the dispatch's time, for Woodcock tracking against one
-// global majorant and for the majorant grid at cell sizes 1–32 voxels and the cost model's choice.
+// global majorant and for the majorant grid at cell sizes 1–32 voxels, with plain cells and with
+// runs of cells (one DDA step a run), and the cost model's choice.
 // Beside them the ideal: over the same chords, the optical depth of the majorant over that of the
 // medium (tentative collisions per real one, were every path to cross its whole chord).
 // Two media: an fBm cloud, squared (max/mean ≥ 20 over its box), and dense small blobs in a thin
@@ -164,16 +165,21 @@ int main(int argc, char** argv) {
     for (float x : v.values) sum += x;
     const double mean = sum / static_cast<double>(v.values.size());
     const float peak = *std::max_element(v.values.begin(), v.values.end());
-    const int chosen = chooseCellVoxels(v, base.settings.extinction * v.voxelSize);
-    std::printf("\n%s: %d×%d×%d voxels, max/mean density %.1f, cost model's cell %d voxels\n",
-                base.name.c_str(), v.size.x, v.size.y, v.size.z, peak / mean, chosen);
+    const MajorantChoice chosen = chooseMajorant(v, base.settings.extinction * v.voxelSize);
+    std::printf(
+        "\n%s: %d×%d×%d voxels, max/mean density %.1f, cost model's choice %d-voxel cells%s\n",
+        base.name.c_str(), v.size.x, v.size.y, v.size.z, peak / mean, chosen.cellVoxels,
+        chosen.runs ? " with runs" : "");
     const std::vector<ProbeRay> rays = chords(base.data.traced, 4096);
     double woodcockLookups = 0.0, woodcockMs = 0.0;
-    std::vector<int> cells = {0, 1, 2, 4, 8, 16, 32};
-    for (int cell : cells) {
+    // Woodcock, then every cell size with plain cells and with runs.
+    std::vector<std::pair<int, bool>> rows = {{0, false}};
+    for (int cell : {1, 2, 4, 8, 16, 32}) rows.push_back({cell, false}), rows.push_back({cell, true});
+    for (auto [cell, runs] : rows) {
       Medium m = base;
       m.settings.sampler = cell == 0 ? FreePathSampler::kWoodcock : FreePathSampler::kMajorantGrid;
       m.settings.cellVoxels = std::max(cell, 1);
+      m.settings.runs = runs ? MajorantRunMode::kOn : MajorantRunMode::kOff;
       FreePathProbe probe(m.settings, m.data);
       (void)probe.run(rays, 1 << 16);  // warm-up (shader compilation, first touch)
       ProbeResult best;
@@ -194,14 +200,16 @@ int main(int argc, char** argv) {
       const double meanT =
           std::accumulate(best.transmittance.begin(), best.transmittance.end(), 0.0) / kSamples;
       if (cell == 0) woodcockLookups = lookups, woodcockMs = best.milliseconds;
-      const std::string sampler = cell == 0 ? "woodcock" : "majorant-grid";
+      const std::string sampler =
+          cell == 0 ? "woodcock" : (runs ? "majorant-grid, runs" : "majorant-grid");
+      const bool isChoice = cell == chosen.cellVoxels && runs == chosen.runs;
       const std::string cellText =
-          cell == 0 ? "—" : std::to_string(cell) + (cell == chosen ? " (model)" : "");
+          cell == 0 ? "—" : std::to_string(cell) + (isChoice ? " (model)" : "");
       std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f× | %.1f× |\n",
                   base.name.c_str(), sampler.c_str(), cellText.c_str(), lookups, tentative, dda,
                   perReal, depth.majorant / depth.medium, best.milliseconds,
                   woodcockLookups / lookups, woodcockMs / best.milliseconds);
-      csv << base.name << "," << sampler << "," << cell << "," << lookups << "," << tentative << ","
+      csv << base.name << "," << (runs ? "majorant-grid-runs" : sampler) << "," << cell << "," << lookups << "," << tentative << ","
           << dda << "," << perReal << "," << depth.majorant / depth.medium << ","
           << best.milliseconds << "," << meanT << "\n";
     }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "node/gl/egl_context.hpp"
 
@@ -51,8 +52,10 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
       counters_(gl::Buffer::create()) {
   const DenseVolume& v = data.block;
   const double opticalPerVoxel = static_cast<double>(settings.extinction) * v.voxelSize;
-  cellVoxels_ =
-      settings.cellVoxels > 0 ? settings.cellVoxels : chooseCellVoxels(v, opticalPerVoxel);
+  const MajorantChoice choice =
+      chooseMajorant(v, opticalPerVoxel, settings.cellVoxels, settings.runs);
+  cellVoxels_ = choice.cellVoxels;
+  runs_ = choice.runs;
   const MajorantGrid grid = buildMajorantGrid(v, cellVoxels_);
   const float globalMax =
       v.values.empty() ? 0.0f : *std::max_element(v.values.begin(), v.values.end());
@@ -74,9 +77,24 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   clearCounters();
 
   density_ = gl::makeTexture3D(v.size.x, v.size.y, v.size.z, GL_LINEAR, v.values.data());
-  majorant_ =
-      gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, grid.max.data());
+  if (runs_) {
+    // Per cell the majorant of its run and the run's reach (rendererRuns), one fetch for both.
+    const MajorantRuns runs = rendererRuns(grid, opticalPerVoxel);
+    std::vector<float> cells(2 * grid.max.size());
+    for (std::size_t c = 0; c < grid.max.size(); ++c)
+      cells[2 * c] = runs.majorant[c], cells[2 * c + 1] = runs.reach[c];
+    majorant_ = gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST,
+                                  cells.data(), 2);
+  } else {
+    majorant_ =
+        gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, grid.max.data());
+  }
   gl::checkGl("uploading the volume");
+}
+
+gl::Defines GpuVolume::defines() const {
+  return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
+          {"MAJORANT_RUNS", runs_ ? "1" : "0"}};
 }
 
 void GpuVolume::bind() const {

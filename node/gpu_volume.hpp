@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "node/gl/objects.hpp"
+#include "node/gl/program.hpp"
 #include "node/passes/volume_params.hpp"
 #include "node/scene/majorant_grid.hpp"
 #include "node/volume_data.hpp"
@@ -29,6 +30,10 @@ class GpuVolume {
 
   [[nodiscard]] const VolumeBlock& block() const { return block_; }
   [[nodiscard]] int cellVoxels() const { return cellVoxels_; }
+  // Whether the DDA walks runs of cells (MajorantChoice).
+  [[nodiscard]] bool runs() const { return runs_; }
+  // The programs' defines for this volume: VOLUME_SAMPLER and MAJORANT_RUNS.
+  [[nodiscard]] gl::Defines defines() const;
   [[nodiscard]] const glm::mat4& mapToWorld() const { return mapToWorld_; }
   // The light map's extent along the light (world units).
   [[nodiscard]] float lightDepth() const { return lightDepth_; }
@@ -42,6 +47,7 @@ class GpuVolume {
   float lightDepth_ = 1.0f;
   float voxelSize_ = 1.0f;
   int cellVoxels_ = 1;
+  bool runs_ = false;
   gl::Buffer params_, counters_;
   gl::Texture density_, majorant_;
 };

@@ -98,15 +98,17 @@ inline Texture makeTexture2D(GLenum internalFormat, int width, int height) {
   return t;
 }
 
-// A 3D single-channel float texture (R32F) of one level, clamped at its edges, `filter` for both
-// minification and magnification; `values` (x fastest) fill it if given.
+// A 3D float texture of one level with one (R32F) or two (RG32F) channels, clamped at its edges,
+// `filter` for both minification and magnification; `values` (x fastest, channels interleaved)
+// fill it if given.
 inline Texture makeTexture3D(int width, int height, int depth, GLenum filter,
-                             const float* values = nullptr) {
+                             const float* values = nullptr, int channels = 1) {
   Texture t = Texture::create(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, GL_R32F, width, height, depth);
+  glTextureStorage3D(t.id(), 1, channels == 2 ? GL_RG32F : GL_R32F, width, height, depth);
   if (values) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage3D(t.id(), 0, 0, 0, 0, width, height, depth, GL_RED, GL_FLOAT, values);
+    glTextureSubImage3D(t.id(), 0, 0, 0, 0, width, height, depth, channels == 2 ? GL_RG : GL_RED,
+                        GL_FLOAT, values);
   }
   glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, filter);
   glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, filter);

@@ -11,9 +11,7 @@ namespace cl {
 
 FreePathProbe::FreePathProbe(const VolumeSettings& settings, const VolumeData& data)
     : volume_(settings, data, glm::vec3(0.0f, 1.0f, 0.0f)),
-      program_(gl::Program::compute(
-          "volume/probe.comp",
-          {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings.sampler))}})) {}
+      program_(gl::Program::compute("volume/probe.comp", volume_.defines())) {}
 
 ProbeResult FreePathProbe::run(const std::vector<ProbeRay>& rays, int samples, int seed) {
   std::vector<glm::vec4> packed;

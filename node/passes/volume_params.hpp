@@ -12,6 +12,9 @@ namespace cl {
 
 enum class VolumeSource { kNone, kFile, kBox, kRamp, kShell, kCloud };
 enum class FreePathSampler { kRaymarch = 1, kWoodcock = 2, kMajorantGrid = 3 };
+// Runs of equal majorants crossed in one DDA step (node/scene/majorant_grid.hpp): chosen by the
+// cost model, or forced.
+enum class MajorantRunMode { kAuto, kOn, kOff };
 
 [[nodiscard]] std::string volumeSourceName(VolumeSource s);
 [[nodiscard]] VolumeSource volumeSourceFromName(const std::string& name);  // InternalError if not
@@ -32,6 +35,7 @@ struct VolumeSettings {
   FreePathSampler sampler = FreePathSampler::kMajorantGrid;
   float step = 0.0f;        // raymarch step, world units; 0: the voxel size
   int cellVoxels = 0;       // majorant cell edge in voxels; 0: chosen by the cost model
+  MajorantRunMode runs = MajorantRunMode::kAuto;  // volume.majorant_runs
   int samples = 16;         // paths per pixel
   int bounces = 16;         // scattering events per path at most (1: single scattering)
   int seed = 1;             // of the per-pixel random streams

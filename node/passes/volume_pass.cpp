@@ -10,19 +10,11 @@
 
 namespace cl {
 
-namespace {
-
-gl::Defines samplerDefines(const VolumeSettings& s) {
-  return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(s.sampler))}};
-}
-
-}  // namespace
-
 VolumePass::VolumePass(const VolumeSettings& settings, const VolumeData& data,
                        const glm::vec3& sunDirection)
     : volume_(settings, data, sunDirection),
-      trace_(gl::Program::compute("volume/volume.comp", samplerDefines(settings))),
-      lightMap_(gl::Program::compute("volume/light_map.comp", samplerDefines(settings))),
+      trace_(gl::Program::compute("volume/volume.comp", volume_.defines())),
+      lightMap_(gl::Program::compute("volume/light_map.comp", volume_.defines())),
       share_(gl::makeTexture3D(settings.lightMapSize, settings.lightMapSize,
                                settings.lightMapSlices, GL_LINEAR)),
       mapSize_(settings.lightMapSize),

@@ -229,6 +229,9 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
                                        {"raymarch", "woodcock", "majorant-grid"}));
   v.step = static_cast<float>(r.real("volume.step", v.step, 0.0, 1e4));
   v.cellVoxels = static_cast<int>(r.integer("volume.majorant_cell", v.cellVoxels, 0, 256));
+  const std::string runs = r.string("volume.majorant_runs", "auto", {"auto", "on", "off"});
+  v.runs = runs == "on" ? MajorantRunMode::kOn
+                        : (runs == "off" ? MajorantRunMode::kOff : MajorantRunMode::kAuto);
   v.samples = static_cast<int>(r.integer("volume.samples", v.samples, 1, 1 << 16));
   v.bounces = static_cast<int>(r.integer("volume.bounces", v.bounces, 1, 1024));
   v.seed = static_cast<int>(r.integer("volume.seed", v.seed, 0, 1 << 30));

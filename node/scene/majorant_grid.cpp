@@ -1,6 +1,7 @@
 #include "node/scene/majorant_grid.hpp"
 
 #include <glm/common.hpp>
+#include <glm/vector_relational.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -35,6 +36,74 @@ MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels) {
         g.max[(static_cast<std::size_t>(k) * g.cells.y + j) * g.cells.x + i] = m;
       }
   return g;
+}
+
+namespace {
+
+// One radius-1 min or max dilation of `v` (a grid of n cells) along each axis in turn, clipped.
+template <class Op>
+void dilate(std::vector<float>& v, glm::ivec3 n, Op op) {
+  std::vector<float> tmp(v.size());
+  const std::size_t strides[3] = {1, static_cast<std::size_t>(n.x),
+                                  static_cast<std::size_t>(n.x) * n.y};
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::size_t stride = strides[axis];
+    const int len = n[axis];
+    for (int k = 0; k < n.z; ++k)
+      for (int j = 0; j < n.y; ++j)
+        for (int i = 0; i < n.x; ++i) {
+          const glm::ivec3 c(i, j, k);
+          const std::size_t at = (static_cast<std::size_t>(k) * n.y + j) * n.x + i;
+          float x = v[at];
+          if (c[axis] > 0) x = op(x, v[at - stride]);
+          if (c[axis] + 1 < len) x = op(x, v[at + stride]);
+          tmp[at] = x;
+        }
+    v.swap(tmp);
+  }
+}
+
+}  // namespace
+
+MajorantRuns majorantRuns(const MajorantGrid& grid, int limit, float maxExcess) {
+  CL_CHECK_GE(limit, 1);
+  CL_CHECK_GE(maxExcess, 0.0f);
+  const std::size_t n = grid.max.size();
+  MajorantRuns runs{grid.max, std::vector<float>(n, 1.0f)};
+  std::vector<float> lo = grid.max, hi = grid.max;
+  std::vector<char> growing(n, 1);
+  auto minOp = [](float a, float b) { return std::min(a, b); };
+  auto maxOp = [](float a, float b) { return std::max(a, b); };
+  for (int radius = 1; radius < limit; ++radius) {
+    dilate(lo, grid.cells, minOp);
+    dilate(hi, grid.cells, maxOp);
+    bool any = false;
+    for (std::size_t c = 0; c < n; ++c) {
+      if (!growing[c]) continue;
+      if (hi[c] - lo[c] <= maxExcess) {
+        runs.majorant[c] = hi[c];
+        runs.reach[c] = static_cast<float>(radius + 1);
+        any = true;
+      } else {
+        growing[c] = 0;
+      }
+    }
+    if (!any) break;
+  }
+  return runs;
+}
+
+MajorantRuns rendererRuns(const MajorantGrid& grid, double opticalPerVoxel) {
+  const double opticalPerCell = opticalPerVoxel * grid.cellVoxels;
+  const float maxExcess =
+      opticalPerCell > 0.0 ? static_cast<float>(kRunExcess / opticalPerCell) : 0.0f;
+  return majorantRuns(grid, reachLimit(grid.max.size()), maxExcess);
+}
+
+int reachLimit(std::size_t cells) {
+  // Each radius: 6 passes over the grid.
+  const double radii = 4e8 / (6.0 * static_cast<double>(std::max<std::size_t>(cells, 1)));
+  return static_cast<int>(std::clamp(1.0 + radii, 1.0, 16.0));
 }
 
 namespace {
@@ -75,39 +144,66 @@ std::vector<Chord> chords(const DenseVolume& volume, int count) {
 
 }  // namespace
 
-MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel) {
+double MajorantCost::cost() const { return cost(runs ? kRunStepCost : kDdaStepCost); }
+
+MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel,
+                          bool runs) {
   MajorantCost c;
   c.cellVoxels = cellVoxels;
+  c.runs = runs && cellVoxels > 0;
   const int s =
       cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
   const MajorantGrid grid = buildMajorantGrid(volume, s);
+  const MajorantRuns walk = c.runs ? rendererRuns(grid, opticalPerVoxel)
+                                   : MajorantRuns{grid.max, std::vector<float>(grid.max.size(), 1.0f)};
   const std::vector<Chord> set = chords(volume, 256);
   constexpr float kStep = 0.25f;  // voxels
   for (const Chord& ch : set) {
     double tau = 0.0, lookups = 0.0;
-    glm::ivec3 last(-1);
-    int cells = 0;
+    // The run the walk is in: the cube [lo, hi] of cells and its majorant.
+    glm::ivec3 lo(1), hi(0);
+    float m = 0.0f;
+    int steps = 0;
     for (float t = 0.5f * kStep; t < ch.length && tau < 1.0; t += kStep) {
       const glm::vec3 u = ch.origin + t * ch.direction;
       tau += volume.trilinearStored(u) * kStep * opticalPerVoxel;
       const glm::ivec3 cell = grid.cellOf(u);
-      lookups += grid.at(cell.x, cell.y, cell.z) * kStep * opticalPerVoxel;
-      if (cell != last) ++cells, last = cell;
+      if (glm::any(glm::lessThan(cell, lo)) || glm::any(glm::greaterThan(cell, hi))) {
+        const std::size_t at =
+            (static_cast<std::size_t>(cell.z) * grid.cells.y + cell.y) * grid.cells.x + cell.x;
+        const int r = static_cast<int>(walk.reach[at]) - 1;
+        lo = cell - r, hi = cell + r, m = walk.majorant[at];
+        ++steps;
+      }
+      lookups += m * kStep * opticalPerVoxel;
     }
-    c.lookups += lookups, c.cells += cells, c.mediumDepth += tau;
+    c.lookups += lookups, c.cells += steps, c.mediumDepth += tau;
   }
   const double n = static_cast<double>(set.size());
   c.lookups /= n, c.cells /= n, c.mediumDepth /= n;
   return c;
 }
 
-int chooseCellVoxels(const DenseVolume& volume, double opticalPerVoxel) {
-  int best = 1;
+MajorantChoice chooseMajorant(const DenseVolume& volume, double opticalPerVoxel, int cellVoxels,
+                              MajorantRunMode mode) {
+  MajorantChoice best;
   double bestCost = 1e300;
   const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
   for (int s = 1; s <= 64 && s <= largest; s *= 2) {
-    const double cost = majorantCost(volume, s, opticalPerVoxel).cost(kDdaStepCost);
-    if (cost < bestCost) bestCost = cost, best = s;
+    if (cellVoxels > 0 && s != 1) break;
+    const int cell = cellVoxels > 0 ? cellVoxels : s;
+    for (bool runs : {false, true}) {
+      if ((mode == MajorantRunMode::kOff && runs) || (mode == MajorantRunMode::kOn && !runs))
+        continue;
+      // A fixed cell with one mode needs no model.
+      if (cellVoxels > 0 && mode != MajorantRunMode::kAuto) return {cell, runs};
+      const double cost = majorantCost(volume, cell, opticalPerVoxel, runs).cost();
+      // Ties go to plain cells (they step faster), then to the larger cell (less memory; a
+      // uniform medium costs the same at any cell size).
+      const bool tieWins = !runs || best.runs;
+      const bool better = tieWins ? cost <= bestCost * (1.0 + 1e-9) : cost < bestCost * (1.0 - 1e-9);
+      if (better) bestCost = std::min(cost, bestCost), best = {cell, runs};
+    }
   }
   return best;
 }

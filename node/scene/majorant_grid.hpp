@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "node/passes/volume_params.hpp"
 #include "node/scene/volume.hpp"
 
 namespace cl {
@@ -25,27 +26,69 @@ struct MajorantGrid {
 
 [[nodiscard]] MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels);
 
+// Runs of cells crossed in one DDA step (an extension of 3.2: empty space, haze and other nearly
+// uniform regions cost one step, not one per cell). For cell c, reach[c] = r ≥ 1 is the largest
+// radius ≤ `limit` such that over the cube of cells within L∞ distance r − 1 of c (clipped to the
+// grid) the largest majorant exceeds the smallest by at most `maxExcess` (density units);
+// majorant[c] is that largest one, which bounds the density over the whole cube (the cell's own
+// where r = 1). A ray crossing the cube with it meets at most maxExcess × (its σ_t per density) ×
+// length more tentative collisions than with the cells' own majorants. x fastest, as `max`.
+// Work: a min and a max dilation (3 separable passes each) per radius, at most limit − 1 radii.
+struct MajorantRuns {
+  std::vector<float> majorant, reach;
+};
+[[nodiscard]] MajorantRuns majorantRuns(const MajorantGrid& grid, int limit, float maxExcess);
+// The runs the renderer uses: reach up to reachLimit(), each run at most kRunExcess tentative
+// collisions per cell crossed above its cells' own majorants (`opticalPerVoxel` as below).
+[[nodiscard]] MajorantRuns rendererRuns(const MajorantGrid& grid, double opticalPerVoxel);
+
+// The reach limit for a grid of `cells` cells: 16, less where the dilations would exceed about
+// 4·10⁸ cell visits (1 on the largest grids: no runs).
+[[nodiscard]] int reachLimit(std::size_t cells);
+
 // The cost model for the cell size (configs/README.md, "Volumes"): over a fixed set of random
 // chords through the block, each cut where the medium's optical depth reaches 1 (a path's mean
-// free path), the expected tentative collisions ∫ m(t) dt with m the cell majorants, and the
-// cells the DDA crosses. Woodcock's single majorant is the grid of one cell.
+// free path), the expected tentative collisions ∫ m(t) dt with m the majorants of the cells — or,
+// with `runs`, of the runs (rendererRuns) — the DDA crosses, and the DDA steps: one per cell or
+// run. Woodcock's single majorant is the grid of one cell.
 struct MajorantCost {
   int cellVoxels = 0;        // 0: the global majorant (Woodcock)
+  bool runs = false;         // the DDA crosses runs of cells
   double lookups = 0.0;      // expected tentative collisions (density look-ups) per chord
   double cells = 0.0;        // DDA steps per chord
   double mediumDepth = 0.0;  // the medium's own optical depth per chord: the ideal
   [[nodiscard]] double cost(double stepCost) const { return lookups + stepCost * cells; }
+  // At the step cost measured for this kind of walk (kDdaStepCost, kRunStepCost).
+  [[nodiscard]] double cost() const;
 };
 // `opticalPerVoxel`: σ_t per unit density times the voxel size (optical depth of density 1 over
 // one voxel).
 [[nodiscard]] MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels,
-                                        double opticalPerVoxel);
+                                        double opticalPerVoxel, bool runs = false);
 
 // A DDA step costs about as much as a density look-up: bench/freepath's times on llvmpipe fit
 // t ≈ a·look-ups + b·steps with b/a ≈ 1.0 (README, "Free-path sampling").
 inline constexpr double kDdaStepCost = 1.0;
 
-// The cell size among 1, 2, 4, …, 64 voxels with the lowest modelled cost.
-[[nodiscard]] int chooseCellVoxels(const DenseVolume& volume, double opticalPerVoxel);
+// How many extra tentative collisions per cell crossed a run of cells may cost (majorantRuns):
+// below a DDA step's cost, so a run is taken only where it saves work.
+inline constexpr double kRunExcess = 0.25 * kDdaStepCost;
+
+// A step of the walk over runs costs more than a plain one (it reads a run's reach and may restart
+// the DDA): on the default scene's cloud at 32-voxel cells, where no run is longer than one cell,
+// the same 7.47 M steps and 12.87 M look-ups took 1216–1333 ms against 1029–1082 ms on llvmpipe
+// (one rank, 5 runs each): 1.2× the whole pass, so at least that per step.
+inline constexpr double kRunStepCost = 1.25 * kDdaStepCost;
+
+// The cell size among 1, 2, 4, …, 64 voxels (or `cellVoxels` if > 0) and whether to walk runs
+// (`mode` auto: both ways) with the lowest modelled cost; ties go to plain cells, then to the
+// larger cell.
+struct MajorantChoice {
+  int cellVoxels = 1;
+  bool runs = false;
+};
+[[nodiscard]] MajorantChoice chooseMajorant(const DenseVolume& volume, double opticalPerVoxel,
+                                            int cellVoxels = 0,
+                                            MajorantRunMode mode = MajorantRunMode::kAuto);
 
 }  // namespace cl

@@ -6,7 +6,10 @@
 //  3 majorant-grid (thesis 3.2): a 3D DDA over the majorant cells finds the cell in which the
 //    sampled optical depth −ln u of the piecewise-constant majorant is reached; Woodcock runs only
 //    inside that cell, against its own majorant, and a rejected collision draws a fresh optical
-//    depth from there (the exponential is memoryless).
+//    depth from there (the exponential is memoryless). With MAJORANT_RUNS, a cell whose
+//    neighbours up to reach − 1 cells away have nearly its majorant (empty space, uniform haze)
+//    is crossed with that whole cube in one step, under the cube's largest majorant, the DDA
+//    restarting where the ray leaves it.
 // Transmittance by ratio tracking against the same majorants (raymarch: exp of the sum).
 const float kNoCollision = 1e30;
 
@@ -49,7 +52,33 @@ bool ddaAdvance(inout Dda g) {
   return all(greaterThanEqual(g.cell, ivec3(0))) && all(lessThan(g.cell, vol.cells.xyz));
 }
 
-float cellExit(Dda g) { return min(min(g.tMax.x, g.tMax.y), g.tMax.z); }
+// The span the DDA's cell starts at t: σ_t majorant m over [t, tEnd) — the cell's exit, or the
+// exit of the cube of its run (reach − 1 cells each way, every one with the same majorant) where
+// that lies beyond t (not so only if the cells are below float resolution at t).
+struct Span {
+  float m, tEnd;
+  bool jumps;  // the span ends beyond the cell: restart the DDA there
+};
+
+Span ddaSpan(Dda g, float t) {
+  vec2 c = cellMajorant(g.cell);
+  Span s = Span(c.x, min(min(g.tMax.x, g.tMax.y), g.tMax.z), false);
+  if (MAJORANT_RUNS != 0 && c.y > 1.0) {
+    vec3 exits = g.tMax + (c.y - 1.0) * g.tDelta;
+    float cube = min(min(exits.x, exits.y), exits.z);
+    s.jumps = cube > t;
+    if (s.jumps) s.tEnd = cube;
+  }
+  return s;
+}
+
+// Past the span ending at t: false once the ray leaves the grid.
+bool ddaNext(inout Dda g, Span span, vec3 o, vec3 d, float t) {
+  if (MAJORANT_RUNS == 0 || !span.jumps) return ddaAdvance(g);
+  ++nDda;
+  g = ddaStart(o, d, t);
+  return true;  // t < t1 lies inside the traced box, so inside the grid
+}
 #endif
 
 // Distance t ∈ (t0, t1) of the first real collision along o + t·d, or kNoCollision.
@@ -85,15 +114,15 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
 #else
   Dda g = ddaStart(o, d, t0);
   ++nDda;
-  float m = cellMajorant(g.cell);
+  Span span = ddaSpan(g, t0);
   float t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
-    float tExit = min(cellExit(g), t1);
-    float segment = m * (tExit - t);
+    float tExit = min(span.tEnd, t1);
+    float segment = span.m * max(tExit - t, 0.0);
     if (tau < segment) {
-      t += tau / m;
+      t += tau / span.m;
       ++nTentative;
-      if (next(rng) * m < extinctionAt(o + t * d)) {
+      if (next(rng) * span.m < extinctionAt(o + t * d)) {
         ++nReal;
         return t;
       }
@@ -101,9 +130,9 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
       continue;
     }
     tau -= segment;
-    t = tExit;
-    if (t >= t1 || !ddaAdvance(g)) return kNoCollision;
-    m = cellMajorant(g.cell);
+    t = max(t, tExit);
+    if (t >= t1 || !ddaNext(g, span, o, d, t)) return kNoCollision;
+    span = ddaSpan(g, t);
   }
 #endif
 }
@@ -142,22 +171,22 @@ float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
 #else
   Dda g = ddaStart(o, d, t0);
   ++nDda;
-  float m = cellMajorant(g.cell);
+  Span span = ddaSpan(g, t0);
   float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
-    float tExit = min(cellExit(g), t1);
-    float segment = m * (tExit - t);
+    float tExit = min(span.tEnd, t1);
+    float segment = span.m * max(tExit - t, 0.0);
     if (tau < segment) {
-      t += tau / m;
-      T *= 1.0 - extinctionAt(o + t * d) / m;
+      t += tau / span.m;
+      T *= 1.0 - extinctionAt(o + t * d) / span.m;
       if (!rouletteTransmittance(T, rng)) return 0.0;
       tau = -log(1.0 - next(rng));
       continue;
     }
     tau -= segment;
-    t = tExit;
-    if (t >= t1 || !ddaAdvance(g)) return T;
-    m = cellMajorant(g.cell);
+    t = max(t, tExit);
+    if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
+    span = ddaSpan(g, t);
   }
 #endif
 }

@@ -2,6 +2,10 @@
 // binding 4), and the density and majorant look-ups. Texel space: q = world / voxel + offset, the
 // density texel i covering [i, i + 1) (its voxel centre at i + ½); majorant cell c covers
 // [c·s, (c + 1)·s) (node/scene/majorant_grid.hpp).
+#ifndef MAJORANT_RUNS
+#define MAJORANT_RUNS 0
+#endif
+
 layout(std140, binding = 4) uniform VolumeParams {
   vec4 worldToTexel;  // xyz: texel coordinate of the world origin, w: 1 / voxel size
   vec4 texels;        // xyz: density texels, w: majorant cell edge s (texels)
@@ -16,7 +20,7 @@ layout(std140, binding = 4) uniform VolumeParams {
 vol;
 
 layout(binding = 6) uniform sampler3D densityTex;   // trilinear
-layout(binding = 7) uniform sampler3D majorantTex;  // texelFetch per cell
+layout(binding = 7) uniform sampler3D majorantTex;  // texelFetch per cell: majorant (and reach)
 
 // Work counters, as 64-bit pairs (low, high): look-ups, tentative collisions, DDA steps, paths,
 // real collisions.
@@ -45,7 +49,16 @@ float extinctionAt(vec3 world) {
   return vol.boxLo.w * texture(densityTex, toTexel(world) / vol.texels.xyz).r;
 }
 
-float cellMajorant(ivec3 cell) { return vol.boxLo.w * texelFetch(majorantTex, cell, 0).r; }
+// A cell's σ_t majorant and the reach of its run of equal majorants (node/scene/majorant_grid.hpp).
+// MAJORANT_RUNS 0: the texture holds the majorant alone, every reach is 1.
+vec2 cellMajorant(ivec3 cell) {
+#if MAJORANT_RUNS
+  vec2 m = texelFetch(majorantTex, cell, 0).rg;
+  return vec2(vol.boxLo.w * m.r, m.g);
+#else
+  return vec2(vol.boxLo.w * texelFetch(majorantTex, cell, 0).r, 1.0);
+#endif
+}
 
 // The parameter interval of ray o + t·d (d unit) inside the traced box, within [lo, hi].
 vec2 clipToBox(vec3 o, vec3 d, float lo, float hi) {

@@ -25,6 +25,13 @@ TEST(Shaders, AllProgramsBuild) {
       EXPECT_NO_THROW((void)gl::Program::compute(
           "lighting.comp", {{"AO_ENABLED", enabled}, {"AO_TRANSFER", std::to_string(transfer)}}))
           << "AO_TRANSFER " << transfer;
+  // The medium's programs for every sampler, with and without runs of majorant cells.
+  for (const char* program : {"volume/volume.comp", "volume/light_map.comp", "volume/probe.comp"})
+    for (int sampler = 1; sampler <= 3; ++sampler)
+      for (const char* runs : {"0", "1"})
+        EXPECT_NO_THROW((void)gl::Program::compute(
+            program, {{"VOLUME_SAMPLER", std::to_string(sampler)}, {"MAJORANT_RUNS", runs}}))
+            << program << ", VOLUME_SAMPLER " << sampler << ", MAJORANT_RUNS " << runs;
 }
 
 TEST(Shaders, ErrorInIncludedFileNamesItsLine) {

@@ -244,6 +244,9 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
   EXPECT_FLOAT_EQ(c.volume.voxelSize, 2.0f / 64.0f);  // longest side / 64
   EXPECT_FLOAT_EQ(c.volume.albedo.z, 0.7f);
   EXPECT_EQ(c.volume.bounces, 1);
+  EXPECT_EQ(c.volume.runs, MajorantRunMode::kAuto);
+  EXPECT_EQ(parseConfig("[volume]\ntype = \"box\"\nmajorant_runs = \"off\"\n", "v.toml").volume.runs,
+            MajorantRunMode::kOff);
   const Config f =
       parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n", "/data/scenes/v.toml");
   EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config
@@ -267,6 +270,9 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
             std::string::npos);
   EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ng = 1\n").find("volume.g"), std::string::npos);
   EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nmajorant_cell = -1\n").find("volume.majorant_cell"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nmajorant_runs = \"yes\"\n")
+                .find("volume.majorant_runs: 'yes' is not one of"),
             std::string::npos);
   EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ncolour = 1\n").find("volume.colour: unknown key"),
             std::string::npos);

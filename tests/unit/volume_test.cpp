@@ -131,16 +131,64 @@ TEST(Volume, BadFilesAreBadInput) {
   std::filesystem::remove(garbage);
 }
 
+// Runs of cells (majorantRuns), checked by brute force on the cloud's grids: a run's majorant
+// bounds every cell majorant in its cube, exceeds the least by at most the allowance, and the
+// run is maximal (one more radius would break the allowance, or the limit stops it).
+TEST(Volume, MajorantRunsBoundTheirCubesAndAreMaximal) {
+  const std::string path = tempPath("cloud_runs.vdb");
+  writeProceduralVdb(ProceduralVolume::kCloud, unitBox(), 0.02f, 4.0f, path, "density");
+  const DenseVolume v = readVdbBlock(path, "density", unitBox(), 1);
+  std::filesystem::remove(path);
+  for (int cell : {2, 4}) {
+    const MajorantGrid g = buildMajorantGrid(v, cell);
+    for (float excess : {0.0f, 0.3f}) {
+      const int limit = 6;
+      const MajorantRuns runs = majorantRuns(g, limit, excess);
+      // The least and largest majorant over the cube of radius r about c, clipped.
+      auto extent = [&](glm::ivec3 c, int r) {
+        float lo = 1e30f, hi = -1e30f;
+        const glm::ivec3 a = glm::max(c - r, glm::ivec3(0)), b = glm::min(c + r, g.cells - 1);
+        for (int k = a.z; k <= b.z; ++k)
+          for (int j = a.y; j <= b.y; ++j)
+            for (int i = a.x; i <= b.x; ++i) lo = std::min(lo, g.at(i, j, k)), hi = std::max(hi, g.at(i, j, k));
+        return std::pair{lo, hi};
+      };
+      int longRuns = 0, failures = 0;
+      for (int k = 0; k < g.cells.z; ++k)
+        for (int j = 0; j < g.cells.y; ++j)
+          for (int i = 0; i < g.cells.x; ++i) {
+            const std::size_t at = (static_cast<std::size_t>(k) * g.cells.y + j) * g.cells.x + i;
+            const int reach = static_cast<int>(runs.reach[at]);
+            const auto [lo, hi] = extent({i, j, k}, reach - 1);
+            failures += !(reach >= 1 && reach <= limit);
+            failures += runs.majorant[at] != hi;  // the cube's largest: a bound for all of it
+            failures += hi - lo > excess;
+            if (reach < limit) {
+              const auto [lo2, hi2] = extent({i, j, k}, reach);
+              failures += hi2 - lo2 <= excess;  // one more radius would have been allowed
+            }
+            longRuns += reach > 1;
+          }
+      EXPECT_EQ(failures, 0) << "cell " << cell << ", excess " << excess;
+      EXPECT_GT(longRuns, 0) << "the cloud's empty corners form runs";
+    }
+  }
+}
+
 TEST(Volume, CostModelPicksLargeCellsForUniformMediaAndSmallOnesForSparse) {
-  // Uniform: every cell's majorant is the density, so look-ups do not depend on the cell size
-  // and the fewest DDA steps win — the largest cell.
+  // Uniform: every cell's majorant is the density, so look-ups do not depend on the cell size,
+  // and the whole grid is one run of equal majorants, crossed in one DDA step once its cells
+  // number at most the reach limit's cube; ties go to the largest cell.
   DenseVolume uniform;
   uniform.size = glm::ivec3(64);
   uniform.values.assign(64 * 64 * 64, 1.0f);
-  EXPECT_EQ(chooseCellVoxels(uniform, 0.05), 64);
-  const MajorantCost u4 = majorantCost(uniform, 4, 0.05), u16 = majorantCost(uniform, 16, 0.05);
+  EXPECT_EQ(chooseMajorant(uniform, 0.05).cellVoxels, 64);
+  const MajorantCost u4 = majorantCost(uniform, 4, 0.05, true),
+                     u16 = majorantCost(uniform, 16, 0.05, true);
   EXPECT_NEAR(u4.lookups, u16.lookups, 1e-9);
-  EXPECT_GT(u4.cells, u16.cells);
+  EXPECT_EQ(u4.cells, 1.0);
+  EXPECT_EQ(u16.cells, 1.0);
+  EXPECT_GT(majorantCost(uniform, 1, 0.05, true).cells, 1.0);  // 64 cells a side: more than one run
   // One dense voxel block in emptiness: the global majorant costs 100× the medium's depth, small
   // cells skip the emptiness.
   DenseVolume sparse = uniform;
@@ -148,10 +196,11 @@ TEST(Volume, CostModelPicksLargeCellsForUniformMediaAndSmallOnesForSparse) {
   for (int k = 28; k < 36; ++k)
     for (int j = 28; j < 36; ++j)
       for (int i = 28; i < 36; ++i) sparse.values[(k * 64 + j) * 64 + i] = 100.0f;
-  const int cell = chooseCellVoxels(sparse, 0.05);
+  const MajorantChoice chosen = chooseMajorant(sparse, 0.05);
+  const int cell = chosen.cellVoxels;
   EXPECT_LE(cell, 8);
   const MajorantCost global = majorantCost(sparse, 0, 0.05),
-                     grid = majorantCost(sparse, cell, 0.05);
+                     grid = majorantCost(sparse, cell, 0.05, chosen.runs);
   std::printf(
       "sparse block: global majorant %.3f look-ups per chord, %d-voxel cells %.3f (+%.1f "
       "steps); the medium's own depth %.3f\n",
