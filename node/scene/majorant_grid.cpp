@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
 
 #include "mpi/check.hpp"
 
@@ -41,24 +42,36 @@ MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels) {
 namespace {
 
 // One radius-1 min or max dilation of `v` (a grid of n cells) along each axis in turn, clipped.
+// The innermost loop runs along x in every pass, so it vectorises.
 template <class Op>
 void dilate(std::vector<float>& v, glm::ivec3 n, Op op) {
   std::vector<float> tmp(v.size());
-  const std::size_t strides[3] = {1, static_cast<std::size_t>(n.x),
-                                  static_cast<std::size_t>(n.x) * n.y};
-  for (int axis = 0; axis < 3; ++axis) {
-    const std::size_t stride = strides[axis];
-    const int len = n[axis];
-    for (int k = 0; k < n.z; ++k)
-      for (int j = 0; j < n.y; ++j)
-        for (int i = 0; i < n.x; ++i) {
-          const glm::ivec3 c(i, j, k);
-          const std::size_t at = (static_cast<std::size_t>(k) * n.y + j) * n.x + i;
-          float x = v[at];
-          if (c[axis] > 0) x = op(x, v[at - stride]);
-          if (c[axis] + 1 < len) x = op(x, v[at + stride]);
-          tmp[at] = x;
-        }
+  const std::size_t nx = static_cast<std::size_t>(n.x), plane = nx * n.y;
+  // Along x: neighbours in the same row.
+  for (std::size_t row = 0; row < v.size(); row += nx) {
+    const float* in = v.data() + row;
+    float* out = tmp.data() + row;
+    for (std::size_t i = 0; i < nx; ++i) {
+      float x = in[i];
+      if (i > 0) x = op(x, in[i - 1]);
+      if (i + 1 < nx) x = op(x, in[i + 1]);
+      out[i] = x;
+    }
+  }
+  v.swap(tmp);
+  // Along y and z: the rows `stride` before and after, whole rows at a time.
+  for (const auto [stride, len, outer] :
+       {std::tuple{nx, n.y, n.z}, std::tuple{plane, n.z, 1}}) {
+    const std::size_t block = stride * len;  // one y-z plane (y pass) or the whole grid (z pass)
+    for (int o = 0; o < outer; ++o)
+      for (int j = 0; j < len; ++j) {
+        const std::size_t at = o * block + j * stride;
+        const float* in = v.data() + at;
+        float* out = tmp.data() + at;
+        const float* before = j > 0 ? in - stride : in;
+        const float* after = j + 1 < len ? in + stride : in;
+        for (std::size_t i = 0; i < stride; ++i) out[i] = op(in[i], op(before[i], after[i]));
+      }
     v.swap(tmp);
   }
 }
