@@ -174,7 +174,8 @@ int main(int argc, char** argv) {
     double woodcockLookups = 0.0, woodcockMs = 0.0;
     // Woodcock, then every cell size with plain cells and with runs.
     std::vector<std::pair<int, bool>> rows = {{0, false}};
-    for (int cell : {1, 2, 4, 8, 16, 32}) rows.push_back({cell, false}), rows.push_back({cell, true});
+    for (int cell : {1, 2, 4, 8, 16, 32})
+      rows.push_back({cell, false}), rows.push_back({cell, true});
     for (auto [cell, runs] : rows) {
       Medium m = base;
       m.settings.sampler = cell == 0 ? FreePathSampler::kWoodcock : FreePathSampler::kMajorantGrid;
@@ -209,9 +210,9 @@ int main(int argc, char** argv) {
                   base.name.c_str(), sampler.c_str(), cellText.c_str(), lookups, tentative, dda,
                   perReal, depth.majorant / depth.medium, best.milliseconds,
                   woodcockLookups / lookups, woodcockMs / best.milliseconds);
-      csv << base.name << "," << (runs ? "majorant-grid-runs" : sampler) << "," << cell << "," << lookups << "," << tentative << ","
-          << dda << "," << perReal << "," << depth.majorant / depth.medium << ","
-          << best.milliseconds << "," << meanT << "\n";
+      csv << base.name << "," << (runs ? "majorant-grid-runs" : sampler) << "," << cell << ","
+          << lookups << "," << tentative << "," << dda << "," << perReal << ","
+          << depth.majorant / depth.medium << "," << best.milliseconds << "," << meanT << "\n";
     }
   }
   std::printf("\n%d paths per row (%d chords), best of 2 dispatches; csv: %s\n", kSamples, 4096,

@@ -83,8 +83,8 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
     std::vector<float> cells(2 * grid.max.size());
     for (std::size_t c = 0; c < grid.max.size(); ++c)
       cells[2 * c] = runs.majorant[c], cells[2 * c + 1] = runs.reach[c];
-    majorant_ = gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST,
-                                  cells.data(), 2);
+    majorant_ =
+        gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, cells.data(), 2);
   } else {
     majorant_ =
         gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, grid.max.data());

@@ -166,8 +166,8 @@ RegionResult Renderer::render(const Region& region, const compositor::BlockInter
   result.image = compositor::Image(region.width, region.height, frameChannels());
   const bool traceVolume = volume_ && volumeWork.count(rank) > 0;
   if (volume_)
-    result.volumeBlocks = compositor::Fragment(
-        volumeWork.compactWidth(), volumeWork.compactHeight(rank), volumeLayout());
+    result.volumeBlocks = compositor::Fragment(volumeWork.compactWidth(),
+                                               volumeWork.compactHeight(rank), volumeLayout());
   if (region.empty() && !traceVolume) return result;
   const Region glRegion = toGl(region);
   bindConstants();
@@ -195,15 +195,14 @@ RegionResult Renderer::render(const Region& region, const compositor::BlockInter
   const Region local{0, 0, region.width, region.height};
   const bool fog = scatter_.settings().enabled;
   compositor::Fragment& blocks = result.volumeBlocks;
-  const gl::ReadRequest requests[] = {{lighting_.color(), local, 4},
-                                      {gbuffer_.viewDepth(), glRegion, 1},
-                                      {gbuffer_.normal(), glRegion, 4},
-                                      {gbuffer_.albedo(), glRegion, 4},
-                                      {lighting_.aov(), local, 4},
-                                      {fog ? scatter_.scatter() : 0, local, 4},
-                                      {traceVolume ? volume_->accumulated() : 0,
-                                       {0, 0, blocks.width(), blocks.height()},
-                                       4}};
+  const gl::ReadRequest requests[] = {
+      {lighting_.color(), local, 4},
+      {gbuffer_.viewDepth(), glRegion, 1},
+      {gbuffer_.normal(), glRegion, 4},
+      {gbuffer_.albedo(), glRegion, 4},
+      {lighting_.aov(), local, 4},
+      {fog ? scatter_.scatter() : 0, local, 4},
+      {traceVolume ? volume_->accumulated() : 0, {0, 0, blocks.width(), blocks.height()}, 4}};
   compositor::Image& img = result.image;
   CL_CHECK_EQ(img.channelCount(), kChannels);
   const float inf = std::numeric_limits<float>::infinity();

@@ -33,10 +33,10 @@ struct VolumeSettings {
   float g = 0.3f;                             // Henyey–Greenstein asymmetry, (-1, 1)
   glm::vec3 emission{0.0f};                   // radiance emitted where the medium absorbs
   FreePathSampler sampler = FreePathSampler::kMajorantGrid;
-  float step = 0.0f;        // raymarch step, world units; 0: the voxel size
-  int cellVoxels = 0;       // majorant cell edge in voxels; 0: chosen by the cost model
+  float step = 0.0f;   // raymarch step, world units; 0: the voxel size
+  int cellVoxels = 0;  // majorant cell edge in voxels; 0: chosen by the cost model
   MajorantRunMode runs = MajorantRunMode::kAuto;  // volume.majorant_runs
-  int samples = 16;         // paths per pixel
+  int samples = 16;                               // paths per pixel
   int bounces = 16;         // scattering events per path at most (1: single scattering)
   int seed = 1;             // of the per-pixel random streams
   int lightMapSize = 128;   // light-space optical-depth map, texels per side

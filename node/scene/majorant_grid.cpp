@@ -60,8 +60,7 @@ void dilate(std::vector<float>& v, glm::ivec3 n, Op op) {
   }
   v.swap(tmp);
   // Along y and z: the rows `stride` before and after, whole rows at a time.
-  for (const auto [stride, len, outer] :
-       {std::tuple{nx, n.y, n.z}, std::tuple{plane, n.z, 1}}) {
+  for (const auto [stride, len, outer] : {std::tuple{nx, n.y, n.z}, std::tuple{plane, n.z, 1}}) {
     const std::size_t block = stride * len;  // one y-z plane (y pass) or the whole grid (z pass)
     for (int o = 0; o < outer; ++o)
       for (int j = 0; j < len; ++j) {
@@ -157,7 +156,9 @@ std::vector<Chord> chords(const DenseVolume& volume, int count) {
 
 }  // namespace
 
-double MajorantCost::cost() const { return cost(runs ? kRunStepCost : kDdaStepCost); }
+double MajorantCost::cost() const {
+  return cost(runs ? kRunStepCost : kDdaStepCost);
+}
 
 MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel,
                           bool runs) {
@@ -167,8 +168,9 @@ MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opti
   const int s =
       cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
   const MajorantGrid grid = buildMajorantGrid(volume, s);
-  const MajorantRuns walk = c.runs ? rendererRuns(grid, opticalPerVoxel)
-                                   : MajorantRuns{grid.max, std::vector<float>(grid.max.size(), 1.0f)};
+  const MajorantRuns walk = c.runs
+                                ? rendererRuns(grid, opticalPerVoxel)
+                                : MajorantRuns{grid.max, std::vector<float>(grid.max.size(), 1.0f)};
   const std::vector<Chord> set = chords(volume, 256);
   constexpr float kStep = 0.25f;  // voxels
   for (const Chord& ch : set) {
@@ -214,7 +216,8 @@ MajorantChoice chooseMajorant(const DenseVolume& volume, double opticalPerVoxel,
       // Ties go to plain cells (they step faster), then to the larger cell (less memory; a
       // uniform medium costs the same at any cell size).
       const bool tieWins = !runs || best.runs;
-      const bool better = tieWins ? cost <= bestCost * (1.0 + 1e-9) : cost < bestCost * (1.0 - 1e-9);
+      const bool better =
+          tieWins ? cost <= bestCost * (1.0 + 1e-9) : cost < bestCost * (1.0 - 1e-9);
       if (better) bestCost = std::min(cost, bestCost), best = {cell, runs};
     }
   }

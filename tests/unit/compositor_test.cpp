@@ -120,9 +120,8 @@ TEST(BlockInterleave, BlocksCoverTheFrameOnce) {
           const int count = plan.count(r);
           EXPECT_LE(std::abs(count - plan.count(0)), 1);
           total += count;
-          std::vector<int> used(static_cast<std::size_t>(plan.compactWidth()) *
-                                    plan.compactHeight(r),
-                                0);
+          std::vector<int> used(
+              static_cast<std::size_t>(plan.compactWidth()) * plan.compactHeight(r), 0);
           for (int k = r; k < plan.blockCount(); k += ranks) {
             EXPECT_EQ(plan.owner(k), r);
             const Region b = plan.block(k);

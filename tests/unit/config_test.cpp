@@ -245,8 +245,9 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
   EXPECT_FLOAT_EQ(c.volume.albedo.z, 0.7f);
   EXPECT_EQ(c.volume.bounces, 1);
   EXPECT_EQ(c.volume.runs, MajorantRunMode::kAuto);
-  EXPECT_EQ(parseConfig("[volume]\ntype = \"box\"\nmajorant_runs = \"off\"\n", "v.toml").volume.runs,
-            MajorantRunMode::kOff);
+  EXPECT_EQ(
+      parseConfig("[volume]\ntype = \"box\"\nmajorant_runs = \"off\"\n", "v.toml").volume.runs,
+      MajorantRunMode::kOff);
   const Config f =
       parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n", "/data/scenes/v.toml");
   EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config

@@ -150,7 +150,8 @@ TEST(Volume, MajorantRunsBoundTheirCubesAndAreMaximal) {
         const glm::ivec3 a = glm::max(c - r, glm::ivec3(0)), b = glm::min(c + r, g.cells - 1);
         for (int k = a.z; k <= b.z; ++k)
           for (int j = a.y; j <= b.y; ++j)
-            for (int i = a.x; i <= b.x; ++i) lo = std::min(lo, g.at(i, j, k)), hi = std::max(hi, g.at(i, j, k));
+            for (int i = a.x; i <= b.x; ++i)
+              lo = std::min(lo, g.at(i, j, k)), hi = std::max(hi, g.at(i, j, k));
         return std::pair{lo, hi};
       };
       int longRuns = 0, failures = 0;
