@@ -13,18 +13,11 @@ namespace {
 
 constexpr int kTag = 5400;
 
-Region intersect(const Region& a, const Region& b) {
-  const int x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
-  const int x1 = std::min(a.x + a.width, b.x + b.width);
-  const int y1 = std::min(a.y + a.height, b.y + b.height);
-  return {x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0)};
-}
-
 // Calls f(k, piece) for every block k of `source` that meets `region`, in increasing k, with
 // piece = the block ∩ region — the order in which both ends of a message pack and unpack.
 template <class F>
 void forEachPiece(const BlockInterleave& plan, const Region& region, int source, F&& f) {
-  const Region r = intersect(region, {0, 0, plan.width(), plan.height()});
+  const Region r = region.intersected({0, 0, plan.width(), plan.height()});
   if (r.empty()) return;
   const int s = plan.size(), n = plan.ranks(), columns = plan.columns();
   for (int by = r.y / s; by <= (r.y + r.height - 1) / s; ++by) {
@@ -33,7 +26,7 @@ void forEachPiece(const BlockInterleave& plan, const Region& region, int source,
     const int residue = ((source - (by * columns + bx0)) % n + n) % n;
     for (int bx = bx0 + residue; bx <= bx1; bx += n) {
       const int k = by * columns + bx;
-      f(k, intersect(plan.block(k), r));
+      f(k, plan.block(k).intersected(r));
     }
   }
 }

@@ -25,6 +25,13 @@ struct Region {
     const int y1 = y + height + by > imageHeight ? imageHeight : y + height + by;
     return {x0, y0, x1 - x0, y1 - y0};
   }
+  // The pixels in both (empty, at the nearer corner, if they do not meet).
+  [[nodiscard]] Region intersected(const Region& o) const {
+    const int x0 = x > o.x ? x : o.x, y0 = y > o.y ? y : o.y;
+    const int x1 = x + width < o.x + o.width ? x + width : o.x + o.width;
+    const int y1 = y + height < o.y + o.height ? y + height : o.y + o.height;
+    return {x0, y0, x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0};
+  }
   friend bool operator==(const Region&, const Region&) = default;
 };
 

@@ -56,7 +56,7 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
       chooseMajorant(v, opticalPerVoxel, settings.cellVoxels, settings.runs);
   cellVoxels_ = choice.cellVoxels;
   runs_ = choice.runs;
-  const MajorantGrid grid = buildMajorantGrid(v, cellVoxels_);
+  const MajorantGrid& grid = choice.grid;
   const float globalMax =
       v.values.empty() ? 0.0f : *std::max_element(v.values.begin(), v.values.end());
 
@@ -78,11 +78,10 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
 
   density_ = gl::makeTexture3D(v.size.x, v.size.y, v.size.z, GL_LINEAR, v.values.data());
   if (runs_) {
-    // Per cell the majorant of its run and the run's reach (rendererRuns), one fetch for both.
-    const MajorantRuns runs = rendererRuns(grid, opticalPerVoxel);
+    // Per cell the majorant of its run and the run's reach, one fetch for both.
     std::vector<float> cells(2 * grid.max.size());
     for (std::size_t c = 0; c < grid.max.size(); ++c)
-      cells[2 * c] = runs.majorant[c], cells[2 * c + 1] = runs.reach[c];
+      cells[2 * c] = choice.walk.majorant[c], cells[2 * c + 1] = choice.walk.reach[c];
     majorant_ =
         gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, cells.data(), 2);
   } else {

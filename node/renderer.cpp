@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "mpi/check.hpp"
@@ -77,12 +76,15 @@ constexpr float kNoMedium[3] = {0.0f, 0.0f, 0.0f};
 
 }  // namespace
 
-void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow) {
+void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow,
+                   int firstColumn) {
   CL_CHECK_EQ(region.channelCount(), kChannels);
   CL_CHECK(volume.layout() == volumeLayout());
-  CL_CHECK_EQ(volume.width(), region.width());
+  CL_CHECK_GE(firstColumn, 0);
+  CL_CHECK_LE(firstColumn + region.width(), volume.width());
+  CL_CHECK_LE(firstRow + region.height(), volume.height());
   for (int y = 0; y < region.height(); ++y) {
-    const auto* px = reinterpret_cast<const float*>(volume.pixel(0, firstRow + y));
+    const auto* px = reinterpret_cast<const float*>(volume.pixel(firstColumn, firstRow + y));
     float* out = region.row(y).data();
     for (int x = 0; x < region.width(); ++x, out += kChannels, px += 4)
       composePixel(out, px, 1.0f - px[3]);
@@ -147,13 +149,8 @@ RegionResult Renderer::render(const Region& region) {
   // One process: its blocks are the whole frame, each at its own place in the compact image, so
   // the region's medium is the compact image's pixels under the region.
   RegionResult result = render(region, compositor::BlockInterleave(width_, height_, 1), 0);
-  if (volume_ && !region.empty()) {
-    compositor::Fragment medium(region.width, region.height, volumeLayout());
-    const std::size_t rowBytes = region.width * volumeLayout().pixelBytes();
-    for (int y = 0; y < region.height; ++y)
-      std::memcpy(medium.pixel(0, y), result.volumeBlocks.pixel(region.x, region.y + y), rowBytes);
-    composeVolume(result.image, medium, 0);
-  }
+  if (volume_ && !region.empty())
+    composeVolume(result.image, result.volumeBlocks, region.y, region.x);
   result.volumeBlocks = compositor::Fragment();
   return result;
 }

@@ -58,8 +58,9 @@ struct RegionResult {
 
 // The medium in front of the surfaces of a region (frameChannels()): colour L + T·colour, alpha
 // 1 − T·(1 − alpha), and the AOVs volume.R/G/B (L) and volume.T. `volume` in volumeLayout(),
-// its rows from `firstRow` on.
-void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow);
+// the region's pixels in it from row `firstRow` and column `firstColumn` on.
+void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow,
+                   int firstColumn = 0);
 
 class Renderer {
  public:

@@ -60,7 +60,7 @@ void dilate(std::vector<float>& v, glm::ivec3 n, Op op) {
   }
   v.swap(tmp);
   // Along y and z: the rows `stride` before and after, whole rows at a time.
-  for (const auto [stride, len, outer] : {std::tuple{nx, n.y, n.z}, std::tuple{plane, n.z, 1}}) {
+  for (const auto& [stride, len, outer] : {std::tuple{nx, n.y, n.z}, std::tuple{plane, n.z, 1}}) {
     const std::size_t block = stride * len;  // one y-z plane (y pass) or the whole grid (z pass)
     for (int o = 0; o < outer; ++o)
       for (int j = 0; j < len; ++j) {
@@ -160,17 +160,17 @@ double MajorantCost::cost() const {
   return cost(runs ? kRunStepCost : kDdaStepCost);
 }
 
-MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel,
-                          bool runs) {
+namespace {
+
+// The walk over plain cells: each cell a run of its own.
+MajorantRuns plainWalk(const MajorantGrid& grid) {
+  return {grid.max, std::vector<float>(grid.max.size(), 1.0f)};
+}
+
+// The model's figures for walking `grid` by `walk` (majorantCost).
+MajorantCost walkCost(const DenseVolume& volume, const MajorantGrid& grid, const MajorantRuns& walk,
+                      double opticalPerVoxel) {
   MajorantCost c;
-  c.cellVoxels = cellVoxels;
-  c.runs = runs && cellVoxels > 0;
-  const int s =
-      cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
-  const MajorantGrid grid = buildMajorantGrid(volume, s);
-  const MajorantRuns walk = c.runs
-                                ? rendererRuns(grid, opticalPerVoxel)
-                                : MajorantRuns{grid.max, std::vector<float>(grid.max.size(), 1.0f)};
   const std::vector<Chord> set = chords(volume, 256);
   constexpr float kStep = 0.25f;  // voxels
   for (const Chord& ch : set) {
@@ -199,26 +199,50 @@ MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opti
   return c;
 }
 
+}  // namespace
+
+MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opticalPerVoxel,
+                          bool runs) {
+  const int s =
+      cellVoxels > 0 ? cellVoxels : std::max({volume.size.x, volume.size.y, volume.size.z});
+  const MajorantGrid grid = buildMajorantGrid(volume, s);
+  runs = runs && cellVoxels > 0;
+  MajorantCost c = walkCost(
+      volume, grid, runs ? rendererRuns(grid, opticalPerVoxel) : plainWalk(grid), opticalPerVoxel);
+  c.cellVoxels = cellVoxels;
+  c.runs = runs;
+  return c;
+}
+
 MajorantChoice chooseMajorant(const DenseVolume& volume, double opticalPerVoxel, int cellVoxels,
                               MajorantRunMode mode) {
+  std::vector<int> cells;
+  if (cellVoxels > 0) {
+    cells.push_back(cellVoxels);
+  } else {
+    const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
+    for (int s = 1; s <= 64 && s <= largest; s *= 2) cells.push_back(s);
+  }
+  std::vector<bool> walks;
+  if (mode != MajorantRunMode::kOn) walks.push_back(false);
+  if (mode != MajorantRunMode::kOff) walks.push_back(true);
+  const bool model = cells.size() * walks.size() > 1;  // a fixed cell and walk needs no model
   MajorantChoice best;
   double bestCost = 1e300;
-  const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
-  for (int s = 1; s <= 64 && s <= largest; s *= 2) {
-    if (cellVoxels > 0 && s != 1) break;
-    const int cell = cellVoxels > 0 ? cellVoxels : s;
-    for (bool runs : {false, true}) {
-      if ((mode == MajorantRunMode::kOff && runs) || (mode == MajorantRunMode::kOn && !runs))
-        continue;
-      // A fixed cell with one mode needs no model.
-      if (cellVoxels > 0 && mode != MajorantRunMode::kAuto) return {cell, runs};
-      const double cost = majorantCost(volume, cell, opticalPerVoxel, runs).cost();
+  for (int cell : cells) {
+    const MajorantGrid grid = buildMajorantGrid(volume, cell);
+    for (bool runs : walks) {
+      MajorantRuns walk = runs ? rendererRuns(grid, opticalPerVoxel) : plainWalk(grid);
+      MajorantCost c;
+      if (model) c = walkCost(volume, grid, walk, opticalPerVoxel);
+      c.runs = runs;
+      const double cost = c.cost();
       // Ties go to plain cells (they step faster), then to the larger cell (less memory; a
       // uniform medium costs the same at any cell size).
       const bool tieWins = !runs || best.runs;
       const bool better =
           tieWins ? cost <= bestCost * (1.0 + 1e-9) : cost < bestCost * (1.0 - 1e-9);
-      if (better) bestCost = std::min(cost, bestCost), best = {cell, runs};
+      if (better) bestCost = std::min(cost, bestCost), best = {cell, runs, grid, std::move(walk)};
     }
   }
   return best;

@@ -82,10 +82,13 @@ inline constexpr double kRunStepCost = 1.25 * kDdaStepCost;
 
 // The cell size among 1, 2, 4, …, 64 voxels (or `cellVoxels` if > 0) and whether to walk runs
 // (`mode` auto: both ways) with the lowest modelled cost; ties go to plain cells, then to the
-// larger cell.
+// larger cell. With the choice come its grid and its walk (the runs, or each cell its own), as
+// the renderer uploads them.
 struct MajorantChoice {
   int cellVoxels = 1;
   bool runs = false;
+  MajorantGrid grid;
+  MajorantRuns walk;
 };
 [[nodiscard]] MajorantChoice chooseMajorant(const DenseVolume& volume, double opticalPerVoxel,
                                             int cellVoxels = 0,
