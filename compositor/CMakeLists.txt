@@ -2,6 +2,7 @@
 # (through the communicator interface), never GL.
 add_library(clusterlight_compositor STATIC
   block_interleave.cpp
+  depth_select.cpp
   fragment.cpp
   gather.cpp
   halo.cpp

@@ -1,9 +1,8 @@
 #include "compositor/operators.hpp"
 
-#include <cstdint>
 #include <cstring>
-#include <limits>
 
+#include "compositor/depth_select.hpp"
 #include "mpi/check.hpp"
 
 namespace cl::compositor {
@@ -25,64 +24,9 @@ Rgba rgbaOf(const PixelLayout& layout) {
   return {{layout.index("R"), layout.index("G"), layout.index("B"), layout.index("A")}};
 }
 
-// Depth-nearest over `pixels`: take the contribution where it is nearer (behind: strictly; in
-// front: ties too, except at +inf, where "nothing in front" must leave the accumulator alone —
-// tests/fuzz/run_length_fuzz found the identity replacing a pixel at +inf with attributes). The
-// pixel size is a template parameter for the common layouts, and the pixel is moved as 32-bit words
-// selected without a branch: depths of neighbouring fragments often alternate unpredictably, and a
-// mispredicted branch per pixel costs more than the select.
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-template <std::size_t Stride, bool ContributionInFront>
-void depthKernel(std::size_t z, std::size_t, std::byte* acc, const std::byte* other,
-                 std::size_t pixels) {
-  static_assert(Stride % 4 == 0);
-  constexpr std::size_t kWords = Stride / 4;
-  for (std::size_t i = 0; i < pixels; ++i, acc += Stride, other += Stride) {
-    float za, zo;
-    std::memcpy(&za, acc + z, 4);
-    std::memcpy(&zo, other + z, 4);
-    const bool take = ContributionInFront ? zo < za || (zo == za && zo != kInf) : zo < za;
-    const std::uint32_t mask = 0u - static_cast<std::uint32_t>(take);
-    std::uint32_t a[kWords], o[kWords];
-    std::memcpy(a, acc, Stride);
-    std::memcpy(o, other, Stride);
-    for (std::size_t k = 0; k < kWords; ++k) a[k] = (a[k] & ~mask) | (o[k] & mask);
-    std::memcpy(acc, a, Stride);
-  }
-}
-
-// Any other pixel size: a branch and a copy.
-template <bool ContributionInFront>
-void depthKernelAnyStride(std::size_t z, std::size_t stride, std::byte* acc, const std::byte* other,
-                          std::size_t pixels) {
-  for (std::size_t i = 0; i < pixels; ++i, acc += stride, other += stride) {
-    float za, zo;
-    std::memcpy(&za, acc + z, 4);
-    std::memcpy(&zo, other + z, 4);
-    const bool take = ContributionInFront ? zo < za || (zo == za && zo != kInf) : zo < za;
-    if (take) std::memcpy(acc, other, stride);
-  }
-}
-
-template <bool ContributionInFront>
 void depthComposite(const PixelLayout& layout, std::byte* acc, const std::byte* other,
-                    std::size_t pixels) {
-  const std::size_t z = layout.offset(layout.depth()), stride = layout.pixelBytes();
-  switch (stride) {
-    case 12:
-      return depthKernel<12, ContributionInFront>(z, stride, acc, other, pixels);
-    case 16:
-      return depthKernel<16, ContributionInFront>(z, stride, acc, other, pixels);
-    case 20:
-      return depthKernel<20, ContributionInFront>(z, stride, acc, other, pixels);
-    case 24:
-      return depthKernel<24, ContributionInFront>(z, stride, acc, other, pixels);
-    case 28:
-      return depthKernel<28, ContributionInFront>(z, stride, acc, other, pixels);
-    default:
-      return depthKernelAnyStride<ContributionInFront>(z, stride, acc, other, pixels);
-  }
+                    std::size_t pixels, bool otherInFront) {
+  depthSelect(layout.pixelBytes(), layout.offset(layout.depth()), acc, other, pixels, otherInFront);
 }
 
 // Premultiplied over for any channel type (through get/set): acc becomes front + back·(1 −
@@ -139,7 +83,7 @@ void compositeBehind(Operator op, const PixelLayout& layout, std::byte* acc, con
   const std::size_t stride = layout.pixelBytes();
   switch (op) {
     case Operator::kDepthNearest:
-      depthComposite<false>(layout, acc, back, pixels);
+      depthComposite(layout, acc, back, pixels, false);
       return;
     case Operator::kOver: {
       const Rgba c = rgbaOf(layout);
@@ -187,7 +131,7 @@ void compositeInFront(Operator op, const PixelLayout& layout, std::byte* acc,
                       const std::byte* front, std::size_t pixels) {
   switch (op) {
     case Operator::kDepthNearest:
-      depthComposite<true>(layout, acc, front, pixels);
+      depthComposite(layout, acc, front, pixels, true);
       return;
     case Operator::kSum:
       compositeBehind(op, layout, acc, front, pixels);

@@ -6,9 +6,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "compositor/block_interleave.hpp"
+#include "compositor/depth_select.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/run_length.hpp"
@@ -59,6 +61,46 @@ TEST(Operators, OverDepthAndSumClosedForms) {
   EXPECT_EQ(acc.get(0, 0, 1), 3.0f);
   // A sum carries no depth: the identity's +inf would not be neutral.
   EXPECT_THROW(checkLayoutFor(Operator::kSum, zl), InternalError);
+}
+
+// Both depth kernels against the operator's definition, byte for byte, over every pixel size the
+// vector kernel handles (and some it hands back), Z at several places, counts around its groups of
+// 8, and depths drawn from a small set so that ties, +inf, −0 = +0 and NaN all occur.
+TEST(DepthSelect, KernelsFollowTheDefinitionBitForBit) {
+  std::vector<DepthKernel> kernels = {DepthKernel::kPortable};
+  if (fastestDepthKernel() == DepthKernel::kAvx2) kernels.push_back(DepthKernel::kAvx2);
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
+  const float depths[] = {1.0f, 2.0f, 2.0f, inf, inf, nan, 0.0f, -0.0f, 0.5f};
+  std::mt19937 rng(7);
+  int compared = 0;
+  for (std::size_t stride : {4, 8, 12, 14, 16, 20, 28, 32, 36, 44, 60, 64, 68})
+    for (std::size_t z : {std::size_t{0}, stride / 2 & ~std::size_t{3}, stride - 4})
+      for (std::size_t pixels : {0, 1, 7, 8, 9, 17, 31, 200})
+        for (bool inFront : {false, true})
+          for (DepthKernel kernel : kernels) {
+            std::vector<std::byte> acc(stride * pixels), other(stride * pixels);
+            for (auto& b : acc) b = static_cast<std::byte>(rng());
+            for (auto& b : other) b = static_cast<std::byte>(rng());
+            for (std::size_t i = 0; i < pixels; ++i) {
+              std::memcpy(&acc[i * stride + z], &depths[rng() % 9], 4);
+              std::memcpy(&other[i * stride + z], &depths[rng() % 9], 4);
+            }
+            std::vector<std::byte> expected = acc;
+            for (std::size_t i = 0; i < pixels; ++i) {
+              float za, zo;
+              std::memcpy(&za, &acc[i * stride + z], 4);
+              std::memcpy(&zo, &other[i * stride + z], 4);
+              const bool take = inFront ? zo < za || (zo == za && zo != inf) : zo < za;
+              if (take) std::memcpy(&expected[i * stride], &other[i * stride], stride);
+            }
+            depthSelect(stride, z, acc.data(), other.data(), pixels, inFront, kernel);
+            ASSERT_EQ(acc, expected)
+                << "stride " << stride << ", Z at " << z << ", " << pixels << " pixels, in front "
+                << inFront << ", kernel " << static_cast<int>(kernel);
+            ++compared;
+          }
+  EXPECT_EQ(compared, 13 * 3 * 8 * 2 * static_cast<int>(kernels.size()));
 }
 
 TEST(RunLength, RoundTripAndSizes) {
