@@ -4,6 +4,7 @@
 #include <cstring>
 #include <limits>
 
+#include "mpi/check.hpp"
 #include "mpi/errors.hpp"
 #include "mpi/region.hpp"
 
@@ -76,6 +77,10 @@ class RunWriter {
     activePixels_ += n;
   }
   explicit RunWriter(const PixelLayout& layout) : stride_(layout.pixelBytes()) {}
+  // The encoding's size so far (the pending inactive run included).
+  [[nodiscard]] std::size_t bytes() const {
+    return 4 + 8 * (runs_.size() + (pendingSkip_ > 0 ? 1 : 0)) + activePixels_ * stride_;
+  }
   void finish(ByteBuffer& out) {
     if (pendingSkip_ > 0) runs_.emplace_back(static_cast<std::uint32_t>(pendingSkip_), 0);
     const std::size_t start = out.size();
@@ -118,13 +123,29 @@ void scan(const PixelLayout& layout, const std::byte* pixels, std::size_t count,
     }
     return std::memcmp(p, id, stride) == 0;
   };
+  // Eight pixels with finite depths are all active: tested without a branch per pixel, which is
+  // what an image that is mostly covered needs.
+  auto eightFinite = [&](const std::byte* p) {
+    bool all = true;
+    for (int k = 0; k < 8; ++k) {
+      float depth;
+      std::memcpy(&depth, p + k * stride + z, 4);
+      all &= depth < std::numeric_limits<float>::infinity();
+    }
+    return all;
+  };
   std::size_t i = 0;
   while (i < count) {
     std::size_t first = i;
     while (i < count && inactive(pixels + i * stride)) ++i;
     w.skip(i - first);
     first = i;
-    while (i < count && !inactive(pixels + i * stride)) ++i;
+    for (;;) {
+      if (z >= 0)
+        while (i + 8 <= count && eightFinite(pixels + i * stride)) i += 8;
+      if (i == count || inactive(pixels + i * stride)) break;
+      ++i;
+    }
     w.active(pixels + first * stride, i - first);
   }
 }
@@ -140,6 +161,13 @@ void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_
 
 void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int width, int height,
                       const Region& active, ByteBuffer& out) {
+  const bool encoded = encodeActiveRowsWithin(layout, rows, width, height, active,
+                                              std::numeric_limits<std::size_t>::max(), out);
+  CL_CHECK(encoded);
+}
+
+bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, int width, int height,
+                            const Region& active, std::size_t limit, ByteBuffer& out) {
   RunWriter w(layout);
   const std::size_t rowBytes = static_cast<std::size_t>(width) * layout.pixelBytes();
   for (int y = 0; y < height; ++y) {
@@ -151,8 +179,11 @@ void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int widt
     scan(layout, rows + y * rowBytes + active.x * layout.pixelBytes(),
          static_cast<std::size_t>(active.width), w);
     w.skip(static_cast<std::size_t>(width - active.x - active.width));
+    if (w.bytes() > limit) return false;  // not worth it: stop before the rest is read
   }
+  if (w.bytes() > limit) return false;
   w.finish(out);
+  return true;
 }
 
 void decodeActive(const PixelLayout& layout, std::span<const std::byte> encoded, std::byte* dst,

@@ -23,6 +23,13 @@ void encodeActive(const PixelLayout& layout, const std::byte* pixels, std::size_
 void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int width, int height,
                       const Region& active, ByteBuffer& out);
 
+// The same, unless the encoding would take more than `limit` bytes: then nothing is appended and
+// false is returned. The runs are found before any pixel is copied, and the scan stops at the
+// first row past the limit.
+[[nodiscard]] bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows,
+                                          int width, int height, const Region& active,
+                                          std::size_t limit, ByteBuffer& out);
+
 // Writes the `count` decoded pixels to dst (inactive ones as the identity). Throws InternalError
 // for an encoding that does not describe exactly `count` pixels.
 void decodeActive(const PixelLayout& layout, std::span<const std::byte> encoded, std::byte* dst,

@@ -17,6 +17,8 @@ namespace cl::compositor {
 namespace {
 
 constexpr int kTagBase = 5200;
+// A piece is sent encoded only where its encoding takes at most this share of its raw bytes.
+constexpr double kEncodedShare = 2.0 / 3.0;
 
 // Rows [y0, y1) split k ways: part j.
 std::pair<int, int> partRows(int y0, int y1, int k, int j) {
@@ -219,38 +221,51 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     if (b.active.empty() || bottom <= top) return Region{0, 0, 0, 0};
     return Region{b.active.x, top - r0, b.active.width, bottom - top};
   };
-  auto payload = [&](const Band& b, int r0, int r1) -> std::span<const std::byte> {
+  // A piece on the wire: its rows as they are (raw), or their active-pixel encoding where that is
+  // at most kEncodedShare of the raw bytes — past that, encoding (a copy of the active pixels on
+  // the sender) costs more than the bytes it saves.
+  struct Piece {
+    std::span<const std::byte> bytes;
+    bool raw = true;
+  };
+  auto payload = [&](const Band& b, int r0, int r1) -> Piece {
     const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes;
     const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes;
-    if (!settings.compress) return {first, bytes};
-    outgoing.emplace_back();
-    encodeActiveRows(layout, first, W, r1 - r0, activeIn(b, r0, r1), outgoing.back());
-    return outgoing.back();
+    if (!settings.compress) return {{first, bytes}, true};
+    ByteBuffer encoded;
+    if (!encodeActiveRowsWithin(layout, first, W, r1 - r0, activeIn(b, r0, r1),
+                                static_cast<std::size_t>(bytes * kEncodedShare), encoded))
+      return {{first, bytes}, true};
+    outgoing.push_back(std::move(encoded));
+    return {outgoing.back(), false};
   };
-  // The active rectangles of the pieces the last exchange received.
+  // The active rectangles of the pieces the last exchange received, and whether each came raw.
   std::vector<Region> lastActive;
+  std::vector<char> lastRaw;
   // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j): sizes first when
   // compressed. Returns the received buffers.
   auto exchange = [&](const std::vector<int>& partners,
                       const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes,
                       int tag) {
-    std::vector<std::span<const std::byte>> sends;
+    std::vector<Piece> sends;
     for (std::size_t j = 0; j < partners.size(); ++j)
       sends.push_back(payload(band, sendRows[j].first, sendRows[j].second));
-    // Compressed: first each piece's size and active rectangle (frame coordinates), so the
+    // Compressed: first each piece's size, form and active rectangle (frame coordinates), so the
     // receiver can size its buffer and keep knowing where its band is empty.
     std::vector<std::uint64_t> sizes(partners.size(), receiveBytes);
     lastActive.assign(partners.size(), Region{0, 0, W, H});
+    lastRaw.assign(partners.size(), 1);
     if (settings.compress) {
       struct Meta {
         std::uint64_t bytes;
-        std::int32_t x, y, width, height;
+        std::int32_t x, y, width, height, raw, unused;
       };
       std::vector<Meta> ours(partners.size()), theirs(partners.size());
       mpi::RequestSet sizeExchange(comm);
       for (std::size_t j = 0; j < partners.size(); ++j) {
         const Region a = activeIn(band, sendRows[j].first, sendRows[j].second);
-        ours[j] = {sends[j].size(), a.x, a.y + sendRows[j].first, a.width, a.height};
+        ours[j] = {sends[j].bytes.size(), a.x, a.y + sendRows[j].first, a.width, a.height,
+                   sends[j].raw ? 1 : 0,  0};
         sizeExchange.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
         sizeExchange.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
       }
@@ -258,6 +273,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
       for (std::size_t j = 0; j < partners.size(); ++j) {
         sizes[j] = theirs[j].bytes;
         lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
+        lastRaw[j] = theirs[j].raw != 0 ? 1 : 0;
       }
     }
     std::vector<ByteBuffer> received(partners.size());
@@ -265,18 +281,26 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     for (std::size_t j = 0; j < partners.size(); ++j) {
       received[j].resize(sizes[j]);
       data.recv(received[j], partners[j], tag + 1);
-      data.send(sends[j], partners[j], tag + 1);
+      data.send(sends[j].bytes, partners[j], tag + 1);
     }
     data.waitAll();
     outgoing.clear();
     return received;
   };
-  // Folds a received piece (rows count = pixels / W) behind `acc`.
-  auto behind = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece) {
-    if (settings.compress)
-      compositeEncodedBehind(op, layout, acc, pixels, piece);
-    else
+  // Folds received piece j (rows count = pixels / W) behind or in front of `acc`.
+  auto behind = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece,
+                    std::size_t j) {
+    if (lastRaw[j])
       compositeBehind(op, layout, acc, piece.data(), pixels);
+    else
+      compositeEncodedBehind(op, layout, acc, pixels, piece);
+  };
+  auto inFront = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece,
+                     std::size_t j) {
+    if (lastRaw[j])
+      compositeInFront(op, layout, acc, piece.data(), pixels);
+    else
+      compositeEncodedInFront(op, layout, acc, pixels, piece);
   };
 
   int tag = kTagBase;
@@ -290,7 +314,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
         active = false;
       } else {
         auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
-        behind(band.data, static_cast<std::size_t>(H) * W, got[0]);
+        behind(band.data, static_cast<std::size_t>(H) * W, got[0], 0);
         band.active =
             settings.compress ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
         w = v / 2;
@@ -328,34 +352,29 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
         Band next{m0, m1, {0, m0, W, m1 - m0}, {}, nullptr};
         std::byte* acc = nullptr;
         int at = digit;  // the contribution whose storage holds the result
-        if (digit == 0 || settings.compress) {
+        if (digit == 0 || !lastRaw[0]) {
           acc = myRows;  // in place, inside the band's storage
           next.own = std::move(band.own);
         } else {
-          // Raw and not in front: fold into the front piece as received (no copy of mine).
+          // The front piece came raw: fold into it as received (no copy of mine).
           at = 0;
           next.own = std::move(got[0]);
           acc = next.own.data();
         }
-        // got[] holds the contributions of every digit but mine, in digit order.
-        auto contribution = [&](int j) -> std::span<const std::byte> {
-          return got[static_cast<std::size_t>(j < digit ? j : j - 1)];
-        };
+        // got[] and lastRaw[] hold the contributions of every digit but mine, in digit order.
+        auto index = [&](int j) { return static_cast<std::size_t>(j < digit ? j : j - 1); };
         // Behind the result's own piece, in order; then in front of it, nearest last.
         for (int j = at + 1; j < k; ++j) {
           if (j == digit)
             compositeBehind(op, layout, acc, myRows, pixels);
           else
-            behind(acc, pixels, contribution(j));
+            behind(acc, pixels, got[index(j)], index(j));
         }
         for (int j = at - 1; j >= 0; --j) {
-          if (j == digit) {
+          if (j == digit)
             compositeInFront(op, layout, acc, myRows, pixels);
-          } else if (settings.compress) {
-            compositeEncodedInFront(op, layout, acc, pixels, contribution(j));
-          } else {
-            compositeInFront(op, layout, acc, contribution(j).data(), pixels);
-          }
+          else
+            inFront(acc, pixels, got[index(j)], index(j));
         }
         // The band's active rectangle: the bounding box of every contribution's.
         Region box = activeIn(band, m0, m1);

@@ -23,7 +23,9 @@
 namespace cl::compositor {
 namespace {
 
-enum class Case { kRandom, kEmptyRanks, kAllBackground, kAlternating, kArbitrary };
+// kSparseRuns: a quarter of the pixels active in runs of 5, where the encoding pays and is sent
+// (the random and alternating cases cost more encoded than raw and go raw when compressed).
+enum class Case { kRandom, kEmptyRanks, kAllBackground, kAlternating, kArbitrary, kSparseRuns };
 const char* caseName(Case c) {
   switch (c) {
     case Case::kRandom:
@@ -36,6 +38,8 @@ const char* caseName(Case c) {
       return "alternating";
     case Case::kArbitrary:
       return "arbitrary";
+    case Case::kSparseRuns:
+      return "sparse-runs";
   }
   return "?";
 }
@@ -69,7 +73,9 @@ Fragment makeFragment(Operator op, bool half, Case kase, int r, int w, int h, un
   const PixelLayout& L = f.layout();
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const bool active = kase == Case::kAlternating ? (x + y) % 2 == 0 : on(rng) != 0;
+      const bool active = kase == Case::kAlternating  ? (x + y) % 2 == 0
+                          : kase == Case::kSparseRuns ? (x / 5 + y + r) % 4 == 0
+                                                      : on(rng) != 0;
       if (!active) continue;
       std::byte* p = f.pixel(x, y);
       if (kase == Case::kArbitrary) {
@@ -149,7 +155,7 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
         for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}})
           for (bool compress : {true, false})
             for (Case kase : {Case::kRandom, Case::kEmptyRanks, Case::kAllBackground,
-                              Case::kAlternating, Case::kArbitrary}) {
+                              Case::kAlternating, Case::kArbitrary, Case::kSparseRuns}) {
               ++seed;
               CompositeSettings settings = base;
               settings.compress = compress;
@@ -235,7 +241,7 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
             }
   // Owned bands cover the frame exactly once across ranks (checked by the gather) — and the
   // test ran every combination.
-  EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 5);
+  EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 6);
   if (comm.rank() == 0)
     std::printf("worst |tree - serial| for over in half: %g steps of half\n", worstHalfOver);
 }
@@ -253,6 +259,34 @@ TEST(Composite, CompressionSendsLessOnSparseImages) {
       composite(comm, f, Operator::kDepthNearest, {}, {Strategy::kBinarySwap, {}, true});
   EXPECT_LT(rle.stats.bytesSent * 4, raw.stats.bytesSent)
       << "compressed " << rle.stats.bytesSent << " vs raw " << raw.stats.bytesSent;
+}
+
+// Where 80 % of the pixels are active (scattered), the encoding would save about an eighth of
+// the bytes but cost a copy of every active pixel on the sender: with compression on the pieces
+// go raw, so the bytes sent are the raw bytes plus the headers (32 bytes a message) that announce
+// each piece's form — and the result is the same.
+TEST(Composite, CompressionSendsMostlyActiveImagesRaw) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  if (comm.size() < 2) GTEST_SKIP() << "needs 2 ranks";
+  const int w = 256, h = 256;
+  Fragment f(w, h, layoutFor(Operator::kDepthNearest, false));
+  std::mt19937 rng(comm.rank() + 11);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (rng() % 5 != 0) f.set(x, y, f.layout().depth(), 1.0f + rng() % 97);
+  for (Strategy s : {Strategy::kDirectSend, Strategy::kBinarySwap, Strategy::kRadixK}) {
+    const auto raw = composite(comm, f, Operator::kDepthNearest, {}, {s, {}, false});
+    const auto rle = composite(comm, f, Operator::kDepthNearest, {}, {s, {}, true});
+    const std::uint64_t headers = 32 * 2 * static_cast<std::uint64_t>(comm.size());  // generous
+    EXPECT_GE(rle.stats.bytesSent, raw.stats.bytesSent) << strategyName(s);
+    EXPECT_LE(rle.stats.bytesSent, raw.stats.bytesSent + headers)
+        << strategyName(s) << ": compressed " << rle.stats.bytesSent << " vs raw "
+        << raw.stats.bytesSent;
+    ASSERT_EQ(rle.pixels.bytes().size(), raw.pixels.bytes().size());
+    EXPECT_EQ(std::memcmp(rle.pixels.bytes().data(), raw.pixels.bytes().data(),
+                          raw.pixels.bytes().size()),
+              0);
+  }
 }
 
 TEST(Composite, BadRadixFactorsAreBadInput) {

@@ -116,6 +116,14 @@ TEST(RunLength, RoundTripAndSizes) {
   Fragment back(10, 3, zl);
   decodeActive(zl, enc, back.bytes().data(), back.pixelCount());
   EXPECT_EQ(std::memcmp(back.bytes().data(), f.bytes().data(), f.bytes().size()), 0);
+
+  // Within a limit: the same encoding where it fits (exactly at the limit too), nothing where not.
+  ByteBuffer rows, none(5, std::byte{1});
+  EXPECT_TRUE(encodeActiveRowsWithin(zl, f.bytes().data(), 10, 3, {0, 0, 10, 3}, enc.size(), rows));
+  EXPECT_EQ(rows, enc);
+  EXPECT_FALSE(
+      encodeActiveRowsWithin(zl, f.bytes().data(), 10, 3, {0, 0, 10, 3}, enc.size() - 1, none));
+  EXPECT_EQ(none, ByteBuffer(5, std::byte{1}));
 }
 
 TEST(RunLength, MalformedDataIsRejected) {
