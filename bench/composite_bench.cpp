@@ -2,7 +2,10 @@
 // the depth operator, for every strategy with and without active-pixel compression, on dense
 // images and on images where each rank covers 10 % of the frame. Beside each time: the bytes a
 // rank sent against the model A·(1 − 1/N) (A = the image's bytes), and the bound that the same run
-// measures — A·(1 − 1/N) over the MPI point-to-point bandwidth between ranks 0 and 1.
+// measures — A·(1 − 1/N) over the MPI point-to-point bandwidth between ranks 0 and 1 — and, as a
+// second reference, the same bytes over the rate at which ranks 0 and 1 swap messages both ways at
+// once (what a binary-swap round asks of the machine; on shared memory each receiver does its
+// own copy, so the two directions share the memory system).
 //   mpirun -n N build/bench/composite_bench [repetitions] [megapixels...]
 #include <algorithm>
 #include <chrono>
@@ -71,14 +74,18 @@ int main(int argc, char** argv) {
         repetitions);
     std::printf(
         "| MP | ranks | coverage | strategy | compress | ms | MB sent/rank | model MB A(1-1/N) | "
-        "achieved GB/s | p2p GB/s | time / bound "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "achieved GB/s | p2p GB/s | time / bound | swap GB/s | time / swap bound "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
   for (double mp : megapixels) {
     const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
     const int h = static_cast<int>(std::lround(mp * 1e6 / w));
     const double imageBytes = 12.0 * w * h;
     const double beta = N > 1 ? bandwidth(world, static_cast<std::size_t>(imageBytes / 2)) : 0.0;
+    const double swapBeta =
+        N > 1 ? imageBytes / 2 /
+                    bench::exchangeSeconds(world, static_cast<std::size_t>(imageBytes / 2))
+              : 0.0;
     const double modelBytes = imageBytes * (1.0 - 1.0 / N);
     for (bool sparse : {false, true}) {
       const compositor::Fragment mine = makeFragment(w, h, sparse, world.rank());
@@ -102,10 +109,13 @@ int main(int argc, char** argv) {
           if (world.rank() != 0) continue;
           const double t = median(ms);
           const double bound = beta > 0 ? modelBytes / beta * 1e3 : 0.0;
-          std::printf("| %g | %d | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f |\n", mp,
-                      N, sparse ? "10 %" : "dense", plan.c_str(), compress ? "on" : "off", t,
-                      sent / 1e6, modelBytes / 1e6, t > 0 ? sent / (t * 1e6) : 0.0, beta / 1e9,
-                      bound > 0 ? t / bound : 0.0);
+          const double swapBound = swapBeta > 0 ? modelBytes / swapBeta * 1e3 : 0.0;
+          std::printf(
+              "| %g | %d | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f "
+              "|\n",
+              mp, N, sparse ? "10 %" : "dense", plan.c_str(), compress ? "on" : "off", t,
+              sent / 1e6, modelBytes / 1e6, t > 0 ? sent / (t * 1e6) : 0.0, beta / 1e9,
+              bound > 0 ? t / bound : 0.0, swapBeta / 1e9, swapBound > 0 ? t / swapBound : 0.0);
           std::fflush(stdout);
         }
     }
