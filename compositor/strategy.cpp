@@ -247,29 +247,34 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   auto exchange = [&](const std::vector<int>& partners,
                       const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes,
                       int tag) {
+    struct Meta {
+      std::uint64_t bytes;
+      std::int32_t x, y, width, height, raw, unused;
+    };
     std::vector<Piece> sends;
     for (std::size_t j = 0; j < partners.size(); ++j)
       sends.push_back(payload(band, sendRows[j].first, sendRows[j].second));
-    // Compressed: first each piece's size, form and active rectangle (frame coordinates), so the
-    // receiver can size its buffer and keep knowing where its band is empty.
+    // Compressed: each piece goes with a header — its size, form and active rectangle (frame
+    // coordinates) — so the receiver can size its buffer and keep knowing where its band is
+    // empty. Headers and pieces are posted together: the only wait before the pieces move is for
+    // the partners' headers, which travel eagerly.
     std::vector<std::uint64_t> sizes(partners.size(), receiveBytes);
     lastActive.assign(partners.size(), Region{0, 0, W, H});
     lastRaw.assign(partners.size(), 1);
+    std::vector<Meta> ours(partners.size()), theirs(partners.size());
+    mpi::RequestSet outbound(comm);
     if (settings.compress) {
-      struct Meta {
-        std::uint64_t bytes;
-        std::int32_t x, y, width, height, raw, unused;
-      };
-      std::vector<Meta> ours(partners.size()), theirs(partners.size());
-      mpi::RequestSet sizeExchange(comm);
       for (std::size_t j = 0; j < partners.size(); ++j) {
         const Region a = activeIn(band, sendRows[j].first, sendRows[j].second);
         ours[j] = {sends[j].bytes.size(), a.x, a.y + sendRows[j].first, a.width, a.height,
                    sends[j].raw ? 1 : 0,  0};
-        sizeExchange.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
-        sizeExchange.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
+        outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
+        outbound.send(sends[j].bytes, partners[j], tag + 1);
       }
-      sizeExchange.waitAll();
+      mpi::RequestSet headers(comm);
+      for (std::size_t j = 0; j < partners.size(); ++j)
+        headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
+      headers.waitAll();
       for (std::size_t j = 0; j < partners.size(); ++j) {
         sizes[j] = theirs[j].bytes;
         lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
@@ -281,9 +286,10 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     for (std::size_t j = 0; j < partners.size(); ++j) {
       received[j].resize(sizes[j]);
       data.recv(received[j], partners[j], tag + 1);
-      data.send(sends[j].bytes, partners[j], tag + 1);
+      if (!settings.compress) outbound.send(sends[j].bytes, partners[j], tag + 1);
     }
     data.waitAll();
+    outbound.waitAll();
     outgoing.clear();
     return received;
   };
