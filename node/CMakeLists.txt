@@ -1,5 +1,6 @@
 # The rank's renderer: GL context and objects, scene and config, passes, the frame, the CLI.
 add_library(clusterlight_node STATIC
+  background_writer.cpp
   brick_frame.cpp
   bricks.cpp
   cli.cpp

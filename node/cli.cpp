@@ -15,6 +15,7 @@
 #include "clusterlight_revision.hpp"
 #include "mpi/error_policy.hpp"
 #include "mpi/tile_grid.hpp"
+#include "node/background_writer.hpp"
 #include "node/brick_frame.hpp"
 #include "node/bricks.hpp"
 #include "node/config_file.hpp"
@@ -177,9 +178,15 @@ int runRender(const mpi::Communicator& world, Options options) {
                                                   config.image.height)[world.rank()];
   const glm::ivec3 voxels =
       extent ? blockVoxels(*extent, bricks ? &brick : nullptr) : glm::ivec3(0);
-  const int downsample =
-      checkResources(world, glInfo, limits, config,
-                     frameMemory(config, region, bricks, isRoot, drawn.triangleCount()), voxels);
+  // A sequence's files are written behind the next frame, on a thread of rank 0's own, where the
+  // CPU has room for it: not on a software GL, whose rendering already takes every core (on the
+  // 2-core VM the frame took 1121–1277 ms with it against 664–877 ms without, for the same total).
+  const bool writeBehind =
+      frames > 1 && (config.sequence.writeBehind == "on" ||
+                     (config.sequence.writeBehind == "auto" && !limits.software));
+  const int downsample = checkResources(
+      world, glInfo, limits, config,
+      frameMemory(config, region, bricks, isRoot, drawn.triangleCount(), writeBehind), voxels);
 
   // Phase 4: this rank's block of the volume.
   std::optional<VolumeData> volume;
@@ -228,6 +235,7 @@ int runRender(const mpi::Communicator& world, Options options) {
       {"clusterlight/version", CLUSTERLIGHT_VERSION}};
   Config current = config;
   std::vector<FrameRecord> records;
+  BackgroundWriter writer;  // rank 0's: a frame's files are written while the next renders
   for (int f = 0; f < frames; ++f) {
     current.camera = cameraAt(config.camera, config.sequence, f);
     renderer->setCamera(current.camera);
@@ -250,17 +258,33 @@ int runRender(const mpi::Communicator& world, Options options) {
                                   vec3Text(current.camera.lookAt));
       const auto postStart = std::chrono::steady_clock::now();
       post->setFieldOfView(current.camera.fovYDegrees);
-      const compositor::Image display = post->run(frame.image, frame.logAverage);
+      compositor::Image display = post->run(frame.image, frame.logAverage);
       record.postMs = msSince(postStart);
-      const auto writeStart = std::chrono::steady_clock::now();
-      writeOutputs(frame.image, {exr, pngPathFor(exr)}, &display, attributes);
-      record.writeMs = msSince(writeStart);
+      // One frame's files in flight at a time: the previous frame's must be written (and their
+      // failure, if any, ends the job here, on every rank) before this frame's start. Not
+      // writing behind, this frame's own files are waited for.
+      const auto waitStart = std::chrono::steady_clock::now();
+      const double previous = writer.wait();
+      if (previous >= 0.0) records.back().writeMs = previous;
+      writer.start([image = std::move(frame.image), display = std::move(display),
+                    files = OutputFiles{exr, pngPathFor(exr)}, attributes = std::move(attributes)] {
+        writeOutputs(image, files, &display, attributes);
+      });
+      if (!writeBehind) record.writeMs = writer.wait();
+      record.writeWaitMs = msSince(waitStart);
     });
-    frame.image = compositor::Image();  // written: the record keeps the figures
+    frame.image = compositor::Image();  // handed to the writer: the record keeps the figures
     record.result = std::move(frame);
     records.push_back(std::move(record));
     progress.frameDone();
   }
+
+  // The last frame's files.
+  mpi::collectively(world, [&] {
+    if (!isRoot) return;
+    const double last = writer.wait();
+    if (last >= 0.0) records.back().writeMs = last;
+  });
 
   const double totalMs = msSince(start);
   const nlohmann::ordered_json stats =

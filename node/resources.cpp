@@ -11,7 +11,7 @@
 namespace cl {
 
 MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks, bool root,
-                       std::size_t triangles) {
+                       std::size_t triangles, bool writeBehind) {
   const auto frameBytes = static_cast<std::int64_t>(frameChannels().size() * 4);
   const auto gbufferBytes = static_cast<std::int64_t>(gbufferLayout().pixelBytes());
   const std::int64_t P = std::int64_t{config.image.width} * config.image.height;
@@ -39,6 +39,8 @@ MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks, 
   if (volume && !bricks) need.host += 3 * R * 16;
   if (bricks) need.host += P * (2 * gbufferBytes + 4 + (volume ? 16 : 0));
   if (root) need.host += P * (frameBytes + 16 + 4);
+  // Writing behind, the root also holds the previous frame and its display image.
+  if (root && writeBehind) need.host += P * (frameBytes + 16);
   return need;
 }
 

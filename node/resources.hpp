@@ -23,9 +23,10 @@ struct MemoryNeed {
 
 // The largest buffers one rank allocates for a frame: its render targets, its read-back buffer,
 // its region of the frame (and on the root the whole frame and the display image), its geometry.
-// `region` is the rank's tile (tile mode) or band (brick mode).
+// `region` is the rank's tile (tile mode) or band (brick mode); `writeBehind`: the root also holds
+// the previous frame while its files are written (node/background_writer.hpp).
 [[nodiscard]] MemoryNeed frameMemory(const Config& config, const Region& region, bool bricks,
-                                     bool root, std::size_t triangles);
+                                     bool root, std::size_t triangles, bool writeBehind = false);
 
 // GPU bytes of a volume block of `voxels` (per axis): density, majorant grid, light maps.
 [[nodiscard]] std::int64_t volumeDeviceBytes(glm::ivec3 voxels, const VolumeSettings& settings);

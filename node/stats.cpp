@@ -126,7 +126,8 @@ nlohmann::ordered_json gatherStats(const mpi::Communicator& world,
     return nlohmann::ordered_json{{"passes_ms", rowsJson(slowest[k])},
                                   {"frame_ms", frames[k].wallMs},
                                   {"post_ms", frames[k].postMs},
-                                  {"write_ms", frames[k].writeMs}};
+                                  {"write_ms", frames[k].writeMs},
+                                  {"write_wait_ms", frames[k].writeWaitMs}};
   };
   nlohmann::ordered_json doc = {
       {"clusterlight", "0.1.0"},
@@ -142,21 +143,25 @@ nlohmann::ordered_json gatherStats(const mpi::Communicator& world,
   if (n > 1) {
     // The steady state: the mean over frames 1 … n−1 of each figure.
     Rows mean;
-    double frameMs = 0.0, postMs = 0.0, writeMs = 0.0;
+    double frameMs = 0.0, postMs = 0.0, writeMs = 0.0, waitMs = 0.0;
     for (std::size_t k = 1; k < n; ++k) {
       for (const auto& [name, ms] : slowest[k]) fold(mean, name, ms, std::plus<>());
-      frameMs += frames[k].wallMs, postMs += frames[k].postMs, writeMs += frames[k].writeMs;
+      frameMs += frames[k].wallMs, postMs += frames[k].postMs, writeMs += frames[k].writeMs,
+          waitMs += frames[k].writeWaitMs;
     }
     const double steady = static_cast<double>(n - 1);
     for (auto& row : mean) row.second /= steady;
-    frameMs /= steady, postMs /= steady, writeMs /= steady;
+    frameMs /= steady, postMs /= steady, writeMs /= steady, waitMs /= steady;
     doc["steady_state"] = {{"frames", n - 1},
                            {"passes_ms", rowsJson(mean)},
                            {"frame_ms", frameMs},
                            {"post_ms", postMs},
                            {"write_ms", writeMs},
+                           {"write_wait_ms", waitMs},
                            {"render_frames_per_second", 1000.0 / frameMs},
-                           {"frames_per_second", 1000.0 / (frameMs + postMs + writeMs)}};
+                           // A frame's files are written while the next renders: the period
+                           // is the frame, its post-processing and any wait for the writer.
+                           {"frames_per_second", 1000.0 / (frameMs + postMs + waitMs)}};
     nlohmann::ordered_json perFrame = nlohmann::ordered_json::array();
     for (std::size_t k = 0; k < n; ++k) perFrame.push_back(frameJson(k));
     doc["per_frame"] = perFrame;
@@ -201,6 +206,9 @@ void printPassTable(const nlohmann::ordered_json& stats) {
                 steady["post_ms"].get<double>());
     std::printf("%-12s %12.2f %12.2f\n", "write", first["write_ms"].get<double>(),
                 steady["write_ms"].get<double>());
+    std::printf(
+        "%-12s %12.2f %12.2f  (rank 0 waiting for files; written behind: less than write)\n",
+        "write wait", first["write_wait_ms"].get<double>(), steady["write_wait_ms"].get<double>());
     std::printf(
         "steady state: %.2f frames/s rendered, %.2f frames/s written (%d frames after "
         "the first)\n",

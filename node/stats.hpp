@@ -18,10 +18,11 @@ namespace cl {
 
 // One frame as one rank saw it.
 struct FrameRecord {
-  FrameResult result;    // its image dropped once written: the passes, bytes and counters
-  double wallMs = 0.0;   // render to gathered frame, on this rank
-  double postMs = 0.0;   // root: post-processing
-  double writeMs = 0.0;  // root: writing the EXR and the PNG
+  FrameResult result;        // its image dropped once written: the passes, bytes and counters
+  double wallMs = 0.0;       // render to gathered frame, on this rank
+  double postMs = 0.0;       // root: post-processing
+  double writeMs = 0.0;      // root: writing the EXR and the PNG (on the writer's thread)
+  double writeWaitMs = 0.0;  // root: waiting for files (writing behind: the previous frame's)
 };
 
 [[nodiscard]] inline double msSince(std::chrono::steady_clock::time_point start) {

@@ -12,6 +12,7 @@ set(CLUSTERLIGHT_TEST_ENV
 
 # --- unit tests: no GL, no MPI -------------------------------------------------------------------
 add_executable(unit_tests
+  unit/background_writer_test.cpp
   unit/camera_path_test.cpp
   unit/compositor_test.cpp
   unit/config_test.cpp
@@ -187,22 +188,27 @@ set_tests_properties(cli.render_bricks.4_vs_1_rank PROPERTIES
                      FIXTURES_REQUIRED "render_surfaces_n1;render_bricks_n4" TIMEOUT 30)
 # Sequences: one launch renders tests/data/sequence.toml's 5 frames (scene, shaders and volume
 # loaded once); frame 2, at a keyframe, must equal a still from that keyframe's camera, in tile
-# mode on 2 ranks and in brick mode on 3 — nothing of one frame leaks into the next.
+# mode on 2 ranks and in brick mode on 3 — nothing of one frame leaks into the next. Tile mode
+# writes each frame's files behind the next frame (sequence.write_behind = "on"), brick mode
+# as it goes ("auto" is off on llvmpipe).
 set(SEQ ${DATA}/sequence.toml)
 set(KEY2 --set sequence.frames=1 --set sequence.path="orbit" --set camera.position=[1.5,2.0,6.5]
          --set camera.look_at=[0.25,1.0,0.0])
 foreach(mode tiles bricks)
   if(mode STREQUAL "tiles")
     set(n 2)
+    set(behind --set sequence.write_behind="on")
   else()
     set(n 3)
+    set(behind)
   endif()
   set(frames)
   foreach(f 0000 0001 0002 0003 0004)
     list(APPEND frames ${CLI_OUT}/seq_${mode}.${f}.exr ${CLI_OUT}/seq_${mode}.${f}.png)
   endforeach()
   clusterlight_cli_test(cli.sequence_${mode}.n${n} RANKS ${n} EXPECT_EXIT 0 MAX_SECONDS 120
-    ARGS render ${SEQ} --mode ${mode} -o ${CLI_OUT}/seq_${mode}.exr --stats ${CLI_OUT}/seq_${mode}.json
+    ARGS render ${SEQ} --mode ${mode} ${behind} -o ${CLI_OUT}/seq_${mode}.exr
+         --stats ${CLI_OUT}/seq_${mode}.json
     EXPECT_STDOUT "wrote .*seq_${mode}.0000.exr … .*seq_${mode}.0004.exr.*first ms +steady ms.*steady state: [0-9.]+ frames/s rendered"
     FILES ${frames} ${CLI_OUT}/seq_${mode}.json NO_FILES ${CLI_OUT}/seq_${mode}.exr)
   set_tests_properties(cli.sequence_${mode}.n${n} PROPERTIES FIXTURES_SETUP sequence_${mode})

@@ -59,6 +59,7 @@ SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
   s.frames = static_cast<int>(r.integer("sequence.frames", s.frames, 1, kMaxFrames));
   s.path = r.string("sequence.path", s.path, {"orbit", "keyframes"});
   s.orbitDegrees = static_cast<float>(r.real("sequence.degrees", s.orbitDegrees, -3600.0, 3600.0));
+  s.writeBehind = r.string("sequence.write_behind", s.writeBehind, {"auto", "on", "off"});
   // Keyframes are read (and checked) whichever the path, so that --set sequence.path switches.
   const std::size_t count = r.tableCount("sequence.keyframe");
   if (s.path == "keyframes" && count == 0)

@@ -40,7 +40,8 @@ struct SequenceSettings {
   int frames = 1;               // 1: a still of [camera]
   std::string path = "orbit";   // orbit | keyframes
   float orbitDegrees = 360.0f;  // orbit: the turn over all frames, about camera.up through look_at
-  std::vector<Keyframe> keyframes;  // keyframes: in increasing frame order
+  std::vector<Keyframe> keyframes;   // keyframes: in increasing frame order
+  std::string writeBehind = "auto";  // auto | on | off: a frame's files written during the next
 };
 
 struct SunSettings {

@@ -165,6 +165,10 @@ foreach(n 1 2)
   clusterlight_cli_test(cli.bad_frame_count.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set sequence.frames=0 -o ${out}
     EXPECT_STDERR "sequence.frames: 0 is out of range" ONCE NO_FILES ${out} ${pngout})
+  clusterlight_cli_test(cli.bad_write_behind.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
+    ARGS render --set sequence.frames=2 --set sequence.write_behind="sometimes" -o ${out}
+    EXPECT_STDERR "sequence.write_behind: 'sometimes' is not one of 'auto', 'on', 'off'" ONCE
+    NO_FILES ${out} ${pngout} ${CLI_OUT}/bad_n${n}.0000.exr)
   clusterlight_cli_test(cli.keyframes_missing.n${n} RANKS ${n} EXPECT_EXIT 2 MAX_SECONDS 10
     ARGS render --set sequence.frames=3 --set sequence.path="keyframes" -o ${out}
     EXPECT_STDERR "sequence.keyframe: path .keyframes. needs" ONCE NO_FILES ${out} ${pngout})
