@@ -126,8 +126,10 @@ struct Chord {
 };
 
 // Fixed random chords through the block: lines through two uniform points, clipped to the box of
-// voxel centres.
+// voxel centres. None where that box is a point (a single voxel: a brick that holds no part of
+// the volume gets such a block) — two points in it never span a line.
 std::vector<Chord> chords(const DenseVolume& volume, int count) {
+  if (glm::all(glm::lessThanEqual(volume.size, glm::ivec3(1)))) return {};
   std::uint64_t state = 0x9e3779b97f4a7c15ull;
   auto uniform = [&] {
     state = state * 6364136223846793005ull + 1442695040888963407ull;
@@ -172,6 +174,7 @@ MajorantCost walkCost(const DenseVolume& volume, const MajorantGrid& grid, const
                       double opticalPerVoxel) {
   MajorantCost c;
   const std::vector<Chord> set = chords(volume, 256);
+  if (set.empty()) return c;      // nothing to cross: every choice costs nothing
   constexpr float kStep = 0.25f;  // voxels
   for (const Chord& ch : set) {
     double tau = 0.0, lookups = 0.0;

@@ -176,6 +176,27 @@ TEST(Volume, MajorantRunsBoundTheirCubesAndAreMaximal) {
   }
 }
 
+// A brick that holds no part of the volume gets a 1×1×1 block: the cost model has no chord to
+// walk there (it used to draw chords forever — a 7-rank brick render of the default scene hung in
+// set-up), and thin blocks still get their chords.
+TEST(Volume, CostModelHandlesSingleVoxelAndThinBlocks) {
+  for (glm::ivec3 size : {glm::ivec3(1), glm::ivec3(1, 1, 9), glm::ivec3(7, 1, 1)}) {
+    DenseVolume v;
+    v.size = size;
+    v.values.assign(static_cast<std::size_t>(size.x) * size.y * size.z, 2.0f);
+    const MajorantChoice chosen = chooseMajorant(v, 0.05);
+    EXPECT_GE(chosen.cellVoxels, 1);
+    const MajorantCost c = majorantCost(v, 1, 0.05, false);
+    if (size == glm::ivec3(1)) {
+      EXPECT_EQ(c.lookups, 0.0);
+      EXPECT_EQ(c.cells, 0.0);
+    } else {
+      EXPECT_GT(c.mediumDepth, 0.0);  // chords along the one long axis
+      EXPECT_GE(c.lookups, c.mediumDepth * (1.0 - 1e-9));
+    }
+  }
+}
+
 TEST(Volume, CostModelPicksLargeCellsForUniformMediaAndSmallOnesForSparse) {
   // Uniform: every cell's majorant is the density, so look-ups do not depend on the cell size,
   // and the whole grid is one run of equal majorants, crossed in one DDA step once its cells
