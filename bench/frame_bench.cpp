@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "bench/measure.hpp"
@@ -44,10 +45,13 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> times;
     std::vector<std::string> order;
     std::uint64_t bytes = 0;
-    (void)cl::renderFrame(world, renderer, config);  // warm-up: shader JIT, first-touch memory
+    // The medium's chunks taken from a counter, as the CLI does in tile mode.
+    std::unique_ptr<cl::mpi::WorkCounter> deal;
+    if (volume && world.size() > 1) deal = std::make_unique<cl::mpi::WorkCounter>(world);
+    (void)cl::renderFrame(world, renderer, config, 0, deal.get());  // warm-up: JIT, first touch
     for (int r = 0; r < repetitions; ++r) {
       world.barrier();
-      const cl::FrameResult frame = cl::renderFrame(world, renderer, config);
+      const cl::FrameResult frame = cl::renderFrame(world, renderer, config, 0, deal.get());
       bytes = frame.bytesSent;
       for (const auto& p : frame.passes) {
         if (!times.count(p.name)) order.push_back(p.name);

@@ -78,43 +78,73 @@ int BlockInterleave::compactHeight(int rank) const {
 
 Fragment redistribute(const mpi::Communicator& comm, const BlockInterleave& plan,
                       const Fragment& compact, std::span<const Region> regions) {
-  const int P = comm.size(), me = comm.rank();
-  CL_CHECK_EQ(plan.ranks(), P);
+  CL_CHECK_EQ(plan.ranks(), comm.size());
+  std::vector<int> owners(static_cast<std::size_t>(plan.ranks()));
+  for (int c = 0; c < plan.ranks(); ++c) owners[c] = c;
+  return redistribute(comm, plan, owners, std::span(&compact, 1), compact.layout(), regions);
+}
+
+Fragment redistribute(const mpi::Communicator& comm, const BlockInterleave& plan,
+                      std::span<const int> owners, std::span<const Fragment> chunks,
+                      const PixelLayout& layout, std::span<const Region> regions) {
+  const int P = comm.size(), me = comm.rank(), C = plan.ranks();
+  CL_CHECK_EQ(static_cast<int>(owners.size()), C);
   CL_CHECK_EQ(static_cast<int>(regions.size()), P);
-  CL_CHECK_EQ(compact.width(), plan.compactWidth());
-  CL_CHECK_EQ(compact.height(), plan.compactHeight(me));
-  const std::size_t pixelBytes = compact.layout().pixelBytes();
+  // Every rank's chunks, in increasing order; this rank's images in that order.
+  std::vector<std::vector<int>> chunksOf(P);
+  for (int c = 0; c < C; ++c) {
+    CL_CHECK(owners[c] >= 0 && owners[c] < P);
+    chunksOf[owners[c]].push_back(c);
+  }
+  const std::vector<int>& mineChunks = chunksOf[me];
+  CL_CHECK_EQ(mineChunks.size(), chunks.size());
+  for (std::size_t i = 0; i < chunks.size(); ++i) {
+    CL_CHECK_EQ(chunks[i].width(), plan.compactWidth());
+    CL_CHECK_EQ(chunks[i].height(), plan.compactHeight(mineChunks[i]));
+    CL_CHECK(chunks[i].layout() == layout);
+  }
+  const std::size_t pixelBytes = layout.pixelBytes();
   const Region& mine = regions[me];
-  Fragment out(mine.width, mine.height, compact.layout());
+  Fragment out(mine.width, mine.height, layout);
   const std::size_t outStride = mine.width * pixelBytes;
+  // Bytes of the pieces of `source`'s chunks inside `region`, in its chunks' order.
+  auto bytesFrom = [&](int source, const Region& region) {
+    std::size_t bytes = 0;
+    for (int c : chunksOf[source]) bytes += pieceBytes(plan, region, c, pixelBytes);
+    return bytes;
+  };
   auto unpack = [&](int source, const std::byte* from) {
-    forEachPiece(plan, mine, source, [&](int, const Region& piece) {
-      const std::size_t rowBytes = piece.width * pixelBytes;
-      for (int y = 0; y < piece.height; ++y, from += rowBytes)
-        std::memcpy(out.pixel(piece.x - mine.x, piece.y - mine.y + y), from, rowBytes);
-    });
+    for (int c : chunksOf[source])
+      forEachPiece(plan, mine, c, [&](int, const Region& piece) {
+        const std::size_t rowBytes = piece.width * pixelBytes;
+        for (int y = 0; y < piece.height; ++y, from += rowBytes)
+          std::memcpy(out.pixel(piece.x - mine.x, piece.y - mine.y + y), from, rowBytes);
+      });
   };
 
   std::vector<std::vector<std::byte>> outgoing(P), incoming(P);
   mpi::RequestSet messages(comm);
   for (int r = 0; r < P; ++r) {
     if (r == me) continue;
-    incoming[r].resize(pieceBytes(plan, mine, r, pixelBytes));
+    incoming[r].resize(bytesFrom(r, mine));
     if (!incoming[r].empty()) messages.recv(incoming[r], r, kTag);
     std::vector<std::byte>& send = outgoing[r];
-    send.resize(pieceBytes(plan, regions[r], me, pixelBytes));
+    send.resize(bytesFrom(me, regions[r]));
     if (send.empty()) continue;
     std::byte* to = send.data();
-    forEachPiece(plan, regions[r], me, [&](int k, const Region& piece) {
-      copyPiece(plan, k, piece, compact, to, piece.width * pixelBytes);
-      to += piece.area() * pixelBytes;
-    });
+    for (std::size_t i = 0; i < mineChunks.size(); ++i)
+      forEachPiece(plan, regions[r], mineChunks[i], [&](int k, const Region& piece) {
+        copyPiece(plan, k, piece, chunks[i], to, piece.width * pixelBytes);
+        to += piece.area() * pixelBytes;
+      });
     messages.send(send, r, kTag);
   }
-  // This rank's own blocks in its region while the messages move.
-  forEachPiece(plan, mine, me, [&](int k, const Region& piece) {
-    copyPiece(plan, k, piece, compact, out.pixel(piece.x - mine.x, piece.y - mine.y), outStride);
-  });
+  // This rank's own chunks in its region while the messages move.
+  for (std::size_t i = 0; i < mineChunks.size(); ++i)
+    forEachPiece(plan, mine, mineChunks[i], [&](int k, const Region& piece) {
+      copyPiece(plan, k, piece, chunks[i], out.pixel(piece.x - mine.x, piece.y - mine.y),
+                outStride);
+    });
   messages.waitAll();
   for (int r = 0; r < P; ++r)
     if (r != me && !incoming[r].empty()) unpack(r, incoming[r].data());

@@ -48,4 +48,12 @@ class BlockInterleave {
 [[nodiscard]] Fragment redistribute(const mpi::Communicator& comm, const BlockInterleave& plan,
                                     const Fragment& compact, std::span<const Region> regions);
 
+// The same for a pass traced in chunks that ranks took as they became free (mpi/work_counter):
+// `plan` has one "rank" per chunk — chunk c is the blocks k ≡ c (mod plan.ranks()) — and chunk c
+// was traced by rank owners[c] (the same list on every rank). `chunks`: this rank's compact
+// images in increasing chunk order, chunk c's compactWidth() × compactHeight(c), of `layout`.
+[[nodiscard]] Fragment redistribute(const mpi::Communicator& comm, const BlockInterleave& plan,
+                                    std::span<const int> owners, std::span<const Fragment> chunks,
+                                    const PixelLayout& layout, std::span<const Region> regions);
+
 }  // namespace cl::compositor

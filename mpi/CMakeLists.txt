@@ -7,7 +7,8 @@ add_library(clusterlight_mpi STATIC
   errors.cpp
   check.cpp
   requests.cpp
-  tile_grid.cpp)
+  tile_grid.cpp
+  work_counter.cpp)
 target_include_directories(clusterlight_mpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clusterlight_mpi PRIVATE MPI::MPI_C clusterlight_warnings)
 # Only the C API: keep Open MPI's deprecated C++ bindings out of our translation units.

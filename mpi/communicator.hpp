@@ -95,6 +95,7 @@ class Communicator {
 
  private:
   friend class RequestSet;
+  friend class WorkCounter;
   explicit Communicator(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
   void sendRaw(const void* data, std::size_t bytes, int dest, int tag) const;
   void recvRaw(void* data, std::size_t bytes, int source, int tag) const;

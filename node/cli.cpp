@@ -215,6 +215,10 @@ int runRender(const mpi::Communicator& world, Options options) {
       post = std::make_unique<PostPass>(config.bloom, config.tonemap, config.image.width,
                                         config.image.height, config.dof, config.camera.fovYDegrees);
   });
+  // Tile mode's medium: ranks take its chunks as they become free (mpi/work_counter).
+  std::unique_ptr<mpi::WorkCounter> deal;
+  if (!bricks && volume && world.size() > 1)
+    mpi::collectively(world, [&] { deal = std::make_unique<mpi::WorkCounter>(world); });
   Progress progress(isRoot && !options.quiet);
   if (isRoot)
     renderer->setProgress([&](const std::string& pass) { progress.passDone(pass); },
@@ -242,7 +246,7 @@ int runRender(const mpi::Communicator& world, Options options) {
     progress.frameStarted(f, frames);
     const auto frameStart = std::chrono::steady_clock::now();
     FrameResult frame = bricks ? renderBrickFrame(world, *renderer, current, tree)
-                               : renderFrame(world, *renderer, current);
+                               : renderFrame(world, *renderer, current, 0, deal.get());
     FrameRecord record;
     record.wallMs = msSince(frameStart);
     const std::string exr = framePath(options.output, f, frames);

@@ -1,7 +1,11 @@
 #include "node/frame.hpp"
 
+#include <algorithm>
+#include <utility>
+
 #include "compositor/block_interleave.hpp"
 #include "compositor/gather.hpp"
+#include "mpi/check.hpp"
 #include "mpi/tile_grid.hpp"
 #include "node/log_average.hpp"
 #include "node/pass_timer.hpp"
@@ -9,16 +13,23 @@
 namespace cl {
 
 FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const Config& config,
-                        int root) {
+                        int root, mpi::WorkCounter* deal) {
   const int width = config.image.width, height = config.image.height;
   const std::uint64_t sentBefore = comm.bytesSent();
   FrameResult out;
   const std::vector<Region> tiles = mpi::tileRegions(comm.size(), width, height);
   out.region = tiles[comm.rank()];
-  // The medium's cost follows where it lies on screen, not the tiles: it is traced over blocks
-  // dealt round-robin over all ranks, then each pixel goes to its tile.
-  const compositor::BlockInterleave volumeWork(width, height, comm.size());
-  RegionResult tile = renderer.render(out.region, volumeWork, comm.rank());
+  // The medium's cost follows where it lies on screen, not the tiles: it is traced over chunks of
+  // blocks spread over the whole frame (chunk c: the blocks k ≡ c mod the chunk count), then each
+  // pixel goes to its tile.
+  const int chunkCount = deal ? kChunksPerRank * comm.size() : comm.size();
+  const compositor::BlockInterleave chunks(width, height, chunkCount);
+  bool drawn = false;
+  const VolumeDeal volumeDeal{chunks, [&] {
+                                if (deal) return deal->next(chunkCount);
+                                return std::exchange(drawn, true) ? -1 : comm.rank();
+                              }};
+  RegionResult tile = renderer.render(out.region, volumeDeal);
   out.passes = std::move(tile.passes);
   out.volume = tile.volume;
 
@@ -26,9 +37,16 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   PassTimer laps(out.passes, &renderer.passObserver());
   comm.barrier();
   laps.lap("wait", false);
+  if (deal) deal->frameDone();  // every rank has drawn its last chunk
   if (renderer.hasVolume()) {
+    // Who traced which chunk: each rank marks its own.
+    std::vector<std::int32_t> owners(static_cast<std::size_t>(chunkCount), -1);
+    for (int c : tile.volumeChunkIds) owners[c] = comm.rank();
+    comm.allreduce(std::span<std::int32_t>(owners), mpi::ReduceOp::kMax);
+    CL_CHECK(std::is_sorted(tile.volumeChunkIds.begin(), tile.volumeChunkIds.end()));
     const compositor::Fragment medium =
-        compositor::redistribute(comm, volumeWork, tile.volumeBlocks, tiles);
+        compositor::redistribute(comm, chunks, std::vector<int>(owners.begin(), owners.end()),
+                                 tile.volumeChunks, volumeLayout(), tiles);
     composeVolume(tile.image, medium, 0);
     laps.lap("volume-exchange", false);
   }

@@ -8,6 +8,7 @@
 #include "compositor/image.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/region.hpp"
+#include "mpi/work_counter.hpp"
 #include "node/renderer.hpp"
 
 namespace cl {
@@ -23,7 +24,13 @@ struct FrameResult {
   VolumeCounters volume;             // this rank's volume work
 };
 
+// The medium's blocks are traced in chunks spread over the whole frame. With `deal`, a counter
+// made once for all frames on `comm`, each rank takes chunks (kChunksPerRank per rank) as it
+// becomes free, so a slower rank traces less; without, each rank traces one fixed chunk. The
+// output is the same either way, bit for bit.
+inline constexpr int kChunksPerRank = 16;
 [[nodiscard]] FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer,
-                                      const Config& config, int root = 0);
+                                      const Config& config, int root = 0,
+                                      mpi::WorkCounter* deal = nullptr);
 
 }  // namespace cl

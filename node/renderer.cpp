@@ -146,26 +146,26 @@ void Renderer::shade(const Region& glRegion, PassTimer* timer) {
 }
 
 RegionResult Renderer::render(const Region& region) {
-  // One process: its blocks are the whole frame, each at its own place in the compact image, so
+  // One process: one chunk, the whole frame, each block at its own place in the compact image, so
   // the region's medium is the compact image's pixels under the region.
-  RegionResult result = render(region, compositor::BlockInterleave(width_, height_, 1), 0);
+  const compositor::BlockInterleave whole(width_, height_, 1);
+  bool drawn = false;
+  RegionResult result =
+      render(region, {whole, [&] { return std::exchange(drawn, true) ? -1 : 0; }});
   if (volume_ && !region.empty())
-    composeVolume(result.image, result.volumeBlocks, region.y, region.x);
-  result.volumeBlocks = compositor::Fragment();
+    composeVolume(result.image, result.volumeChunks.at(0), region.y, region.x);
+  result.volumeChunkIds.clear();
+  result.volumeChunks.clear();
   return result;
 }
 
-RegionResult Renderer::render(const Region& region, const compositor::BlockInterleave& volumeWork,
-                              int rank) {
-  CL_CHECK_EQ(volumeWork.width(), width_);
-  CL_CHECK_EQ(volumeWork.height(), height_);
+RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
+  const compositor::BlockInterleave& chunks = deal.chunks;
+  CL_CHECK_EQ(chunks.width(), width_);
+  CL_CHECK_EQ(chunks.height(), height_);
   RegionResult result;
   result.image = compositor::Image(region.width, region.height, frameChannels());
-  const bool traceVolume = volume_ && volumeWork.count(rank) > 0;
-  if (volume_)
-    result.volumeBlocks = compositor::Fragment(volumeWork.compactWidth(),
-                                               volumeWork.compactHeight(rank), volumeLayout());
-  if (region.empty() && !traceVolume) return result;
+  if (region.empty() && !volume_) return result;
   const Region glRegion = toGl(region);
   bindConstants();
 
@@ -179,63 +179,67 @@ RegionResult Renderer::render(const Region& region, const compositor::BlockInter
   timer.lap("gbuffer");
   if (!region.empty()) shade(glRegion, &timer);
   if (volume_) {
-    volume_->renderBlocks({gbuffer_.viewDepth(), shadow_.depthTexture()}, volumeWork, rank,
-                          progress_);
-    result.volume = volume_->counters();
+    // Chunk by chunk, each read back as it is done (the (L, 1 − T) means of its blocks).
+    const float invSamples = 1.0f / static_cast<float>(volume_->samples());
+    for (int c = deal.next(); c >= 0; c = deal.next()) {
+      CL_CHECK_LT(c, chunks.ranks());
+      compositor::Fragment& blocks = result.volumeChunks.emplace_back(
+          chunks.compactWidth(), chunks.compactHeight(c), volumeLayout());
+      result.volumeChunkIds.push_back(c);
+      if (chunks.count(c) == 0) continue;
+      volume_->renderBlocks({gbuffer_.viewDepth(), shadow_.depthTexture()}, chunks, c, progress_);
+      const VolumeCounters n = volume_->counters();
+      result.volume.lookups += n.lookups, result.volume.tentative += n.tentative,
+          result.volume.ddaSteps += n.ddaSteps, result.volume.paths += n.paths,
+          result.volume.realCollisions += n.realCollisions;
+      const gl::ReadRequest request{
+          volume_->accumulated(), {0, 0, blocks.width(), blocks.height()}, 4};
+      reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
+        const std::span<const float> acc = planes[0];
+        auto* px = reinterpret_cast<float*>(blocks.bytes().data());
+        for (std::size_t i = 0; i < blocks.pixelCount(); ++i, px += 4) {
+          for (int k = 0; k < 3; ++k) px[k] = acc[4 * i + k] * invSamples;
+          px[3] = 1.0f - acc[4 * i + 3] * invSamples;
+        }
+      });
+    }
     timer.lap("volume");
   }
+  if (region.empty()) return result;
 
-  // One read-back of colour, AOVs, G-buffer and the medium's blocks together, interleaved into
-  // the frame's channels straight from the mapped buffer (GL's rows are bottom-up). Brick mode
+  // One read-back of colour, AOVs and G-buffer together, interleaved into the frame's channels
+  // straight from the mapped buffer (GL's rows are bottom-up). Brick mode
   // reads the G-buffer and the colour at different times (readGBuffer, readShaded); tiles need
   // both at once.
   const Region local{0, 0, region.width, region.height};
   const bool fog = scatter_.settings().enabled;
-  compositor::Fragment& blocks = result.volumeBlocks;
   const gl::ReadRequest requests[] = {
-      {lighting_.color(), local, 4},
-      {gbuffer_.viewDepth(), glRegion, 1},
-      {gbuffer_.normal(), glRegion, 4},
-      {gbuffer_.albedo(), glRegion, 4},
-      {lighting_.aov(), local, 4},
-      {fog ? scatter_.scatter() : 0, local, 4},
-      {traceVolume ? volume_->accumulated() : 0, {0, 0, blocks.width(), blocks.height()}, 4}};
+      {lighting_.color(), local, 4},    {gbuffer_.viewDepth(), glRegion, 1},
+      {gbuffer_.normal(), glRegion, 4}, {gbuffer_.albedo(), glRegion, 4},
+      {lighting_.aov(), local, 4},      {fog ? scatter_.scatter() : 0, local, 4}};
   compositor::Image& img = result.image;
   CL_CHECK_EQ(img.channelCount(), kChannels);
   const float inf = std::numeric_limits<float>::infinity();
-  // The requests in use: the region's planes if it has pixels, the scatter plane only with fog,
-  // the medium's if this rank has blocks.
-  std::vector<gl::ReadRequest> used;
-  if (!region.empty()) used.assign(requests, requests + (fog ? 6 : 5));
-  const std::size_t volumePlane = used.size();
-  if (traceVolume) used.push_back(requests[6]);
-  const float invSamples = volume_ ? 1.0f / static_cast<float>(volume_->samples()) : 0.0f;
-  reader_.read(used, [&](std::span<const std::span<const float>> planes) {
-    for (int y = 0; !region.empty() && y < region.height; ++y) {
-      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-      float* out = img.row(y).data();
-      for (int x = 0; x < region.width; ++x, out += kChannels) {
-        const std::size_t i = glRow + x;
-        for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * i + c];
-        const float depth = planes[1][i];
-        out[4] = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
-        for (int c = 0; c < 3; ++c) out[5 + c] = planes[2][4 * i + c];
-        for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
-        for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
-        for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
-        // A medium is composed once its pixels are redistributed (composeVolume).
-        if (!volume_) composePixel(out, kNoMedium, 1.0f);
-      }
-    }
-    if (!traceVolume) return;
-    // The blocks' sums as (L, 1 − T) means; the texture's rows are the compact image's rows.
-    const std::span<const float> acc = planes[volumePlane];
-    auto* px = reinterpret_cast<float*>(blocks.bytes().data());
-    for (std::size_t i = 0; i < blocks.pixelCount(); ++i, px += 4) {
-      for (int c = 0; c < 3; ++c) px[c] = acc[4 * i + c] * invSamples;
-      px[3] = 1.0f - acc[4 * i + 3] * invSamples;
-    }
-  });
+  // The scatter plane only with fog.
+  reader_.read(
+      std::span(requests, fog ? 6 : 5), [&](std::span<const std::span<const float>> planes) {
+        for (int y = 0; y < region.height; ++y) {
+          const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
+          float* out = img.row(y).data();
+          for (int x = 0; x < region.width; ++x, out += kChannels) {
+            const std::size_t i = glRow + x;
+            for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * i + c];
+            const float depth = planes[1][i];
+            out[4] = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
+            for (int c = 0; c < 3; ++c) out[5 + c] = planes[2][4 * i + c];
+            for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
+            for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
+            for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
+            // A medium is composed once its pixels are redistributed (composeVolume).
+            if (!volume_) composePixel(out, kNoMedium, 1.0f);
+          }
+        }
+      });
   timer.lap("readback");
   return result;
 }

@@ -40,10 +40,20 @@ struct RegionResult {
   compositor::Image image;  // the region, rows from the top, channels of frameChannels()
   std::vector<PassTime> passes;
   VolumeCounters volume;  // the volume pass's work (zero without a volume)
-  // The second render() with a medium: this rank's blocks of it (volumeLayout(), the plan's
-  // compact image), and the image not yet composed with it — renderFrame brings each pixel to
-  // its tile (redistribute) and composes it there (composeVolume).
-  compositor::Fragment volumeBlocks;
+  // The second render() with a medium: the chunks of it this rank traced (their numbers, in the
+  // order drawn, and each chunk's compact image of volumeLayout()), and the image not yet
+  // composed with it — renderFrame brings each pixel to its tile (redistribute) and composes it
+  // there (composeVolume).
+  std::vector<int> volumeChunkIds;
+  std::vector<compositor::Fragment> volumeChunks;
+};
+
+// How a frame's medium is traced: the frame's blocks in chunks — chunk c is the blocks of
+// `chunks`' rank c — drawn one at a time from `next` until it gives −1 (a fixed deal gives each
+// rank its own chunk; mpi::WorkCounter lets ranks take chunks as they become free).
+struct VolumeDeal {
+  const compositor::BlockInterleave& chunks;
+  std::function<int()> next;
 };
 
 // The channels of a rendered frame, as they go into the EXR (documented in configs/README.md).
@@ -74,13 +84,12 @@ class Renderer {
   // The next frames' camera (a sequence); the scene, the sun and the volume stay.
   void setCamera(const CameraSettings& camera);
 
-  // Tile mode: every pass on `region` (image coordinates, origin top-left), and the medium on
-  // `rank`'s blocks of `volumeWork` (the whole frame dealt over the ranks, so that wherever the
-  // medium lies every rank traces its share). The first form, for one process, composes the medium
-  // itself.
+  // Tile mode: every pass on `region` (image coordinates, origin top-left), and the medium on the
+  // chunks `deal` gives this rank (the whole frame's blocks shared by the ranks, so that wherever
+  // the medium lies every rank traces a share). The first form, for one process, composes the
+  // medium itself.
   [[nodiscard]] RegionResult render(const Region& region);
-  [[nodiscard]] RegionResult render(const Region& region,
-                                    const compositor::BlockInterleave& volumeWork, int rank);
+  [[nodiscard]] RegionResult render(const Region& region, const VolumeDeal& deal);
 
   // Brick mode, step by step (node/brick_frame.cpp strings them together):
   void renderShadowMap();

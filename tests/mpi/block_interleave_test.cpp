@@ -9,8 +9,12 @@
 #include <random>
 #include <vector>
 
+#include <chrono>
+#include <thread>
+
 #include "compositor/block_interleave.hpp"
 #include "mpi/tile_grid.hpp"
+#include "mpi/work_counter.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
 namespace cl {
@@ -99,6 +103,72 @@ TEST(BlockInterleave, RegionsReassembleExactly) {
           ++set;
         }
       }
+  }
+}
+
+// Chunks taken as ranks become free: a plan of C chunks (C not a multiple of the rank count), each
+// traced by an arbitrary owner — some ranks own none, some several — reassembles bit for bit.
+TEST(BlockInterleave, ChunksOfAnyOwnersReassembleExactly) {
+  const mpi::Communicator world = mpi::Communicator::world();
+  for (int n = 1; n <= world.size(); ++n) {
+    const mpi::Communicator comm = testing::firstRanks(world, n);
+    if (!comm.valid()) continue;
+    for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {803, 450}}) {
+      const int C = 3 * n + 1;
+      const compositor::BlockInterleave plan(w, h, C);
+      const compositor::Fragment frame = randomFrame(w, h, static_cast<unsigned>(w + h * 3));
+      std::mt19937 rng(static_cast<unsigned>(n * 1000 + w));  // the same owners on every rank
+      std::vector<int> owners(C);
+      for (int& o : owners) o = static_cast<int>(rng() % static_cast<unsigned>(n));
+      if (n > 1) owners[0] = owners[1] = n - 1;  // one rank with several chunks in a row
+      std::vector<compositor::Fragment> mine;
+      for (int c = 0; c < C; ++c)
+        if (owners[c] == comm.rank()) mine.push_back(compactOf(frame, plan, c));
+      for (const std::vector<Region>& regions : regionSets(n, w, h)) {
+        const Region& region = regions[comm.rank()];
+        const compositor::Fragment got =
+            compositor::redistribute(comm, plan, owners, mine, layout(), regions);
+        ASSERT_EQ(got.width(), region.width);
+        ASSERT_EQ(got.height(), region.height);
+        std::size_t differing = 0;
+        for (int y = 0; y < region.height; ++y)
+          differing += std::memcmp(got.pixel(0, y), frame.pixel(region.x, region.y + y),
+                                   region.width * layout().pixelBytes()) != 0;
+        EXPECT_EQ(differing, 0u) << n << " ranks, " << w << "x" << h << ", " << C << " chunks";
+      }
+    }
+  }
+}
+
+// The shared counter: over several frames (the two counters alternating, ranks drawing at
+// different speeds and a fast rank starting the next frame while others are in this one), every
+// piece of a frame is drawn by exactly one rank, and each rank's draws come in increasing order.
+TEST(WorkCounter, EveryPieceIsDrawnOnceAFrame) {
+  const mpi::Communicator world = mpi::Communicator::world();
+  for (int n = 1; n <= world.size(); ++n) {
+    const mpi::Communicator comm = testing::firstRanks(world, n);
+    if (!comm.valid()) continue;
+    mpi::WorkCounter counter(comm);
+    std::mt19937 rng(static_cast<unsigned>(17 + comm.rank()));
+    for (int frame = 0; frame < 5; ++frame) {
+      const int pieces = 3 * n + frame;
+      std::vector<std::int32_t> drawn(static_cast<std::size_t>(pieces), 0);
+      int last = -1;
+      for (int p = counter.next(pieces); p >= 0; p = counter.next(pieces)) {
+        ASSERT_LT(p, pieces);
+        EXPECT_GT(p, last);
+        last = p;
+        ++drawn[p];
+        // Rank 0 slowest: the others take more.
+        std::this_thread::sleep_for(
+            std::chrono::microseconds(comm.rank() == 0 ? 3000 : rng() % 500));
+      }
+      comm.allreduce(std::span<std::int32_t>(drawn), mpi::ReduceOp::kSum);
+      for (int p = 0; p < pieces; ++p)
+        EXPECT_EQ(drawn[p], 1) << "piece " << p << " of frame " << frame;
+      comm.barrier();
+      counter.frameDone();
+    }
   }
 }
 

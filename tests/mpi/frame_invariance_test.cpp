@@ -79,7 +79,22 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
       EXPECT_GT(even, 0.0);
       EXPECT_LE(most, 1.1 * even) << method << ", " << n << " ranks";
       EXPECT_GE(least, 0.9 * even) << method << ", " << n << " ranks";
+      // Chunks taken as ranks become free (the CLI's tile mode): the same image, bit for bit, over
+      // two frames (the counter's two slots).
+      std::vector<compositor::Image> dealt;
+      if (method == kAoMethods[0]) {
+        mpi::WorkCounter deal(comm);
+        for (int f = 0; f < 2; ++f)
+          dealt.push_back(renderFrame(comm, renderer, config, 0, &deal).image);
+      }
       if (comm.rank() != 0) continue;
+      for (const compositor::Image& image : dealt) {
+        ASSERT_EQ(image.data().size(), reference.data().size());
+        EXPECT_EQ(std::memcmp(image.data().data(), reference.data().data(),
+                              reference.data().size() * sizeof(float)),
+                  0)
+            << n << " ranks, chunks taken from a counter";
+      }
       ASSERT_EQ(frame.image.data().size(), reference.data().size());
       std::size_t differing = 0;
       for (std::size_t i = 0; i < reference.data().size(); ++i)
