@@ -1,7 +1,6 @@
 #include "node/frame.hpp"
 
 #include <algorithm>
-#include <utility>
 
 #include "compositor/block_interleave.hpp"
 #include "compositor/gather.hpp"
@@ -11,6 +10,11 @@
 #include "node/pass_timer.hpp"
 
 namespace cl {
+
+int volumeChunkCount(int width, int height, int ranks) {
+  const compositor::BlockInterleave blocks(width, height, 1);
+  return std::clamp(blocks.blockCount() / kMinChunkBlocks, ranks, kMaxChunksPerRank * ranks);
+}
 
 FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const Config& config,
                         int root, mpi::WorkCounter* deal) {
@@ -22,12 +26,13 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   // The medium's cost follows where it lies on screen, not the tiles: it is traced over chunks of
   // blocks spread over the whole frame (chunk c: the blocks k ≡ c mod the chunk count), then each
   // pixel goes to its tile.
-  const int chunkCount = deal ? kChunksPerRank * comm.size() : comm.size();
+  const int chunkCount = volumeChunkCount(width, height, comm.size());
   const compositor::BlockInterleave chunks(width, height, chunkCount);
-  bool drawn = false;
+  int fixed = comm.rank() - comm.size();
   const VolumeDeal volumeDeal{chunks, [&] {
                                 if (deal) return deal->next(chunkCount);
-                                return std::exchange(drawn, true) ? -1 : comm.rank();
+                                fixed += comm.size();
+                                return fixed < chunkCount ? fixed : -1;
                               }};
   RegionResult tile = renderer.render(out.region, volumeDeal);
   out.passes = std::move(tile.passes);
