@@ -13,7 +13,8 @@ namespace cl {
 
 int volumeChunkCount(int width, int height, int ranks) {
   const compositor::BlockInterleave blocks(width, height, 1);
-  return std::clamp(blocks.blockCount() / kMinChunkBlocks, ranks, kMaxChunksPerRank * ranks);
+  // A multiple of the ranks, so that the fixed deal is even.
+  return ranks * std::clamp(blocks.blockCount() / (kMinChunkBlocks * ranks), 1, kMaxChunksPerRank);
 }
 
 FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const Config& config,
