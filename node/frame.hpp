@@ -26,11 +26,11 @@ struct FrameResult {
 
 // The medium's blocks are traced in chunks spread over the whole frame (chunk c: the 8×8 blocks
 // k ≡ c mod the chunk count): as many as make chunks of at least kMinChunkBlocks blocks, between
-// one and kMaxChunksPerRank a rank, the same number for every rank. With `deal`, a counter made once for all frames on `comm`,
-// each rank takes chunks as it becomes free, so a slower rank traces less; without, rank r traces
-// chunks r, r + N, …. The output is the same either way, bit for bit. Chunks also keep llvmpipe's
-// batches of samples long (batches last about ¼ s): at 1080p on one rank, 16 chunks traced the
-// medium in 7.1 s against 13.7 s as one.
+// one and kMaxChunksPerRank a rank, the same number for every rank. With `deal`, a counter made
+// once for all frames on `comm`, each rank takes chunks as it becomes free, so a slower rank traces
+// less; without, rank r traces chunks r, r + N, …. The output is the same either way, bit for bit.
+// Chunks also keep llvmpipe's batches of samples long (batches last about ¼ s): at 1080p on one
+// rank, 16 chunks traced the medium in 7.1 s against 13.7 s as one.
 inline constexpr int kMaxChunksPerRank = 16;
 inline constexpr int kMinChunkBlocks = 256;
 [[nodiscard]] int volumeChunkCount(int width, int height, int ranks);
