@@ -282,10 +282,9 @@ TEST(Composite, CompressionSendsMostlyActiveImagesRaw) {
     EXPECT_LE(rle.stats.bytesSent, raw.stats.bytesSent + headers)
         << strategyName(s) << ": compressed " << rle.stats.bytesSent << " vs raw "
         << raw.stats.bytesSent;
-    ASSERT_EQ(rle.pixels.bytes().size(), raw.pixels.bytes().size());
-    EXPECT_EQ(std::memcmp(rle.pixels.bytes().data(), raw.pixels.bytes().data(),
-                          raw.pixels.bytes().size()),
-              0);
+    // A rank folded away owns no rows (empty storage: no memcmp on null).
+    const auto a = rle.pixels.bytes(), b = raw.pixels.bytes();
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << strategyName(s);
   }
 }
 
