@@ -242,8 +242,8 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   // The active rectangles of the pieces the last exchange received, and whether each came raw.
   std::vector<Region> lastActive;
   std::vector<char> lastRaw;
-  // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j): sizes first when
-  // compressed. Returns the received buffers.
+  // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j), each piece with
+  // its header when compressed. Returns the received buffers.
   auto exchange = [&](const std::vector<int>& partners,
                       const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes,
                       int tag) {
@@ -286,6 +286,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     for (std::size_t j = 0; j < partners.size(); ++j) {
       received[j].resize(sizes[j]);
       data.recv(received[j], partners[j], tag + 1);
+      // Raw: the receive posted before the send (sending first was 0–1.6 ms slower in 3 A/B runs).
       if (!settings.compress) outbound.send(sends[j].bytes, partners[j], tag + 1);
     }
     data.waitAll();

@@ -46,13 +46,12 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   if (deal) deal->frameDone();  // every rank has drawn its last chunk
   if (renderer.hasVolume()) {
     // Who traced which chunk: each rank marks its own.
-    std::vector<std::int32_t> owners(static_cast<std::size_t>(chunkCount), -1);
+    std::vector<int> owners(static_cast<std::size_t>(chunkCount), -1);
     for (int c : tile.volumeChunkIds) owners[c] = comm.rank();
-    comm.allreduce(std::span<std::int32_t>(owners), mpi::ReduceOp::kMax);
+    comm.allreduce(std::span<int>(owners), mpi::ReduceOp::kMax);
     CL_CHECK(std::is_sorted(tile.volumeChunkIds.begin(), tile.volumeChunkIds.end()));
     const compositor::Fragment medium =
-        compositor::redistribute(comm, chunks, std::vector<int>(owners.begin(), owners.end()),
-                                 tile.volumeChunks, volumeLayout(), tiles);
+        compositor::redistribute(comm, chunks, owners, tile.volumeChunks, volumeLayout(), tiles);
     composeVolume(tile.image, medium, 0);
     laps.lap("volume-exchange", false);
   }

@@ -14,6 +14,12 @@ namespace cl {
 
 struct VolumeCounters {
   std::uint64_t lookups = 0, tentative = 0, ddaSteps = 0, paths = 0, realCollisions = 0;
+
+  VolumeCounters& operator+=(const VolumeCounters& o) {
+    lookups += o.lookups, tentative += o.tentative, ddaSteps += o.ddaSteps, paths += o.paths;
+    realCollisions += o.realCollisions;
+    return *this;
+  }
 };
 
 class GpuVolume {

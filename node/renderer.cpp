@@ -74,6 +74,12 @@ void composePixel(float* out, const float* L, float T) {
 // No medium: L = 0, T = 1 (the colour unchanged, the AOVs set).
 constexpr float kNoMedium[3] = {0.0f, 0.0f, 0.0f};
 
+// One pixel of the volume pass's sums (Σ L.rgb, Σ T) as the means (L, 1 − T) of volumeLayout().
+void volumeMeans(const float* sums, float* out, float invSamples) {
+  for (int c = 0; c < 3; ++c) out[c] = sums[c] * invSamples;
+  out[3] = 1.0f - sums[3] * invSamples;
+}
+
 }  // namespace
 
 void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow,
@@ -188,19 +194,14 @@ RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
       result.volumeChunkIds.push_back(c);
       if (chunks.count(c) == 0) continue;
       volume_->renderBlocks({gbuffer_.viewDepth(), shadow_.depthTexture()}, chunks, c, progress_);
-      const VolumeCounters n = volume_->counters();
-      result.volume.lookups += n.lookups, result.volume.tentative += n.tentative,
-          result.volume.ddaSteps += n.ddaSteps, result.volume.paths += n.paths,
-          result.volume.realCollisions += n.realCollisions;
+      result.volume += volume_->counters();
       const gl::ReadRequest request{
           volume_->accumulated(), {0, 0, blocks.width(), blocks.height()}, 4};
       reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
         const std::span<const float> acc = planes[0];
         auto* px = reinterpret_cast<float*>(blocks.bytes().data());
-        for (std::size_t i = 0; i < blocks.pixelCount(); ++i, px += 4) {
-          for (int k = 0; k < 3; ++k) px[k] = acc[4 * i + k] * invSamples;
-          px[3] = 1.0f - acc[4 * i + 3] * invSamples;
-        }
+        for (std::size_t i = 0; i < blocks.pixelCount(); ++i, px += 4)
+          volumeMeans(&acc[4 * i], px, invSamples);
       });
     }
     timer.lap("volume");
@@ -380,9 +381,7 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
       const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
       auto* px = reinterpret_cast<float*>(out.pixel(0, y));
       for (int x = 0; x < width_; ++x, px += 4) {
-        const float* acc = &planes[0][4 * (glRow + x)];
-        for (int c = 0; c < 3; ++c) px[c] = acc[c] * inv;
-        px[3] = 1.0f - acc[3] * inv;
+        volumeMeans(&planes[0][4 * (glRow + x)], px, inv);
         if (px[0] != 0.0f || px[1] != 0.0f || px[2] != 0.0f || px[3] != 0.0f) {
           x0 = std::min(x0, x), x1 = std::max(x1, x);
           y0 = std::min(y0, y), y1 = std::max(y1, y);

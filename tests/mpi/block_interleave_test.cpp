@@ -50,6 +50,16 @@ compositor::Fragment compactOf(const compositor::Fragment& frame,
   return compact;
 }
 
+// Rows of `got` (a rank's region) that differ from the frame under `region`.
+std::size_t differingRows(const compositor::Fragment& got, const compositor::Fragment& frame,
+                          const Region& region) {
+  std::size_t differing = 0;
+  for (int y = 0; y < region.height; ++y)
+    differing += std::memcmp(got.pixel(0, y), frame.pixel(region.x, region.y + y),
+                             region.width * layout().pixelBytes()) != 0;
+  return differing;
+}
+
 std::vector<std::vector<Region>> regionSets(int n, int w, int h) {
   std::vector<std::vector<Region>> sets{mpi::tileRegions(n, w, h)};
   std::vector<Region> bands, odd;
@@ -83,11 +93,8 @@ TEST(BlockInterleave, RegionsReassembleExactly) {
           const std::uint64_t sent = comm.bytesSent() - before;
           ASSERT_EQ(got.width(), mine.width);
           ASSERT_EQ(got.height(), mine.height);
-          std::size_t differing = 0;
-          for (int y = 0; y < mine.height; ++y)
-            differing += std::memcmp(got.pixel(0, y), frame.pixel(mine.x, mine.y + y),
-                                     mine.width * layout().pixelBytes()) != 0;
-          EXPECT_EQ(differing, 0u) << n << " ranks, " << w << "x" << h << ", set " << set;
+          EXPECT_EQ(differingRows(got, frame, mine), 0u)
+              << n << " ranks, " << w << "x" << h << ", set " << set;
           // Sent: every pixel of this rank's blocks in each other rank's region, once per region.
           std::uint64_t expected = 0;
           for (int r = 0; r < n; ++r) {
@@ -130,11 +137,8 @@ TEST(BlockInterleave, ChunksOfAnyOwnersReassembleExactly) {
             compositor::redistribute(comm, plan, owners, mine, layout(), regions);
         ASSERT_EQ(got.width(), region.width);
         ASSERT_EQ(got.height(), region.height);
-        std::size_t differing = 0;
-        for (int y = 0; y < region.height; ++y)
-          differing += std::memcmp(got.pixel(0, y), frame.pixel(region.x, region.y + y),
-                                   region.width * layout().pixelBytes()) != 0;
-        EXPECT_EQ(differing, 0u) << n << " ranks, " << w << "x" << h << ", " << C << " chunks";
+        EXPECT_EQ(differingRows(got, frame, region), 0u)
+            << n << " ranks, " << w << "x" << h << ", " << C << " chunks";
       }
     }
   }
