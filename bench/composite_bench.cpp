@@ -6,6 +6,10 @@
 // second reference, the same bytes over the rate at which ranks 0 and 1 swap messages both ways at
 // once (what a binary-swap round asks of the machine; on shared memory each receiver does its
 // own copy, so the two directions share the memory system).
+// Every case runs twice: fragments on the heap (pieces move by MPI messages) and fragments in the
+// node's shared memory (compositor/frame_memory.hpp: partners on the node read each other's rows in
+// place; only headers go by message) — the bytes then move by the reader's loads, so the bound on
+// messages is no longer a bound, and the table says so by the memory column.
 //   mpirun -n N build/bench/composite_bench [repetitions] [megapixels...]
 #include <algorithm>
 #include <chrono>
@@ -15,6 +19,7 @@
 #include <vector>
 
 #include "bench/measure.hpp"
+#include "compositor/frame_memory.hpp"
 #include "compositor/strategy.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
@@ -73,9 +78,9 @@ int main(int argc, char** argv) {
         "composite_bench: %d ranks, depth operator, RGBA16F + Z (12 B/pixel), median of %d\n\n", N,
         repetitions);
     std::printf(
-        "| MP | ranks | coverage | strategy | compress | ms | MB sent/rank | model MB A(1-1/N) | "
-        "achieved GB/s | p2p GB/s | time / bound | swap GB/s | time / swap bound "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "| MP | ranks | coverage | memory | strategy | compress | ms | MB sent/rank | MB read in "
+        "place/rank | model MB A(1-1/N) | achieved GB/s | p2p GB/s | time / bound | swap GB/s | "
+        "time / swap bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
   for (double mp : megapixels) {
     const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
@@ -87,38 +92,47 @@ int main(int argc, char** argv) {
                     bench::exchangeSeconds(world, static_cast<std::size_t>(imageBytes / 2))
               : 0.0;
     const double modelBytes = imageBytes * (1.0 - 1.0 / N);
-    for (bool sparse : {false, true}) {
-      const compositor::Fragment mine = makeFragment(w, h, sparse, world.rank());
-      for (auto strategy : {compositor::Strategy::kDirectSend, compositor::Strategy::kBinarySwap,
-                            compositor::Strategy::kRadixK})
-        for (bool compress : {false, true}) {
-          const compositor::CompositeSettings settings{strategy, {}, compress};
-          std::vector<double> ms;
-          std::uint64_t sent = 0;
-          std::string plan;
-          for (int r = 0; r < repetitions; ++r) {
-            world.barrier();
-            // composite() takes its fragment over: the copy of `mine` is made before its clock
-            // starts, as a renderer hands over a fresh fragment every frame.
-            const auto result = compositor::composite(
-                world, mine, compositor::Operator::kDepthNearest, {}, settings);
-            ms.push_back(world.allreduce(result.stats.milliseconds, mpi::ReduceOp::kMax));
-            sent = world.allreduce(result.stats.bytesSent, mpi::ReduceOp::kMax);
-            plan = result.stats.plan;
+    // Room for one fragment a rank (the result stays in it).
+    compositor::FrameMemory memory(world, static_cast<std::size_t>(imageBytes) + 64);
+    for (bool sparse : {false, true})
+      for (bool shared : {false, true}) {
+        const compositor::Fragment mine = makeFragment(w, h, sparse, world.rank());
+        for (auto strategy : {compositor::Strategy::kDirectSend, compositor::Strategy::kBinarySwap,
+                              compositor::Strategy::kRadixK})
+          for (bool compress : {false, true}) {
+            const compositor::CompositeSettings settings{strategy, {}, compress};
+            std::vector<double> ms;
+            std::uint64_t sent = 0, read = 0;
+            std::string plan;
+            for (int r = 0; r < repetitions; ++r) {
+              world.barrier();
+              // composite() takes its fragment over: the copy of `mine` is made before its clock
+              // starts, as a renderer hands over a fresh fragment every frame.
+              compositor::Fragment given =
+                  shared ? compositor::copiedInto(mine, &memory) : compositor::Fragment(mine);
+              world.barrier();
+              const auto result = compositor::composite(
+                  world, std::move(given), compositor::Operator::kDepthNearest, {}, settings);
+              ms.push_back(world.allreduce(result.stats.milliseconds, mpi::ReduceOp::kMax));
+              sent = world.allreduce(result.stats.bytesSent, mpi::ReduceOp::kMax);
+              read = world.allreduce(result.stats.bytesReadInPlace, mpi::ReduceOp::kMax);
+              plan = result.stats.plan;
+            }
+            if (world.rank() != 0) continue;
+            const double t = median(ms);
+            const double bound = beta > 0 ? modelBytes / beta * 1e3 : 0.0;
+            const double swapBound = swapBeta > 0 ? modelBytes / swapBeta * 1e3 : 0.0;
+            std::printf(
+                "| %g | %d | %s | %s | %s | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | "
+                "%.2f "
+                "| %.2f |\n",
+                mp, N, sparse ? "10 %" : "dense", shared ? "shared" : "heap", plan.c_str(),
+                compress ? "on" : "off", t, sent / 1e6, read / 1e6, modelBytes / 1e6,
+                t > 0 ? (sent + read) / (t * 1e6) : 0.0, beta / 1e9, bound > 0 ? t / bound : 0.0,
+                swapBeta / 1e9, swapBound > 0 ? t / swapBound : 0.0);
+            std::fflush(stdout);
           }
-          if (world.rank() != 0) continue;
-          const double t = median(ms);
-          const double bound = beta > 0 ? modelBytes / beta * 1e3 : 0.0;
-          const double swapBound = swapBeta > 0 ? modelBytes / swapBeta * 1e3 : 0.0;
-          std::printf(
-              "| %g | %d | %s | %s | %s | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %.2f | %.2f "
-              "|\n",
-              mp, N, sparse ? "10 %" : "dense", plan.c_str(), compress ? "on" : "off", t,
-              sent / 1e6, modelBytes / 1e6, t > 0 ? sent / (t * 1e6) : 0.0, beta / 1e9,
-              bound > 0 ? t / bound : 0.0, swapBeta / 1e9, swapBound > 0 ? t / swapBound : 0.0);
-          std::fflush(stdout);
-        }
-    }
+      }
   }
   return 0;
 }

@@ -4,6 +4,7 @@ add_library(clusterlight_compositor STATIC
   block_interleave.cpp
   depth_select.cpp
   fragment.cpp
+  frame_memory.cpp
   gather.cpp
   halo.cpp
   image.cpp

@@ -28,7 +28,14 @@ void fillIdentity(const PixelLayout& layout, std::byte* bytes, std::size_t count
 }
 
 Fragment::Fragment(int width, int height, PixelLayout layout)
-    : width_(width), height_(height), layout_(std::move(layout)), active_{0, 0, width, height} {
+    : Fragment(width, height, std::move(layout), nullptr) {}
+
+Fragment::Fragment(int width, int height, PixelLayout layout, BufferSource* source)
+    : width_(width),
+      height_(height),
+      layout_(std::move(layout)),
+      data_(DefaultInitAllocator<std::byte>(source)),
+      active_{0, 0, width, height} {
   const std::size_t bytes = pixelCount() * layout_.pixelBytes();
   data_.resize(bytes);
   fillIdentity(layout_, data_.data(), pixelCount());
@@ -58,12 +65,21 @@ Fragment converted(const Fragment& from, const PixelLayout& to) {
   const PixelLayout& L = from.layout();
   CL_CHECK_EQ(L.count(), to.count());
   for (int c = 0; c < L.count(); ++c) CL_CHECK(L.channels()[c].name == to.channels()[c].name);
-  ByteBuffer storage(from.pixelCount() * to.pixelBytes());
+  ByteBuffer storage(from.pixelCount() * to.pixelBytes(),
+                     DefaultInitAllocator<std::byte>(from.source()));
   const std::byte* src = from.bytes().data();
   std::byte* dst = storage.data();
   for (std::size_t i = 0; i < from.pixelCount(); ++i, src += L.pixelBytes(), dst += to.pixelBytes())
     for (int c = 0; c < L.count(); ++c) to.set(dst, c, L.get(src, c));
   Fragment out(from.width(), from.height(), to, std::move(storage));
+  out.setActiveBounds(from.activeBounds());
+  return out;
+}
+
+Fragment copiedInto(const Fragment& from, BufferSource* source) {
+  ByteBuffer storage(from.bytes().size(), DefaultInitAllocator<std::byte>(source));
+  if (!storage.empty()) std::memcpy(storage.data(), from.bytes().data(), storage.size());
+  Fragment out(from.width(), from.height(), from.layout(), std::move(storage));
   out.setActiveBounds(from.activeBounds());
   return out;
 }

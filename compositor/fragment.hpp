@@ -18,18 +18,26 @@ class Fragment;
 
 // The same pixels in another layout with the same channel names in the same order (half ↔ float):
 // each value converted, the active bounds kept.
+// In the memory of `from`'s source where it has room (else the heap).
 [[nodiscard]] Fragment converted(const Fragment& from, const PixelLayout& to);
+// The same pixels and active bounds in memory from `source` (the heap where it has no room).
+[[nodiscard]] Fragment copiedInto(const Fragment& from, BufferSource* source);
 
 class Fragment {
  public:
   Fragment() = default;
   // Every pixel starts as the layout's identity (transparent black, depth +inf).
   Fragment(int width, int height, PixelLayout layout);
+  // The same, in memory from `source` where it has room (see compositor/frame_memory.hpp).
+  Fragment(int width, int height, PixelLayout layout, BufferSource* source);
   // Takes `storage` as the pixels without copying: width × height pixels of the layout starting
   // `offset` bytes in (a band that sits inside a larger buffer).
   Fragment(int width, int height, PixelLayout layout, ByteBuffer&& storage, std::size_t offset = 0);
   // Gives up the storage (and the offset of the pixels in it), leaving an empty fragment.
   [[nodiscard]] std::pair<ByteBuffer, std::size_t> takeStorage() &&;
+
+  // Where the pixels' memory came from (nullptr: the heap's allocator).
+  [[nodiscard]] BufferSource* source() const { return data_.get_allocator().source; }
 
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }

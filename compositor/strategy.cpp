@@ -7,6 +7,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "compositor/frame_memory.hpp"
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
 #include "mpi/check.hpp"
@@ -175,8 +176,9 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
     return compositeInLayout(comm, std::move(mine), op, order, settings);
   const auto start = std::chrono::steady_clock::now();
   const PixelLayout given = mine.layout();
-  Composited out =
-      compositeInLayout(comm, converted(mine, floatLayout(given)), op, order, settings);
+  Fragment wide = converted(mine, floatLayout(given));
+  mine = Fragment();  // its memory free before compositing (room in the node's shared memory)
+  Composited out = compositeInLayout(comm, std::move(wide), op, order, settings);
   out.pixels = converted(out.pixels, given);
   out.stats.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -213,6 +215,24 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   std::size_t offset = 0;
   std::tie(band.own, offset) = std::move(mine).takeStorage();
   band.data = band.own.data() + offset;
+  // Ranks whose fragments lie in the node's shared memory (FrameMemory on this communicator) read
+  // the pieces of partners on their node in place: a header says where the rows are, the reader
+  // composites straight from the partner's segment, and a message back says it is done with them.
+  // Which ranks can is learnt up front (node per rank, −1: cannot), so both sides of a pair agree.
+  auto* memory = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
+  const bool shareable =
+      memory != nullptr && memory->window().comm().congruent(comm) &&
+      memory->offsetOf(band.data, static_cast<std::size_t>(H) * rowBytes).has_value();
+  std::vector<std::int32_t> nodes(P, -1);
+  if (shareable) nodes[comm.rank()] = memory->window().nodeOf(comm.rank());
+  comm.allreduce(std::span<std::int32_t>(nodes), mpi::ReduceOp::kMax);
+  auto inPlaceWith = [&](int rank) {
+    return shareable && nodes[rank] == nodes[comm.rank()] && rank != comm.rank();
+  };
+  // Done-with-your-rows messages, both ways, completed before returning: no partner reads this
+  // rank's memory once composite() is over.
+  mpi::RequestSet finished(comm);
+  std::uint64_t bytesRead = 0;
   // Encoded pieces, kept until their sends complete.
   std::vector<ByteBuffer> outgoing;
   // The rows' part of the band's active rectangle, in the rows' own coordinates.
@@ -239,52 +259,84 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     outgoing.push_back(std::move(encoded));
     return {outgoing.back(), false};
   };
-  // The active rectangles of the pieces the last exchange received, and whether each came raw.
+  // The active rectangles of the pieces the last exchange received, whether each came raw, and
+  // whether it was read in place (from a node partner's memory); the buffers of those received.
   std::vector<Region> lastActive;
-  std::vector<char> lastRaw;
+  std::vector<char> lastRaw, lastInPlace;
+  bool lastHeaders = false;  // every piece of the last exchange came with its header
+  std::vector<ByteBuffer> received;
   // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j), each piece with
-  // its header when compressed. Returns the received buffers.
+  // its header when compressed or read in place. Returns the pieces (in `received` or in the
+  // partners' memory).
   auto exchange = [&](const std::vector<int>& partners,
                       const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes,
                       int tag) {
     struct Meta {
-      std::uint64_t bytes;
+      std::uint64_t bytes, offset;
       std::int32_t x, y, width, height, raw, unused;
     };
+    const std::size_t n = partners.size();
+    lastInPlace.assign(n, 0);
+    bool anyInPlace = false;
+    for (std::size_t j = 0; j < n; ++j) anyInPlace |= (lastInPlace[j] = inPlaceWith(partners[j]));
     std::vector<Piece> sends;
-    for (std::size_t j = 0; j < partners.size(); ++j)
-      sends.push_back(payload(band, sendRows[j].first, sendRows[j].second));
-    // Compressed: each piece goes with a header — its size, form and active rectangle (frame
-    // coordinates) — so the receiver can size its buffer and keep knowing where its band is
-    // empty. Headers and pieces are posted together: the only wait before the pieces move is for
-    // the partners' headers, which travel eagerly.
-    std::vector<std::uint64_t> sizes(partners.size(), receiveBytes);
-    lastActive.assign(partners.size(), Region{0, 0, W, H});
-    lastRaw.assign(partners.size(), 1);
-    std::vector<Meta> ours(partners.size()), theirs(partners.size());
-    mpi::RequestSet outbound(comm);
-    if (settings.compress) {
-      for (std::size_t j = 0; j < partners.size(); ++j) {
-        const Region a = activeIn(band, sendRows[j].first, sendRows[j].second);
-        ours[j] = {sends[j].bytes.size(), a.x, a.y + sendRows[j].first, a.width, a.height,
-                   sends[j].raw ? 1 : 0,  0};
-        outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
-        outbound.send(sends[j].bytes, partners[j], tag + 1);
-      }
-      mpi::RequestSet headers(comm);
-      for (std::size_t j = 0; j < partners.size(); ++j)
-        headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
-      headers.waitAll();
-      for (std::size_t j = 0; j < partners.size(); ++j) {
-        sizes[j] = theirs[j].bytes;
-        lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
-        lastRaw[j] = theirs[j].raw != 0 ? 1 : 0;
-      }
+    for (std::size_t j = 0; j < n; ++j) {
+      const auto [r0, r1] = sendRows[j];
+      sends.push_back(lastInPlace[j]
+                          ? Piece{{band.data + static_cast<std::size_t>(r0 - band.y0) * rowBytes,
+                                   static_cast<std::size_t>(r1 - r0) * rowBytes},
+                                  true}
+                          : payload(band, r0, r1));
     }
-    std::vector<ByteBuffer> received(partners.size());
+    // A header says a piece's size, form and active rectangle (frame coordinates) — so the
+    // receiver can size its buffer and keep knowing where its band is empty — and, for a piece
+    // read in place, where its rows are in the sender's segment. Compressed, headers and pieces
+    // are posted together: the only wait before the pieces move is for the partners' headers,
+    // which travel eagerly. Raw pieces over MPI go without one.
+    std::vector<std::uint64_t> sizes(n, receiveBytes);
+    lastActive.assign(n, Region{0, 0, W, H});
+    lastRaw.assign(n, 1);
+    std::vector<Meta> ours(n), theirs(n);
+    // My rows are stored before any partner hears they are ready.
+    if (anyInPlace) memory->window().sync();
+    mpi::RequestSet outbound(comm);
+    mpi::RequestSet headers(comm);
+    bool anyHeader = false;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!settings.compress && !lastInPlace[j]) continue;
+      anyHeader = true;
+      const auto [r0, r1] = sendRows[j];
+      const Region a = activeIn(band, r0, r1);
+      const std::uint64_t at =
+          lastInPlace[j] ? *memory->offsetOf(sends[j].bytes.data(), sends[j].bytes.size()) : 0;
+      ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
+                 sends[j].raw ? 1 : 0,  0};
+      outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
+      if (!lastInPlace[j]) outbound.send(sends[j].bytes, partners[j], tag + 1);
+      headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
+    }
+    if (anyHeader) headers.waitAll();
+    lastHeaders = settings.compress || std::all_of(lastInPlace.begin(), lastInPlace.end(),
+                                                   [](char c) { return c != 0; });
+    if (anyInPlace) memory->window().sync();  // the partners' stores, now visible here
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!settings.compress && !lastInPlace[j]) continue;
+      sizes[j] = theirs[j].bytes;
+      lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
+      lastRaw[j] = theirs[j].raw != 0 ? 1 : 0;
+    }
+    received.assign(n, ByteBuffer());
+    std::vector<std::span<const std::byte>> pieces(n);
     mpi::RequestSet data(comm);
-    for (std::size_t j = 0; j < partners.size(); ++j) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (lastInPlace[j]) {
+        const std::span<const std::byte> segment = memory->window().of(partners[j]);
+        CL_CHECK_LE(theirs[j].offset + sizes[j], segment.size());
+        pieces[j] = segment.subspan(theirs[j].offset, sizes[j]);
+        continue;
+      }
       received[j].resize(sizes[j]);
+      pieces[j] = received[j];
       data.recv(received[j], partners[j], tag + 1);
       // Raw: the receive posted before the send (sending first was 0–1.6 ms slower in 3 A/B runs).
       if (!settings.compress) outbound.send(sends[j].bytes, partners[j], tag + 1);
@@ -292,22 +344,49 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     data.waitAll();
     outbound.waitAll();
     outgoing.clear();
-    return received;
+    return pieces;
   };
-  // Folds received piece j (rows count = pixels / W) behind or in front of `acc`.
-  auto behind = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece,
-                    std::size_t j) {
-    if (lastRaw[j])
-      compositeBehind(op, layout, acc, piece.data(), pixels);
-    else
-      compositeEncodedBehind(op, layout, acc, pixels, piece);
+  // After a round's compositing: tells the partners read in place that their rows are done with,
+  // and hears the same of mine (completed at the end).
+  auto doneReading = [&](const std::vector<int>& partners, int tag) {
+    for (std::size_t j = 0; j < partners.size(); ++j) {
+      if (!lastInPlace[j]) continue;
+      finished.send({}, partners[j], tag + 1);
+      finished.recv({}, partners[j], tag + 1);
+    }
   };
-  auto inFront = [&](std::byte* acc, std::size_t pixels, std::span<const std::byte> piece,
-                     std::size_t j) {
-    if (lastRaw[j])
-      compositeInFront(op, layout, acc, piece.data(), pixels);
-    else
-      compositeEncodedInFront(op, layout, acc, pixels, piece);
+  // Folds piece j, rows [r0, r1) of the frame, behind or in front of `acc` (the same rows).
+  // A raw piece is composited only inside its active rectangle: outside it the piece is the
+  // identity, as the encoded form skips it.
+  auto foldPiece = [&](bool inFront, std::byte* acc, int r0, int r1,
+                       std::span<const std::byte> piece, std::size_t j) {
+    const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * W;
+    if (!lastRaw[j]) {
+      if (inFront)
+        compositeEncodedInFront(op, layout, acc, pixels, piece);
+      else
+        compositeEncodedBehind(op, layout, acc, pixels, piece);
+      return;
+    }
+    const Region& a = lastActive[j];
+    const int top = std::max(r0, a.y), bottom = std::min(r1, a.y + a.height);
+    if (a.empty() || bottom <= top) return;
+    auto apply = [&](std::size_t at, std::size_t count) {
+      if (lastInPlace[j]) bytesRead += count * layout.pixelBytes();
+      if (inFront)
+        compositeInFront(op, layout, acc + at, piece.data() + at, count);
+      else
+        compositeBehind(op, layout, acc + at, piece.data() + at, count);
+    };
+    if (a.x == 0 && a.width == W) {
+      apply(static_cast<std::size_t>(top - r0) * rowBytes,
+            static_cast<std::size_t>(bottom - top) * W);
+      return;
+    }
+    for (int y = top; y < bottom; ++y)
+      apply(static_cast<std::size_t>(y - r0) * rowBytes +
+                static_cast<std::size_t>(a.x) * layout.pixelBytes(),
+            static_cast<std::size_t>(a.width));
   };
 
   int tag = kTagBase;
@@ -318,12 +397,13 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     if (v < 2 * plan.fold) {
       if (v % 2 == 1) {
         (void)exchange({rankAt[v - 1]}, {{0, H}}, 0, tag);  // sends, receives nothing
+        doneReading({rankAt[v - 1]}, tag);
         active = false;
       } else {
         auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
-        behind(band.data, static_cast<std::size_t>(H) * W, got[0], 0);
-        band.active =
-            settings.compress ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
+        foldPiece(false, band.data, 0, H, got[0], 0);
+        doneReading({rankAt[v + 1]}, tag);
+        band.active = lastHeaders ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
         w = v / 2;
       }
     } else {
@@ -352,20 +432,22 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
         }
         const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
         const std::size_t pixels = static_cast<std::size_t>(m1 - m0) * W;
-        auto got = exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
+        const auto got =
+            exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
         // Fold the k contributions of my piece in front-to-back (digit) order, into storage
         // that can be reused: my own band (in place) when I am in front, else the front piece.
         std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
         Band next{m0, m1, {0, m0, W, m1 - m0}, {}, nullptr};
         std::byte* acc = nullptr;
         int at = digit;  // the contribution whose storage holds the result
-        if (digit == 0 || !lastRaw[0]) {
+        // (A band in shared memory stays there: partners may read it in place next round.)
+        if (digit == 0 || !lastRaw[0] || lastInPlace[0] || shareable) {
           acc = myRows;  // in place, inside the band's storage
           next.own = std::move(band.own);
         } else {
           // The front piece came raw: fold into it as received (no copy of mine).
           at = 0;
-          next.own = std::move(got[0]);
+          next.own = std::move(received[0]);
           acc = next.own.data();
         }
         // got[] and lastRaw[] hold the contributions of every digit but mine, in digit order.
@@ -375,19 +457,20 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
           if (j == digit)
             compositeBehind(op, layout, acc, myRows, pixels);
           else
-            behind(acc, pixels, got[index(j)], index(j));
+            foldPiece(false, acc, m0, m1, got[index(j)], index(j));
         }
         for (int j = at - 1; j >= 0; --j) {
           if (j == digit)
             compositeInFront(op, layout, acc, myRows, pixels);
           else
-            inFront(acc, pixels, got[index(j)], index(j));
+            foldPiece(true, acc, m0, m1, got[index(j)], index(j));
         }
+        doneReading(partners, tag);
         // The band's active rectangle: the bounding box of every contribution's.
         Region box = activeIn(band, m0, m1);
         if (!box.empty()) box.y += m0;
         for (const Region& r : lastActive) box = boundingBox(box, r);
-        next.active = settings.compress ? box : Region{0, m0, W, m1 - m0};
+        next.active = lastHeaders ? box : Region{0, m0, W, m1 - m0};
         next.data = acc;
         band = std::move(next);
       }
@@ -396,6 +479,8 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     }
   }
 
+  // Nobody reads this rank's memory past here.
+  finished.waitAll();
   Composited out;
   if (active) {
     const int rows = band.y1 - band.y0;
@@ -409,6 +494,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   }
   out.stats.plan = describe(plan);
   out.stats.bytesSent = comm.bytesSent() - sentBefore;
+  out.stats.bytesReadInPlace = bytesRead;
   out.stats.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -30,6 +30,9 @@ struct CompositeSettings {
   Strategy strategy = Strategy::kAuto;
   std::vector<int> radixFactors;  // radix-k; empty: factors of N of at most 8 (IceT's k = 8)
   bool compress = true;           // active-pixel run-length encoding on the wire
+  // Brick mode: fragments in the node's shared memory, read in place by partners on the node
+  // (compositor/frame_memory.hpp); off: every piece moves by MPI messages.
+  bool sharedMemory = true;
 };
 
 // What a strategy does at a rank count: fold r ranks away, then one round per factor.
@@ -52,7 +55,8 @@ struct Plan {
 struct CompositeStats {
   double milliseconds = 0.0;
   std::uint64_t bytesSent = 0;
-  std::string plan;  // e.g. "radix-k 4x2", "binary-swap fold 1 + 2x2"
+  std::uint64_t bytesReadInPlace = 0;  // of node partners' memory (fragments in FrameMemory)
+  std::string plan;                    // e.g. "radix-k 4x2", "binary-swap fold 1 + 2x2"
 };
 
 struct Composited {

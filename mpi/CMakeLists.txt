@@ -8,6 +8,7 @@ add_library(clusterlight_mpi STATIC
   check.cpp
   requests.cpp
   tile_grid.cpp
+  shared_window.cpp
   work_counter.cpp)
 target_include_directories(clusterlight_mpi PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(clusterlight_mpi PRIVATE MPI::MPI_C clusterlight_warnings)

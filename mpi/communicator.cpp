@@ -113,6 +113,12 @@ Communicator Communicator::splitShared() const {
   return Communicator(adopt(out));
 }
 
+bool Communicator::congruent(const Communicator& other) const {
+  int result = MPI_UNEQUAL;
+  check(MPI_Comm_compare(impl().comm, other.impl().comm, &result), "MPI_Comm_compare");
+  return result == MPI_IDENT || result == MPI_CONGRUENT;
+}
+
 void Communicator::barrier() const {
   check(MPI_Barrier(impl().comm), "MPI_Barrier");
 }

@@ -48,6 +48,8 @@ class Communicator {
   [[nodiscard]] Communicator split(int color, int key) const;
   // The ranks that share this rank's node (MPI_COMM_TYPE_SHARED).
   [[nodiscard]] Communicator splitShared() const;
+  // Whether `other` holds the same ranks in the same order (MPI_IDENT or MPI_CONGRUENT).
+  [[nodiscard]] bool congruent(const Communicator& other) const;
 
   void barrier() const;
 
@@ -96,6 +98,7 @@ class Communicator {
  private:
   friend class RequestSet;
   friend class WorkCounter;
+  friend class SharedWindow;
   explicit Communicator(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
   void sendRaw(const void* data, std::size_t bytes, int dest, int tag) const;
   void recvRaw(void* data, std::size_t bytes, int source, int tag) const;

@@ -39,6 +39,7 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   laps.lap("composite", false);
   out.compositePlan = band.stats.plan;
   out.compositeBytes = band.stats.bytesSent;
+  out.compositeBytesReadInPlace = band.stats.bytesReadInPlace;
 
   // The rows around the band that the screen-space passes read, from the ranks that own them.
   const compositor::BandWithHalo withHalo =
@@ -73,6 +74,7 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
     const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);
     if (!band.owned.empty()) composeVolume(shaded, rows.pixels, 0);
     out.compositeBytes += joined.stats.bytesSent;
+    out.compositeBytesReadInPlace += joined.stats.bytesReadInPlace;
     laps.lap("volume-composite", false);
   }
 

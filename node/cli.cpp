@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "clusterlight_revision.hpp"
+#include "compositor/frame_memory.hpp"
 #include "mpi/error_policy.hpp"
 #include "mpi/tile_grid.hpp"
 #include "node/background_writer.hpp"
@@ -215,6 +216,19 @@ int runRender(const mpi::Communicator& world, Options options) {
       post = std::make_unique<PostPass>(config.bloom, config.tonemap, config.image.width,
                                         config.image.height, config.dof, config.camera.fovYDegrees);
   });
+  // Brick mode's fragments in the node's shared memory: partners on a node composite them in
+  // place (compositor/frame_memory). Room for a G-buffer and a volume fragment; the composited
+  // G-buffer band stays in it while the volume is rendered.
+  std::unique_ptr<compositor::FrameMemory> fragmentMemory;
+  if (bricks && world.size() > 1 && config.compositor.sharedMemory)
+    mpi::collectively(world, [&] {
+      const std::size_t pixels = static_cast<std::size_t>(config.image.width) * config.image.height;
+      const std::size_t bytes =
+          pixels * (gbufferLayout().pixelBytes() + (volume ? volumeLayout().pixelBytes() : 0)) +
+          2 * 64;
+      fragmentMemory = std::make_unique<compositor::FrameMemory>(world, bytes);
+      renderer->setFragmentMemory(fragmentMemory.get());
+    });
   // Tile mode's medium: ranks take its chunks as they become free (mpi/work_counter).
   std::unique_ptr<mpi::WorkCounter> deal;
   if (!bricks && volume && world.size() > 1)

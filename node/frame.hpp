@@ -14,14 +14,15 @@
 namespace cl {
 
 struct FrameResult {
-  compositor::Image image;           // the whole frame, on the root only
-  Region region;                     // the tile this rank rendered
-  std::vector<PassTime> passes;      // this rank's, "gather" included
-  std::uint64_t bytesSent = 0;       // by this rank during the frame
-  std::string compositePlan;         // brick mode: the compositing strategy as run
-  std::uint64_t compositeBytes = 0;  // brick mode: bytes this rank sent compositing
-  double logAverage = 1.0;           // of the whole frame's exposed luminance, on every rank
-  VolumeCounters volume;             // this rank's volume work
+  compositor::Image image;                      // the whole frame, on the root only
+  Region region;                                // the tile this rank rendered
+  std::vector<PassTime> passes;                 // this rank's, "gather" included
+  std::uint64_t bytesSent = 0;                  // by this rank during the frame
+  std::string compositePlan;                    // brick mode: the compositing strategy as run
+  std::uint64_t compositeBytes = 0;             // brick mode: bytes this rank sent compositing
+  std::uint64_t compositeBytesReadInPlace = 0;  // … and read in place from node partners
+  double logAverage = 1.0;  // of the whole frame's exposed luminance, on every rank
+  VolumeCounters volume;    // this rank's volume work
 };
 
 // The medium's blocks are traced in chunks spread over the whole frame (chunk c: the 8×8 blocks

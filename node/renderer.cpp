@@ -254,11 +254,11 @@ compositor::Fragment Renderer::renderGBufferFragment() {
   bindConstants();
   const Region full{0, 0, width_, height_};
   gbuffer_.render(scene_, toGl(full));
-  return readGBuffer(full);
+  return readGBuffer(full, fragmentMemory_);
 }
 
-compositor::Fragment Renderer::readGBuffer(const Region& region) {
-  compositor::Fragment out(region.width, region.height, gbufferLayout());
+compositor::Fragment Renderer::readGBuffer(const Region& region, compositor::BufferSource* memory) {
+  compositor::Fragment out(region.width, region.height, gbufferLayout(), memory);
   const Region glRegion = toGl(region);
   const gl::ReadRequest requests[] = {{gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},
@@ -372,7 +372,7 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   const Region full{0, 0, width_, height_};
   volume_->render({gbuffer_.viewDepth(), shadow_.depthTexture()}, full, progress_);
   counters = volume_->counters();
-  compositor::Fragment out(width_, height_, volumeLayout());
+  compositor::Fragment out(width_, height_, volumeLayout(), fragmentMemory_);
   const float inv = 1.0f / static_cast<float>(volume_->samples());
   int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   const gl::ReadRequest request{volume_->accumulated(), full, 4};

@@ -116,6 +116,9 @@ class Renderer {
   [[nodiscard]] bool hasVolumeLightTotal() const { return volume_->hasLightTotal(); }
   [[nodiscard]] compositor::Fragment renderVolumeFragment(std::span<const float> viewDepth,
                                                           VolumeCounters& counters);
+  // Where brick mode's fragments (G-buffer, volume) are placed: the node's shared memory, so
+  // that partners on the node composite them in place (nullptr: the heap).
+  void setFragmentMemory(compositor::BufferSource* memory) { fragmentMemory_ = memory; }
   // Reports the passes and the volume's samples as they are done (rank 0 only sets these).
   void setProgress(PassObserver passes, VolumeProgress volume) {
     passObserver_ = std::move(passes), progress_ = std::move(volume);
@@ -128,7 +131,8 @@ class Renderer {
   }
   void bindConstants() const;
   // `region` of the G-buffer textures as a fragment of gbufferLayout(), with its active bounds.
-  [[nodiscard]] compositor::Fragment readGBuffer(const Region& region);
+  [[nodiscard]] compositor::Fragment readGBuffer(const Region& region,
+                                                 compositor::BufferSource* memory = nullptr);
   // The lighting pass's output for `region` beside `gbuffer`'s channels (its rows from
   // `firstRow` on), in frameChannels().
   [[nodiscard]] compositor::Image readShaded(const Region& region,
@@ -150,6 +154,7 @@ class Renderer {
   VolumeProgress progress_;
   PassObserver passObserver_;
   gl::PixelReader reader_;
+  compositor::BufferSource* fragmentMemory_ = nullptr;
 };
 
 }  // namespace cl

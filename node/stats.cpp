@@ -82,6 +82,7 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
       {"compositor",
        {{"plan", frame.compositePlan},
         {"bytes_sent", frame.compositeBytes},
+        {"bytes_read_in_place", frame.compositeBytesReadInPlace},
         {"ms",
          [&] {
            for (const PassTime& p : frame.passes)

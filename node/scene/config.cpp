@@ -289,6 +289,7 @@ Config parseConfig(const std::string& text, const std::string& file,
   for (std::int64_t k : r.integers("compositor.radix_factors", {}, 1, 1 << 20))
     c.compositor.radixFactors.push_back(static_cast<int>(k));
   c.compositor.compress = r.boolean("compositor.compress", true);
+  c.compositor.sharedMemory = r.boolean("compositor.shared_memory", true);
   c.ao = readAo(r);
   c.fog = readFog(r);
 

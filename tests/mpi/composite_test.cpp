@@ -15,6 +15,7 @@
 #include <numeric>
 #include <random>
 
+#include "compositor/frame_memory.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/strategy.hpp"
 #include "mpi/errors.hpp"
@@ -136,9 +137,88 @@ double ulps(ChannelType t, float a, float b) {
   return std::abs(a - b) / ulp;
 }
 
-TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
-  const mpi::Communicator comm = mpi::Communicator::world();
+// One case: every rank composites its fragment (in memory from `source`, nullptr: the heap),
+// checks its band and the root the gathered frame against the serial composite. Returns the stats.
+CompositeStats checkCase(const mpi::Communicator& comm, const std::string& label,
+                         const CompositeSettings& settings, Operator op, bool half, int w, int h,
+                         Case kase, unsigned seed, BufferSource* source, double& worstHalfOver) {
   const int P = comm.size();
+  // A random front-to-back order for over (the same on every rank); rank order otherwise.
+  std::vector<int> order(P);
+  std::iota(order.begin(), order.end(), 0);
+  if (op == Operator::kOver) std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+  const Fragment mine = makeFragment(op, half, kase, comm.rank(), w, h, seed);
+  const Composited got = composite(comm, copiedInto(mine, source), op,
+                                   op == Operator::kOver ? order : std::vector<int>{}, settings);
+
+  // The serial composite, folded front to back — in float for over and sum on half channels and
+  // rounded once at the end, as the strategies do.
+  const PixelLayout given = mine.layout();
+  std::vector<std::string> names;
+  for (const Channel& c : given.channels()) names.push_back(c.name);
+  const PixelLayout wide =
+      op == Operator::kDepthNearest || !half ? given : PixelLayout::floats(names);
+  Fragment serial = converted(makeFragment(op, half, kase, order[0], w, h, seed), wide);
+  for (int i = 1; i < P; ++i) {
+    const Fragment back = converted(makeFragment(op, half, kase, order[i], w, h, seed), wide);
+    compositeBehind(op, wide, serial.bytes().data(), back.bytes().data(), serial.pixelCount());
+  }
+  serial = converted(serial, given);
+  const PixelLayout& L = serial.layout();
+  const Plan plan = planComposite(P, settings, mine.pixelCount() * L.pixelBytes());
+  int treeOps = plan.fold > 0 ? 1 : 0;
+  for (int k : plan.factors) treeOps += k - 1;
+  Tally tally;
+  auto compare = [&](const Fragment& f, int y0) {
+    for (int y = 0; y < f.height(); ++y)
+      for (int x = 0; x < f.width(); ++x)
+        for (int c = 0; c < L.count(); ++c) {
+          const float a = f.get(x, y, c), b = serial.get(x, y0 + y, c);
+          const ChannelType type = L.channels()[c].type;
+          const bool exact =
+              std::memcmp(f.pixel(x, y) + L.offset(c), serial.pixel(x, y0 + y) + L.offset(c),
+                          type == ChannelType::kFloat32 ? 4 : 2) == 0;
+          ++tally.checked;
+          if (exact) continue;
+          const double units = ulps(type, a, b);
+          tally.worstUlps = std::max(tally.worstUlps, units);
+          tally.worstAbs = std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
+          // Dyadic values and depth: exact. Arbitrary values under over and sum: half is
+          // composited in float and rounded once, so the two results are the same composite
+          // rounded to neighbouring halves at worst (one step). Float rounds at each of the
+          // P − 1 serial and the tree's operations. Sum adds non-negative terms: each rounding
+          // errs by 2^-24 of the result. Over's colour and alpha stay in [0, 1], but 1 − α
+          // cancels when α is near 1, so its error is absolute: an operation f + b·(1 − α_f)
+          // adds at most 2^-24 each for the product, the sum and α_f's own error carried into
+          // 1 − α_f, and 2^-24 slack — 4·2^-24 per operation on either side.
+          bool allowed = false;
+          if (kase == Case::kArbitrary && op != Operator::kDepthNearest) {
+            const double ops = P - 1 + treeOps, u = std::ldexp(1.0, -24);
+            if (type == ChannelType::kFloat16)
+              allowed = units <= 1.0;
+            else if (op == Operator::kSum)
+              allowed = std::abs(a - b) <= ops * u * std::max(std::abs(a), std::abs(b));
+            else
+              allowed = std::abs(a - b) <= 4.0 * ops * u;
+          }
+          if (!allowed) ++tally.mismatched;
+        }
+  };
+  EXPECT_EQ(got.owned.width, w);
+  compare(got.pixels, got.owned.y);
+  const Fragment frame = gatherComposite(comm, got, w, h, 0);
+  if (comm.rank() == 0) compare(frame, 0);
+  EXPECT_EQ(tally.mismatched, 0u) << label << " / " << operatorName(op)
+                                  << (half ? " half" : " float") << " / " << w << "x" << h
+                                  << (settings.compress ? " compressed" : " raw") << " / "
+                                  << caseName(kase) << " on " << P << " ranks (" << got.stats.plan
+                                  << "): worst " << tally.worstUlps << " ulps, " << tally.worstAbs
+                                  << " absolute";
+  if (op == Operator::kOver && half) worstHalfOver = std::max(worstHalfOver, tally.worstUlps);
+  return got.stats;
+}
+
+std::vector<std::pair<std::string, CompositeSettings>> strategiesFor(int P) {
   std::vector<std::pair<std::string, CompositeSettings>> strategies = {
       {"auto", {Strategy::kAuto, {}, true}},
       {"direct-send", {Strategy::kDirectSend, {}, true}},
@@ -146,6 +226,12 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
       {"radix-k", {Strategy::kRadixK, {}, true}}};
   if (P == 8) strategies.push_back({"radix-k 2x4", {Strategy::kRadixK, {2, 4}, true}});
   if (P == 4) strategies.push_back({"radix-k 4", {Strategy::kRadixK, {4}, true}});
+  return strategies;
+}
+
+TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  const auto strategies = strategiesFor(comm.size());
   unsigned seed = 1;
   std::size_t runs = 0;
   double worstHalfOver = 0.0;
@@ -156,87 +242,10 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
           for (bool compress : {true, false})
             for (Case kase : {Case::kRandom, Case::kEmptyRanks, Case::kAllBackground,
                               Case::kAlternating, Case::kArbitrary, Case::kSparseRuns}) {
-              ++seed;
               CompositeSettings settings = base;
               settings.compress = compress;
-              // A random front-to-back order for over (the same on every rank); rank order
-              // otherwise.
-              std::vector<int> order(P);
-              std::iota(order.begin(), order.end(), 0);
-              if (op == Operator::kOver)
-                std::shuffle(order.begin(), order.end(), std::mt19937(seed));
-              const Fragment mine = makeFragment(op, half, kase, comm.rank(), w, h, seed);
-              const Composited got = composite(
-                  comm, mine, op, op == Operator::kOver ? order : std::vector<int>{}, settings);
-
-              // The serial composite, folded front to back — in float for over and sum on half
-              // channels and rounded once at the end, as the strategies do.
-              const PixelLayout given = mine.layout();
-              std::vector<std::string> names;
-              for (const Channel& c : given.channels()) names.push_back(c.name);
-              const PixelLayout wide =
-                  op == Operator::kDepthNearest || !half ? given : PixelLayout::floats(names);
-              Fragment serial = converted(makeFragment(op, half, kase, order[0], w, h, seed), wide);
-              for (int i = 1; i < P; ++i) {
-                const Fragment back =
-                    converted(makeFragment(op, half, kase, order[i], w, h, seed), wide);
-                compositeBehind(op, wide, serial.bytes().data(), back.bytes().data(),
-                                serial.pixelCount());
-              }
-              serial = converted(serial, given);
-              const PixelLayout& L = serial.layout();
-              const Plan plan = planComposite(P, settings, mine.pixelCount() * L.pixelBytes());
-              int treeOps = plan.fold > 0 ? 1 : 0;
-              for (int k : plan.factors) treeOps += k - 1;
-              Tally tally;
-              auto compare = [&](const Fragment& f, int y0) {
-                for (int y = 0; y < f.height(); ++y)
-                  for (int x = 0; x < f.width(); ++x)
-                    for (int c = 0; c < L.count(); ++c) {
-                      const float a = f.get(x, y, c), b = serial.get(x, y0 + y, c);
-                      const ChannelType type = L.channels()[c].type;
-                      const bool exact = std::memcmp(f.pixel(x, y) + L.offset(c),
-                                                     serial.pixel(x, y0 + y) + L.offset(c),
-                                                     type == ChannelType::kFloat32 ? 4 : 2) == 0;
-                      ++tally.checked;
-                      if (exact) continue;
-                      const double units = ulps(type, a, b);
-                      tally.worstUlps = std::max(tally.worstUlps, units);
-                      tally.worstAbs =
-                          std::max(tally.worstAbs, static_cast<double>(std::abs(a - b)));
-                      // Dyadic values and depth: exact. Arbitrary values under over and sum:
-                      // half is composited in float and rounded once, so the two results are
-                      // the same composite rounded to neighbouring halves at worst (one step).
-                      // Float rounds at each of the P − 1 serial and the tree's operations.
-                      // Sum adds non-negative terms: each rounding errs by 2^-24 of the result.
-                      // Over's colour and alpha stay in [0, 1], but 1 − α cancels when α is near
-                      // 1, so its error is absolute: an operation f + b·(1 − α_f) adds at most
-                      // 2^-24 each for the product, the sum and α_f's own error carried into
-                      // 1 − α_f, and 2^-24 slack — 4·2^-24 per operation on either side.
-                      bool allowed = false;
-                      if (kase == Case::kArbitrary && op != Operator::kDepthNearest) {
-                        const double ops = P - 1 + treeOps, u = std::ldexp(1.0, -24);
-                        if (type == ChannelType::kFloat16)
-                          allowed = units <= 1.0;
-                        else if (op == Operator::kSum)
-                          allowed = std::abs(a - b) <= ops * u * std::max(std::abs(a), std::abs(b));
-                        else
-                          allowed = std::abs(a - b) <= 4.0 * ops * u;
-                      }
-                      if (!allowed) ++tally.mismatched;
-                    }
-              };
-              EXPECT_EQ(got.owned.width, w);
-              compare(got.pixels, got.owned.y);
-              const Fragment frame = gatherComposite(comm, got, w, h, 0);
-              if (comm.rank() == 0) compare(frame, 0);
-              EXPECT_EQ(tally.mismatched, 0u)
-                  << label << " / " << operatorName(op) << (half ? " half" : " float") << " / " << w
-                  << "x" << h << (compress ? " compressed" : " raw") << " / " << caseName(kase)
-                  << " on " << P << " ranks (" << got.stats.plan << "): worst " << tally.worstUlps
-                  << " ulps, " << tally.worstAbs << " absolute";
-              if (op == Operator::kOver && half)
-                worstHalfOver = std::max(worstHalfOver, tally.worstUlps);
+              (void)checkCase(comm, label, settings, op, half, w, h, kase, ++seed, nullptr,
+                              worstHalfOver);
               ++runs;
             }
   // Owned bands cover the frame exactly once across ranks (checked by the gather) — and the
@@ -244,6 +253,57 @@ TEST(Composite, EveryStrategyOperatorSizeAndCaseMatchesTheSerialComposite) {
   EXPECT_EQ(runs, strategies.size() * 3 * 2 * 3 * 2 * 6);
   if (comm.rank() == 0)
     std::printf("worst |tree - serial| for over in half: %g steps of half\n", worstHalfOver);
+}
+
+// Fragments in the node's shared memory: partners on the node read each other's rows in place.
+// Three placements — every rank on one node; nodes of two ranks (the others reached by MPI); odd
+// ranks' fragments on the heap (pairs with them go by MPI) — give the serial composite as above,
+// the reads happen where they can (and only there), and every buffer goes back to the memory.
+TEST(Composite, FragmentsInSharedMemoryAreReadInPlaceAndMatchTheSerialComposite) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  const int P = comm.size(), me = comm.rank();
+  const auto strategies = strategiesFor(P);
+  const std::size_t bytes = 4 * 257 * 129 * 24;  // a fragment, its float copy and the result
+  unsigned seed = 100000;
+  double worstHalfOver = 0.0;
+  for (const char* placement : {"one node", "nodes of two", "odd ranks on the heap"}) {
+    const bool pairs = std::strcmp(placement, "nodes of two") == 0;
+    const bool oddOnHeap = std::strcmp(placement, "odd ranks on the heap") == 0;
+    FrameMemory memory(comm, bytes, pairs ? me / 2 : -1);
+    BufferSource* source = oddOnHeap && me % 2 == 1 ? nullptr : &memory;
+    // Whether this rank may read in place from some rank, and how many bytes it sent in all.
+    const bool canRead =
+        P > 1 && source != nullptr && !(pairs && (me ^ 1) >= P) && !(oddOnHeap && P < 3);
+    std::uint64_t read = 0, rawSent = 0, rawBytes = 0;
+    for (const auto& [label, base] : strategies)
+      for (Operator op : {Operator::kDepthNearest, Operator::kOver, Operator::kSum})
+        for (bool half : {false, true})
+          for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}})
+            for (bool compress : {true, false})
+              for (Case kase : {Case::kRandom, Case::kEmptyRanks, Case::kArbitrary}) {
+                CompositeSettings settings = base;
+                settings.compress = compress;
+                const CompositeStats stats =
+                    checkCase(comm, std::string(placement) + " / " + label, settings, op, half, w,
+                              h, kase, ++seed, source, worstHalfOver);
+                read += stats.bytesReadInPlace;
+                if (!compress && kase == Case::kRandom && w == 257) {
+                  rawSent += stats.bytesSent;
+                  rawBytes += static_cast<std::size_t>(w) * h * layoutFor(op, half).pixelBytes();
+                }
+                EXPECT_EQ(memory.inUse(), 0u) << placement << ": a buffer was not given back";
+              }
+    if (canRead) {
+      EXPECT_GT(read, 0u) << placement << ": rank " << me << " read nothing in place";
+    } else {
+      EXPECT_EQ(read, 0u) << placement << ": rank " << me << " has no partner to read in place";
+    }
+    // On one node no pixel goes by message: what a rank sends is headers (tens of bytes a
+    // partner) against the image's bytes.
+    if (std::strcmp(placement, "one node") == 0 && P > 1) {
+      EXPECT_LT(rawSent * 100, rawBytes) << "rank " << me << " sent " << rawSent << " bytes";
+    }
+  }
 }
 
 TEST(Composite, CompressionSendsLessOnSparseImages) {

@@ -9,9 +9,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "compositor/frame_memory.hpp"
 #include "node/brick_frame.hpp"
 #include "node/bricks.hpp"
 #include "node/frame.hpp"
@@ -161,42 +163,59 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
     if (std::string(method) == "importance")
       strategies = {compositor::Strategy::kBinarySwap, compositor::Strategy::kRadixK,
                     compositor::Strategy::kDirectSend};
+    // Fragments on the heap (pieces by message) and in the node's shared memory (read in place).
     for (int n = 2; n <= world.size(); ++n) {
-      for (auto strategy : strategies) {
-        const mpi::Communicator comm = testing::firstRanks(world, n);
-        if (!comm.valid()) continue;
-        Config c = config;
-        c.compositor.strategy = strategy;
-        const mpi::KdTree tree = brickTree(scene, n);
-        const Scene brick = brickScene(scene, tree, comm.rank());
-        EXPECT_LT(brick.triangleCount(), scene.triangleCount());
-        Renderer renderer(c, brick, scene.bounds);
-        const FrameResult frame = renderBrickFrame(comm, renderer, c, tree);
-        if (comm.rank() != 0) continue;
-        std::size_t differing = 0, ties = 0;
-        for (int y = 0; y < reference.height(); ++y)
-          for (int x = 0; x < reference.width(); ++x) {
-            bool same = true;
-            for (int ch = 0; ch < reference.channelCount(); ++ch) {
-              const float a = frame.image.at(x, y, ch), b = reference.at(x, y, ch);
-              same &= std::memcmp(&a, &b, sizeof(float)) == 0;
-            }
-            if (same) continue;
-            ++differing;
-            const float a = frame.image.at(x, y, 4), b = reference.at(x, y, 4);
-            if (std::abs(a - b) <= 1e-5f * std::max(a, b)) ++ties;
+      for (auto strategy : strategies)
+        for (bool shared : {false, true}) {
+          const mpi::Communicator comm = testing::firstRanks(world, n);
+          if (!comm.valid()) continue;
+          Config c = config;
+          c.compositor.strategy = strategy;
+          const mpi::KdTree tree = brickTree(scene, n);
+          const Scene brick = brickScene(scene, tree, comm.rank());
+          EXPECT_LT(brick.triangleCount(), scene.triangleCount());
+          Renderer renderer(c, brick, scene.bounds);
+          std::unique_ptr<compositor::FrameMemory> memory;
+          if (shared)
+            memory = std::make_unique<compositor::FrameMemory>(
+                comm, static_cast<std::size_t>(c.image.width) * c.image.height *
+                              gbufferLayout().pixelBytes() +
+                          64);
+          renderer.setFragmentMemory(memory.get());
+          const FrameResult frame = renderBrickFrame(comm, renderer, c, tree);
+          const std::uint64_t read =
+              comm.allreduce(frame.compositeBytesReadInPlace, mpi::ReduceOp::kSum);
+          if (shared) {
+            EXPECT_GT(read, 0u);
+          } else {
+            EXPECT_EQ(read, 0u);
           }
-        const std::string label = std::string(method) + ", " + std::to_string(n) + " ranks, " +
-                                  compositor::strategyName(strategy);
-        if (differing != 0)
-          writeMismatch("brick_invariance_" + std::string(method) + "_n" + std::to_string(n) + "_" +
-                            compositor::strategyName(strategy),
-                        reference, frame.image);
-        EXPECT_EQ(ties, 0u) << label << ": depth ties between bricks";
-        EXPECT_EQ(differing, 0u) << label << ": pixels that differ from 1 rank";
-        std::printf("bricks, %s: %zu pixels differ from 1 rank (%s), %zu depth ties\n",
-                    label.c_str(), differing, frame.compositePlan.c_str(), ties);
-      }
+          if (comm.rank() != 0) continue;
+          std::size_t differing = 0, ties = 0;
+          for (int y = 0; y < reference.height(); ++y)
+            for (int x = 0; x < reference.width(); ++x) {
+              bool same = true;
+              for (int ch = 0; ch < reference.channelCount(); ++ch) {
+                const float a = frame.image.at(x, y, ch), b = reference.at(x, y, ch);
+                same &= std::memcmp(&a, &b, sizeof(float)) == 0;
+              }
+              if (same) continue;
+              ++differing;
+              const float a = frame.image.at(x, y, 4), b = reference.at(x, y, 4);
+              if (std::abs(a - b) <= 1e-5f * std::max(a, b)) ++ties;
+            }
+          const std::string label = std::string(method) + ", " + std::to_string(n) + " ranks, " +
+                                    compositor::strategyName(strategy) +
+                                    (shared ? ", shared memory" : ", heap");
+          if (differing != 0)
+            writeMismatch("brick_invariance_" + std::string(method) + "_n" + std::to_string(n) +
+                              "_" + compositor::strategyName(strategy) + (shared ? "_shared" : ""),
+                          reference, frame.image);
+          EXPECT_EQ(ties, 0u) << label << ": depth ties between bricks";
+          EXPECT_EQ(differing, 0u) << label << ": pixels that differ from 1 rank";
+          std::printf("bricks, %s: %zu pixels differ from 1 rank (%s), %zu depth ties\n",
+                      label.c_str(), differing, frame.compositePlan.c_str(), ties);
+        }
     }
   }
 }
@@ -225,6 +244,7 @@ TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
   Scene scene = buildScene(config);
   const VolumeExtent extent = volumeExtent(config.volume);
   scene.bounds.extend(extent.bounds);
+  // At 3 ranks the fragments are in the node's shared memory (read in place), at 2 on the heap.
   auto render = [&](const mpi::Communicator& comm) {
     const mpi::KdTree tree = brickTree(scene, comm.size(), &extent.bounds);
     const Scene brick = brickScene(scene, tree, comm.rank());
@@ -235,7 +255,18 @@ TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
         comm.allreduce(volume.traced.hi.x > volume.traced.lo.x ? 1 : 0, mpi::ReduceOp::kSum);
     EXPECT_EQ(tracing, comm.size());
     Renderer renderer(config, brick, scene.bounds, &volume);
-    return renderBrickFrame(comm, renderer, config, tree).image;
+    std::unique_ptr<compositor::FrameMemory> memory;
+    if (comm.size() == 3)
+      memory = std::make_unique<compositor::FrameMemory>(
+          comm, static_cast<std::size_t>(config.image.width) * config.image.height *
+                        (gbufferLayout().pixelBytes() + volumeLayout().pixelBytes()) +
+                    128);
+    renderer.setFragmentMemory(memory.get());
+    const FrameResult frame = renderBrickFrame(comm, renderer, config, tree);
+    if (comm.size() == 3) {
+      EXPECT_GT(comm.allreduce(frame.compositeBytesReadInPlace, mpi::ReduceOp::kSum), 0u);
+    }
+    return frame.image;
   };
   compositor::Image reference;
   {
