@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <exception>
 #include <vector>
 
@@ -53,6 +54,11 @@ SharedWindow::SharedWindow(const Communicator& comm, std::size_t bytes, int node
   MPI_Group_translate_ranks(commGroup, P, all.data(), nodeGroup, inNode.data());
   MPI_Group_free(&commGroup);
   MPI_Group_free(&nodeGroup);
+  // Each rank's size as asked for (the query gives it rounded up to whole pages).
+  std::vector<std::uint64_t> sizes(P);
+  const std::uint64_t asked = bytes;
+  detail::check(MPI_Allgather(&asked, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, c),
+                "MPI_Allgather");
   s.segments.assign(P, {});
   for (int r = 0; r < P; ++r) {
     if (inNode[r] == MPI_UNDEFINED) continue;
@@ -61,7 +67,9 @@ SharedWindow::SharedWindow(const Communicator& comm, std::size_t bytes, int node
     void* at = nullptr;
     detail::check(MPI_Win_shared_query(s.window, inNode[r], &size, &unit, &at),
                   "MPI_Win_shared_query");
-    s.segments[r] = {static_cast<const std::byte*>(at), static_cast<std::size_t>(size)};
+    if (static_cast<std::uint64_t>(size) < sizes[r])
+      throw InternalError("MPI_Win_shared_query: a segment smaller than asked for");
+    s.segments[r] = {static_cast<const std::byte*>(at), static_cast<std::size_t>(sizes[r])};
   }
   // Every rank learns every rank's node: the smallest comm rank on it.
   int first = P;

@@ -49,6 +49,7 @@ add_executable(mpi_tests
   mpi/block_interleave_test.cpp
   mpi/composite_test.cpp
   mpi/error_policy_test.cpp
+  mpi/frame_memory_test.cpp
   mpi/gather_test.cpp
   mpi/frame_invariance_test.cpp)
 target_link_libraries(mpi_tests PRIVATE clusterlight_node GTest::gtest Imath::Imath clusterlight_warnings)
@@ -64,6 +65,7 @@ foreach(n 1 2 3 4)
   clusterlight_mpi_test(mpi.error_policy.n${n} ${n} "ErrorPolicy.*" 60)
   clusterlight_mpi_test(mpi.gather.n${n} ${n} "Gather.*" 60)
   clusterlight_mpi_test(mpi.block_interleave.n${n} ${n} "BlockInterleave.*" 60)
+  clusterlight_mpi_test(mpi.frame_memory.n${n} ${n} "SharedWindow.*:FrameMemory.*" 60)
 endforeach()
 foreach(n 1 2 3 4 5 7 8)
   clusterlight_mpi_test(mpi.composite.n${n} ${n} "Composite.*" 300)
