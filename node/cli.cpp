@@ -226,7 +226,14 @@ int runRender(const mpi::Communicator& world, Options options) {
       const std::size_t bytes =
           pixels * (gbufferLayout().pixelBytes() + (volume ? volumeLayout().pixelBytes() : 0)) +
           2 * 64;
-      fragmentMemory = std::make_unique<compositor::FrameMemory>(world, bytes);
+      try {
+        fragmentMemory = std::make_unique<compositor::FrameMemory>(world, bytes);
+      } catch (const std::exception& e) {
+        throw InternalError(fmt::format(
+            "compositor.shared_memory: {:.1f} MB of node shared memory a rank could not be "
+            "allocated ({}); set compositor.shared_memory = false to composite by messages only",
+            bytes / 1e6, e.what()));
+      }
       renderer->setFragmentMemory(fragmentMemory.get());
     });
   // Tile mode's medium: ranks take its chunks as they become free (mpi/work_counter).

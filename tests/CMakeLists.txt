@@ -192,6 +192,11 @@ clusterlight_cli_test(cli.render_bricks_without_volume_parts.n7 RANKS 7 EXPECT_E
        -o ${CLI_OUT}/bricks_n7.exr
   EXPECT_STDERR "volume: 1 voxels in this rank's block .1×1×1."
   FILES ${CLI_OUT}/bricks_n7.exr ${CLI_OUT}/bricks_n7.png)
+add_test(NAME cli.render_bricks.n4_reads_in_place
+         COMMAND ${CMAKE_COMMAND} -DSTATS=${CLI_OUT}/bricks_n4.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/stats_in_place.cmake)
+set_tests_properties(cli.render_bricks.n4_reads_in_place PROPERTIES
+                     FIXTURES_REQUIRED render_bricks_n4 TIMEOUT 30)
 add_test(NAME cli.render_bricks.4_vs_1_rank
          COMMAND exr_equal ${CLI_OUT}/surfaces_n1.exr ${CLI_OUT}/bricks_n4.exr)
 set_tests_properties(cli.render_bricks.4_vs_1_rank PROPERTIES

@@ -1,0 +1,20 @@
+# Brick mode on one node: the stats JSON (STATS) says every rank read its partners' pieces in
+# place (compositor.bytes_read_in_place > 0 on each rank), and sent fewer bytes compositing than it
+# read (only headers go by message).
+file(READ "${STATS}" json)
+string(JSON ranks LENGTH "${json}" per_rank)
+if(ranks LESS 2)
+  message(FATAL_ERROR "${STATS}: ${ranks} rank(s); the check needs 2 or more")
+endif()
+math(EXPR last "${ranks} - 1")
+foreach(r RANGE ${last})
+  string(JSON read GET "${json}" per_rank ${r} compositor bytes_read_in_place)
+  string(JSON sent GET "${json}" per_rank ${r} compositor bytes_sent)
+  if(NOT read GREATER 0)
+    message(FATAL_ERROR "${STATS}: rank ${r} read ${read} bytes in place")
+  endif()
+  if(NOT sent LESS read)
+    message(FATAL_ERROR "${STATS}: rank ${r} sent ${sent} bytes compositing, read ${read} in place")
+  endif()
+  message(STATUS "rank ${r}: ${read} bytes read in place, ${sent} sent")
+endforeach()
