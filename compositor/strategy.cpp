@@ -431,7 +431,6 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
           sendRows.push_back(partRows(band.y0, band.y1, k, j));
         }
         const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
-        const std::size_t pixels = static_cast<std::size_t>(m1 - m0) * W;
         const auto got =
             exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
         // Fold the k contributions of my piece in front-to-back (digit) order, into storage
@@ -452,19 +451,33 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
         }
         // got[] and lastRaw[] hold the contributions of every digit but mine, in digit order.
         auto index = [&](int j) { return static_cast<std::size_t>(j < digit ? j : j - 1); };
-        // Behind the result's own piece, in order; then in front of it, nearest last.
-        for (int j = at + 1; j < k; ++j) {
-          if (j == digit)
-            compositeBehind(op, layout, acc, myRows, pixels);
-          else
-            foldPiece(false, acc, m0, m1, got[index(j)], index(j));
-        }
-        for (int j = at - 1; j >= 0; --j) {
-          if (j == digit)
-            compositeInFront(op, layout, acc, myRows, pixels);
-          else
-            foldPiece(true, acc, m0, m1, got[index(j)], index(j));
-        }
+        // Behind the result's own piece, in order; then in front of it, nearest last — rows
+        // [b0, b1) of every contribution at a time.
+        auto foldRows = [&](int b0, int b1) {
+          const std::size_t skip = static_cast<std::size_t>(b0 - m0) * rowBytes;
+          const std::size_t count = static_cast<std::size_t>(b1 - b0) * W;
+          for (int j = at + 1; j < k; ++j) {
+            if (j == digit)
+              compositeBehind(op, layout, acc + skip, myRows + skip, count);
+            else
+              foldPiece(false, acc + skip, b0, b1, got[index(j)].subspan(skip), index(j));
+          }
+          for (int j = at - 1; j >= 0; --j) {
+            if (j == digit)
+              compositeInFront(op, layout, acc + skip, myRows + skip, count);
+            else
+              foldPiece(true, acc + skip, b0, b1, got[index(j)].subspan(skip), index(j));
+          }
+        };
+        // With three or more contributions of raw rows, in blocks of about 256 KB that stay in
+        // cache from one contribution to the next (the result is read and written once per
+        // block, not once per contribution); encoded pieces are folded whole.
+        const bool allRaw = std::all_of(lastRaw.begin(), lastRaw.end(), [](char c) { return c; });
+        const int blockRows =
+            k > 2 && allRaw ? std::max(1, static_cast<int>((std::size_t{256} << 10) /
+                                                           std::max<std::size_t>(rowBytes, 1)))
+                            : std::max(m1 - m0, 1);
+        for (int b0 = m0; b0 < m1; b0 += blockRows) foldRows(b0, std::min(m1, b0 + blockRows));
         doneReading(partners, tag);
         // The band's active rectangle: the bounding box of every contribution's.
         Region box = activeIn(band, m0, m1);

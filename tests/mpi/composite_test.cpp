@@ -306,6 +306,29 @@ TEST(Composite, FragmentsInSharedMemoryAreReadInPlaceAndMatchTheSerialComposite)
   }
 }
 
+// Rounds of three or more raw contributions are folded in blocks of rows that stay in cache;
+// at 1023 × 120 a piece spans several blocks (of 256 KB: 10 rows of 24-byte pixels), and the
+// partial last block and the active rectangles' clipping must still give the serial composite.
+TEST(Composite, LargePiecesFoldedInBlocksMatchTheSerialComposite) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  const int P = comm.size();
+  if (P < 3) GTEST_SKIP() << "blocks are used from three contributions a round";
+  FrameMemory memory(comm, 3 * 1023 * 120 * 24);
+  unsigned seed = 500000;
+  double worstHalfOver = 0.0;
+  for (BufferSource* source :
+       {static_cast<BufferSource*>(nullptr), static_cast<BufferSource*>(&memory)})
+    for (Strategy strategy : {Strategy::kDirectSend, Strategy::kRadixK})
+      for (Operator op : {Operator::kDepthNearest, Operator::kOver, Operator::kSum})
+        for (bool half : {false, true})
+          for (Case kase : {Case::kRandom, Case::kArbitrary}) {
+            // Raw (compression would encode the random case's runs and fold it whole).
+            const CompositeSettings settings{strategy, {P}, false};
+            (void)checkCase(comm, source ? "shared" : "heap", settings, op, half, 1023, 120, kase,
+                            ++seed, source, worstHalfOver);
+          }
+}
+
 TEST(Composite, CompressionSendsLessOnSparseImages) {
   const mpi::Communicator comm = mpi::Communicator::world();
   if (comm.size() < 2) GTEST_SKIP() << "needs 2 ranks";
