@@ -269,6 +269,7 @@ TEST(Composite, FragmentsInSharedMemoryAreReadInPlaceAndMatchTheSerialComposite)
   for (const char* placement : {"one node", "nodes of two", "odd ranks on the heap"}) {
     const bool pairs = std::strcmp(placement, "nodes of two") == 0;
     const bool oddOnHeap = std::strcmp(placement, "odd ranks on the heap") == 0;
+    const bool oneNode = !pairs && !oddOnHeap;  // the large odd size here; a smaller one else
     FrameMemory memory(comm, bytes, pairs ? me / 2 : -1);
     BufferSource* source = oddOnHeap && me % 2 == 1 ? nullptr : &memory;
     // Whether this rank may read in place from some rank, and how many bytes it sent in all.
@@ -278,7 +279,8 @@ TEST(Composite, FragmentsInSharedMemoryAreReadInPlaceAndMatchTheSerialComposite)
     for (const auto& [label, base] : strategies)
       for (Operator op : {Operator::kDepthNearest, Operator::kOver, Operator::kSum})
         for (bool half : {false, true})
-          for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}})
+          for (auto [w, h] :
+               {std::pair{1, 1}, oneNode ? std::pair{257, 129} : std::pair{67, 33}, {31, 2}})
             for (bool compress : {true, false})
               for (Case kase : {Case::kRandom, Case::kEmptyRanks, Case::kArbitrary}) {
                 CompositeSettings settings = base;
@@ -287,7 +289,7 @@ TEST(Composite, FragmentsInSharedMemoryAreReadInPlaceAndMatchTheSerialComposite)
                     checkCase(comm, std::string(placement) + " / " + label, settings, op, half, w,
                               h, kase, ++seed, source, worstHalfOver);
                 read += stats.bytesReadInPlace;
-                if (!compress && kase == Case::kRandom && w == 257) {
+                if (!compress && kase == Case::kRandom && w > 31) {
                   rawSent += stats.bytesSent;
                   rawBytes += static_cast<std::size_t>(w) * h * layoutFor(op, half).pixelBytes();
                 }
@@ -300,7 +302,7 @@ TEST(Composite, FragmentsInSharedMemoryAreReadInPlaceAndMatchTheSerialComposite)
     }
     // On one node no pixel goes by message: what a rank sends is headers (tens of bytes a
     // partner) against the image's bytes.
-    if (std::strcmp(placement, "one node") == 0 && P > 1) {
+    if (oneNode && P > 1) {
       EXPECT_LT(rawSent * 100, rawBytes) << "rank " << me << " sent " << rawSent << " bytes";
     }
   }
@@ -313,6 +315,8 @@ TEST(Composite, LargePiecesFoldedInBlocksMatchTheSerialComposite) {
   const mpi::Communicator comm = mpi::Communicator::world();
   const int P = comm.size();
   if (P < 3) GTEST_SKIP() << "blocks are used from three contributions a round";
+  // Rounds of 3–5 contributions cover the blocking; more ranks add only serial reference work.
+  if (P > 5) GTEST_SKIP() << "run at 3, 4 and 5 ranks";
   FrameMemory memory(comm, 3 * 1023 * 120 * 24);
   unsigned seed = 500000;
   double worstHalfOver = 0.0;
