@@ -263,7 +263,13 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   // whether it was read in place (from a node partner's memory); the buffers of those received.
   std::vector<Region> lastActive;
   std::vector<char> lastRaw, lastInPlace;
-  bool lastHeaders = false;  // every piece of the last exchange came with its header
+  // Whether piece j of an exchange goes with a header, and whether every piece of the last one did.
+  auto withHeader = [&](std::size_t j) { return settings.compress || lastInPlace[j] != 0; };
+  auto lastHeaders = [&] {
+    for (std::size_t j = 0; j < lastInPlace.size(); ++j)
+      if (!withHeader(j)) return false;
+    return true;
+  };
   std::vector<ByteBuffer> received;
   // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j), each piece with
   // its header when compressed or read in place. Returns the pieces (in `received` or in the
@@ -303,7 +309,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
     mpi::RequestSet headers(comm);
     bool anyHeader = false;
     for (std::size_t j = 0; j < n; ++j) {
-      if (!settings.compress && !lastInPlace[j]) continue;
+      if (!withHeader(j)) continue;
       anyHeader = true;
       const auto [r0, r1] = sendRows[j];
       const Region a = activeIn(band, r0, r1);
@@ -316,11 +322,9 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
       headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
     }
     if (anyHeader) headers.waitAll();
-    lastHeaders = settings.compress || std::all_of(lastInPlace.begin(), lastInPlace.end(),
-                                                   [](char c) { return c != 0; });
     if (anyInPlace) memory->window().sync();  // the partners' stores, now visible here
     for (std::size_t j = 0; j < n; ++j) {
-      if (!settings.compress && !lastInPlace[j]) continue;
+      if (!withHeader(j)) continue;
       sizes[j] = theirs[j].bytes;
       lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
       lastRaw[j] = theirs[j].raw != 0 ? 1 : 0;
@@ -403,7 +407,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
         auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
         foldPiece(false, band.data, 0, H, got[0], 0);
         doneReading({rankAt[v + 1]}, tag);
-        band.active = lastHeaders ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
+        band.active = lastHeaders() ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
         w = v / 2;
       }
     } else {
@@ -483,7 +487,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
         Region box = activeIn(band, m0, m1);
         if (!box.empty()) box.y += m0;
         for (const Region& r : lastActive) box = boundingBox(box, r);
-        next.active = lastHeaders ? box : Region{0, m0, W, m1 - m0};
+        next.active = lastHeaders() ? box : Region{0, m0, W, m1 - m0};
         next.data = acc;
         band = std::move(next);
       }

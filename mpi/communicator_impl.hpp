@@ -5,6 +5,7 @@
 #include <atomic>
 #include <climits>
 #include <cstdint>
+#include <exception>
 #include <string>
 
 #include "mpi/communicator.hpp"
@@ -42,6 +43,18 @@ inline int toInt(std::size_t bytes, const char* call) {
     throw InternalError(std::string(call) + ": message of " + std::to_string(bytes) +
                         " bytes exceeds the MPI count limit");
   return static_cast<int>(bytes);
+}
+
+// Ends a window's passive epoch and frees it (collective), unless MPI is finalized or an exception
+// is unwinding (a rank's own failure, which ends the job: the other ranks may never come to the
+// free, so the window is left to the end of the process). Whether it was freed.
+inline bool endWindow(MPI_Win& window) {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (finalized || window == MPI_WIN_NULL || std::uncaught_exceptions() > 0) return false;
+  MPI_Win_unlock_all(window);
+  MPI_Win_free(&window);
+  return true;
 }
 
 }  // namespace detail

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <exception>
 #include <vector>
 
 #include "mpi/communicator_impl.hpp"
@@ -82,14 +81,7 @@ SharedWindow::SharedWindow(const Communicator& comm, std::size_t bytes, int node
 }
 
 SharedWindow::~SharedWindow() {
-  int finalized = 0;
-  MPI_Finalized(&finalized);
-  // Freeing is collective: while an exception unwinds (a rank's own failure, which ends the job)
-  // the other ranks may never come, so the window is left to the end of the process.
-  if (finalized || impl_->window == MPI_WIN_NULL || std::uncaught_exceptions() > 0) return;
-  MPI_Win_unlock_all(impl_->window);
-  MPI_Win_free(&impl_->window);
-  MPI_Comm_free(&impl_->node);
+  if (detail::endWindow(impl_->window)) MPI_Comm_free(&impl_->node);
 }
 
 const Communicator& SharedWindow::comm() const {

@@ -3,7 +3,6 @@
 #include <mpi.h>
 
 #include <cstdint>
-#include <exception>
 
 #include "mpi/communicator_impl.hpp"
 
@@ -30,13 +29,7 @@ WorkCounter::WorkCounter(const Communicator& comm) : impl_(new Impl) {
 }
 
 WorkCounter::~WorkCounter() {
-  int finalized = 0;
-  MPI_Finalized(&finalized);
-  // Freeing is collective: while an exception unwinds (a rank's own failure, which ends the job)
-  // the other ranks may never come, so the window is left to the end of the process.
-  if (finalized || impl_->window == MPI_WIN_NULL || std::uncaught_exceptions() > 0) return;
-  MPI_Win_unlock_all(impl_->window);
-  MPI_Win_free(&impl_->window);
+  (void)detail::endWindow(impl_->window);
 }
 
 int WorkCounter::next(int pieces) {

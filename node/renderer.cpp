@@ -254,11 +254,11 @@ compositor::Fragment Renderer::renderGBufferFragment() {
   bindConstants();
   const Region full{0, 0, width_, height_};
   gbuffer_.render(scene_, toGl(full));
-  return readGBuffer(full, fragmentMemory_);
+  return readGBuffer(full);
 }
 
-compositor::Fragment Renderer::readGBuffer(const Region& region, compositor::BufferSource* memory) {
-  compositor::Fragment out(region.width, region.height, gbufferLayout(), memory);
+compositor::Fragment Renderer::readGBuffer(const Region& region) {
+  compositor::Fragment out(region.width, region.height, gbufferLayout(), fragmentMemory_);
   const Region glRegion = toGl(region);
   const gl::ReadRequest requests[] = {{gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},

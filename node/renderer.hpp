@@ -130,9 +130,9 @@ class Renderer {
     return {region.x, height_ - region.y - region.height, region.width, region.height};
   }
   void bindConstants() const;
-  // `region` of the G-buffer textures as a fragment of gbufferLayout(), with its active bounds.
-  [[nodiscard]] compositor::Fragment readGBuffer(const Region& region,
-                                                 compositor::BufferSource* memory = nullptr);
+  // `region` of the G-buffer textures as a fragment of gbufferLayout(), with its active bounds
+  // (in the fragment memory, if set).
+  [[nodiscard]] compositor::Fragment readGBuffer(const Region& region);
   // The lighting pass's output for `region` beside `gbuffer`'s channels (its rows from
   // `firstRow` on), in frameChannels().
   [[nodiscard]] compositor::Image readShaded(const Region& region,
