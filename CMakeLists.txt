@@ -64,6 +64,8 @@ endif()
 
 include(cmake/embed_files.cmake)
 
+add_subdirectory(core)
+add_subdirectory(decomp)
 add_subdirectory(mpi)
 add_subdirectory(compositor)
 add_subdirectory(node)

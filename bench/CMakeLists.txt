@@ -1,17 +1,17 @@
 # Benchmarks print figures; they are not tests.
 add_executable(frame_bench frame_bench.cpp)
-target_link_libraries(frame_bench PRIVATE clusterlight_node clusterlight_warnings)
+target_link_libraries(frame_bench PRIVATE clusterlight_app clusterlight_warnings)
 
 add_executable(composite_bench composite_bench.cpp)
-target_link_libraries(composite_bench PRIVATE clusterlight_node clusterlight_warnings)
+target_link_libraries(composite_bench PRIVATE clusterlight_compositor clusterlight_warnings)
 
 add_executable(ao_quality ao_quality.cpp)
-target_link_libraries(ao_quality PRIVATE clusterlight_node OpenImageIO::OpenImageIO
+target_link_libraries(ao_quality PRIVATE clusterlight_app OpenImageIO::OpenImageIO
                                          clusterlight_warnings)
 target_compile_definitions(ao_quality PRIVATE CLUSTERLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(post post.cpp)
-target_link_libraries(post PRIVATE clusterlight_node clusterlight_warnings)
+target_link_libraries(post PRIVATE clusterlight_app clusterlight_warnings)
 
 add_executable(freepath freepath.cpp)
-target_link_libraries(freepath PRIVATE clusterlight_node clusterlight_warnings)
+target_link_libraries(freepath PRIVATE clusterlight_app clusterlight_warnings)

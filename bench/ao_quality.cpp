@@ -19,15 +19,15 @@
 #include <vector>
 
 #include "bench/measure.hpp"
+#include "core/host_memory.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
-#include "node/config_file.hpp"
+#include "node/app/config_file.hpp"
 #include "node/gl/egl_context.hpp"
-#include "node/memory.hpp"
 #include "node/reference/ao_reference.hpp"
 #include "node/reference/embree_scene.hpp"
 #include "node/reference/image_metrics.hpp"
-#include "node/renderer.hpp"
+#include "node/render/renderer.hpp"
 #include "node/scene/scene.hpp"
 
 namespace {
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
     for (const Setting& setting : kSettings)
       for (const char* method : methods) {
         Config c = base;
-        c.ao.method = aoMethodFromName(method);
+        c.ao.method = kAoMethods.parse(method);
         c.ao.interleave = setting.interleave;
         c.ao.blurRadius = setting.blur;
         // The method's own limit (N = 256): RMSE against it is the noise at N, the rest bias.
@@ -162,9 +162,9 @@ int main(int argc, char** argv) {
     for (const char* method : {"importance", "vao-slope"})
       for (const char* transfer : {"obscurance", "interreflection", "multibounce"}) {
         Config c = base;
-        c.ao.method = aoMethodFromName(method);
+        c.ao.method = kAoMethods.parse(method);
         c.ao.samples = 16;
-        c.ao.transfer = aoTransferFromName(transfer);
+        c.ao.transfer = kAoTransfers.parse(transfer);
         Renderer renderer(c, scene, scene.bounds);
         const compositor::Image image =
             renderer.render({0, 0, c.image.width, c.image.height}).image;

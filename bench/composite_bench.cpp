@@ -21,9 +21,9 @@
 #include "bench/measure.hpp"
 #include "compositor/frame_memory.hpp"
 #include "compositor/strategy.hpp"
+#include "core/host_memory.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
-#include "node/memory.hpp"
 
 namespace {
 

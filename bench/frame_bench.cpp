@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "bench/measure.hpp"
+#include "core/host_memory.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
-#include "node/frame.hpp"
+#include "node/config/config.hpp"
+#include "node/frame/tile_frame.hpp"
 #include "node/gl/egl_context.hpp"
-#include "node/memory.hpp"
 #include "node/scene/scene.hpp"
-#include "node/volume_data.hpp"
+#include "node/scene/volume_data.hpp"
 
 using cl::bench::median;
 using cl::bench::pointToPointSeconds;

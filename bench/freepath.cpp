@@ -22,7 +22,7 @@
 #include "node/gl/egl_context.hpp"
 #include "node/passes/freepath_probe.hpp"
 #include "node/scene/majorant_grid.hpp"
-#include "node/volume_data.hpp"
+#include "node/scene/volume_data.hpp"
 
 namespace {
 

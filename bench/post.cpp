@@ -21,12 +21,13 @@
 #include <vector>
 
 #include "bench/measure.hpp"
+#include "core/host_memory.hpp"
 #include "mpi/environment.hpp"
+#include "node/config/config.hpp"
 #include "node/gl/egl_context.hpp"
-#include "node/memory.hpp"
 #include "node/passes/post_pass.hpp"
 #include "node/reference/image_metrics.hpp"
-#include "node/renderer.hpp"
+#include "node/render/renderer.hpp"
 #include "node/scene/scene.hpp"
 
 namespace {

@@ -1,7 +1,6 @@
 # Image fragments, compositing operators and strategies, active-pixel encoding, gather. Links mpi
 # (through the communicator interface), never GL.
 add_library(clusterlight_compositor STATIC
-  block_interleave.cpp
   depth_select.cpp
   fragment.cpp
   frame_memory.cpp
@@ -10,6 +9,8 @@ add_library(clusterlight_compositor STATIC
   image.cpp
   operators.cpp
   pixel_layout.cpp
+  redistribute.cpp
   run_length.cpp
   strategy.cpp)
-target_link_libraries(clusterlight_compositor PUBLIC clusterlight_mpi PRIVATE Imath::Imath clusterlight_warnings)
+target_link_libraries(clusterlight_compositor PUBLIC clusterlight_core clusterlight_decomp clusterlight_mpi
+                                               PRIVATE Imath::Imath clusterlight_warnings)

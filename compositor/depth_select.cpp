@@ -4,7 +4,7 @@
 #include <cstring>
 #include <limits>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define CL_DEPTH_AVX2 1

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 
 namespace cl::compositor {
 

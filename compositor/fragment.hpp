@@ -7,7 +7,7 @@
 
 #include "compositor/byte_buffer.hpp"
 #include "compositor/pixel_layout.hpp"
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 
 namespace cl::compositor {
 

@@ -3,8 +3,8 @@
 #include <cstddef>
 
 #include "compositor/image.hpp"
+#include "core/region.hpp"
 #include "mpi/communicator.hpp"
-#include "mpi/region.hpp"
 
 namespace cl::compositor {
 

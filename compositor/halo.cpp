@@ -4,7 +4,7 @@
 #include <cstring>
 #include <vector>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 #include "mpi/requests.hpp"
 
 namespace cl::compositor {

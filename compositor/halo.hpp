@@ -4,8 +4,8 @@
 // ranks that own them — however thin their bands, several neighbours if need be.
 #include "compositor/fragment.hpp"
 #include "compositor/strategy.hpp"
+#include "core/region.hpp"
 #include "mpi/communicator.hpp"
-#include "mpi/region.hpp"
 
 namespace cl::compositor {
 

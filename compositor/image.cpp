@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 
 namespace cl::compositor {
 

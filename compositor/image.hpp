@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 
 namespace cl::compositor {
 

@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "compositor/depth_select.hpp"
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 
 namespace cl::compositor {
 

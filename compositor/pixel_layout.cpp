@@ -5,7 +5,7 @@
 #include <cstring>
 #include <limits>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 
 namespace cl::compositor {
 

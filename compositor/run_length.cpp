@@ -4,9 +4,9 @@
 #include <cstring>
 #include <limits>
 
-#include "mpi/check.hpp"
-#include "mpi/errors.hpp"
-#include "mpi/region.hpp"
+#include "core/check.hpp"
+#include "core/errors.hpp"
+#include "core/region.hpp"
 
 namespace cl::compositor {
 

@@ -10,7 +10,7 @@
 #include "compositor/frame_memory.hpp"
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 #include "mpi/requests.hpp"
 
 namespace cl::compositor {
@@ -48,7 +48,7 @@ std::vector<int> smallFactors(int n) {
 
 std::string describe(const Plan& p) {
   std::ostringstream s;
-  s << strategyName(p.strategy);
+  s << kStrategies.name(p.strategy);
   if (p.fold > 0) s << " fold " << p.fold << " +";
   s << ' ';
   for (std::size_t i = 0; i < p.factors.size(); ++i) s << (i ? "x" : "") << p.factors[i];
@@ -73,27 +73,6 @@ Region boundingBox(const Region& a, const Region& b) {
 }
 
 }  // namespace
-
-std::string strategyName(Strategy s) {
-  switch (s) {
-    case Strategy::kAuto:
-      return "auto";
-    case Strategy::kDirectSend:
-      return "direct-send";
-    case Strategy::kBinarySwap:
-      return "binary-swap";
-    case Strategy::kRadixK:
-      return "radix-k";
-  }
-  return "?";
-}
-
-Strategy strategyFromName(const std::string& name) {
-  for (Strategy s :
-       {Strategy::kAuto, Strategy::kDirectSend, Strategy::kBinarySwap, Strategy::kRadixK})
-    if (strategyName(s) == name) return s;
-  throw InternalError("unknown compositing strategy '" + name + "'");
-}
 
 double modelSeconds(const Plan& plan, std::size_t bytes) {
   constexpr double alpha = 50e-6, beta = 5e9, gamma = 0.5e-9;

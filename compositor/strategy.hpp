@@ -14,26 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "compositor/composite_settings.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
+#include "core/region.hpp"
 #include "mpi/communicator.hpp"
-#include "mpi/region.hpp"
 
 namespace cl::compositor {
-
-enum class Strategy { kAuto, kDirectSend, kBinarySwap, kRadixK };
-
-[[nodiscard]] std::string strategyName(Strategy s);
-[[nodiscard]] Strategy strategyFromName(const std::string& name);  // InternalError if unknown
-
-struct CompositeSettings {
-  Strategy strategy = Strategy::kAuto;
-  std::vector<int> radixFactors;  // radix-k; empty: factors of N of at most 8 (IceT's k = 8)
-  bool compress = true;           // active-pixel run-length encoding on the wire
-  // Brick mode: fragments in the node's shared memory, read in place by partners on the node
-  // (compositor/frame_memory.hpp); off: every piece moves by MPI messages.
-  bool sharedMemory = true;
-};
 
 // What a strategy does at a rank count: fold r ranks away, then one round per factor.
 struct Plan {

@@ -6,8 +6,8 @@
 #include <climits>
 #include <cstring>
 
+#include "core/errors.hpp"
 #include "mpi/communicator_impl.hpp"
-#include "mpi/errors.hpp"
 
 namespace cl::mpi {
 

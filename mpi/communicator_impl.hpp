@@ -8,8 +8,8 @@
 #include <exception>
 #include <string>
 
+#include "core/errors.hpp"
 #include "mpi/communicator.hpp"
-#include "mpi/errors.hpp"
 
 namespace cl::mpi {
 

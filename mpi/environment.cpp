@@ -2,7 +2,7 @@
 
 #include <mpi.h>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace cl::mpi {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <type_traits>
 
+#include "core/errors.hpp"
 #include "mpi/communicator.hpp"
-#include "mpi/errors.hpp"
 
 namespace cl::mpi {
 

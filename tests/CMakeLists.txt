@@ -10,6 +10,12 @@ set(CLUSTERLIGHT_TEST_ENV
     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
     LP_NUM_THREADS=1)
 
+# --- the tree's shape: folder layers without cycles, <mpi.h> only in mpi/, no GL in compositor/ -----
+add_executable(layers tools/layers.cpp)
+target_link_libraries(layers PRIVATE clusterlight_warnings)
+add_test(NAME layers COMMAND layers ${PROJECT_SOURCE_DIR})
+set_tests_properties(layers PROPERTIES TIMEOUT 60 LABELS "quick")
+
 # --- unit tests: no GL, no MPI -------------------------------------------------------------------
 add_executable(unit_tests
   unit/background_writer_test.cpp
@@ -24,7 +30,7 @@ add_executable(unit_tests
   unit/shader_source_test.cpp
   unit/tile_grid_test.cpp
   unit/volume_test.cpp)
-target_link_libraries(unit_tests PRIVATE clusterlight_node GTest::gtest_main clusterlight_warnings)
+target_link_libraries(unit_tests PRIVATE clusterlight_app GTest::gtest_main clusterlight_warnings)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS unit)
 
 # --- GL tests: one process, one EGL context (llvmpipe on CI) --------------------------------------
@@ -38,7 +44,7 @@ add_executable(gl_tests
   gl/shadow_test.cpp
   gl/shader_compile_test.cpp
   gl/volume_test.cpp)
-target_link_libraries(gl_tests PRIVATE clusterlight_node GTest::gtest clusterlight_warnings)
+target_link_libraries(gl_tests PRIVATE clusterlight_app GTest::gtest clusterlight_warnings)
 target_compile_definitions(gl_tests PRIVATE CLUSTERLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The ambient claims trace an Embree reference of an 800×450 scene (about 15 s on two cores).
 gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 ENVIRONMENT "LP_NUM_THREADS=2")
@@ -52,7 +58,7 @@ add_executable(mpi_tests
   mpi/frame_memory_test.cpp
   mpi/gather_test.cpp
   mpi/frame_invariance_test.cpp)
-target_link_libraries(mpi_tests PRIVATE clusterlight_node GTest::gtest Imath::Imath clusterlight_warnings)
+target_link_libraries(mpi_tests PRIVATE clusterlight_app GTest::gtest Imath::Imath clusterlight_warnings)
 
 function(clusterlight_mpi_test name ranks filter timeout)
   add_test(NAME ${name}
@@ -83,7 +89,7 @@ add_executable(exr_equal tools/exr_equal.cpp)
 target_link_libraries(exr_equal PRIVATE OpenImageIO::OpenImageIO clusterlight_warnings)
 
 add_executable(make_test_volumes tools/make_test_volumes.cpp)
-target_link_libraries(make_test_volumes PRIVATE clusterlight_node OpenVDB::openvdb clusterlight_warnings)
+target_link_libraries(make_test_volumes PRIVATE clusterlight_app OpenVDB::openvdb clusterlight_warnings)
 
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
 file(MAKE_DIRECTORY ${CLI_OUT})

@@ -12,7 +12,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace cl::gl {
 
@@ -193,19 +193,6 @@ EglContext::~EglContext() {
 void EglContext::makeCurrent() const {
   if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
     throw InternalError(eglErrorText("eglMakeCurrent"));
-}
-
-void checkGl(const char* where) {
-  GLenum error = glGetError();
-  if (error == GL_NO_ERROR) return;
-  std::string codes;
-  while (error != GL_NO_ERROR) {
-    char buffer[16];
-    std::snprintf(buffer, sizeof buffer, "0x%04x ", error);
-    codes += buffer;
-    error = glGetError();
-  }
-  throw InternalError(std::string("OpenGL error after ") + where + ": " + codes);
 }
 
 }  // namespace cl::gl

@@ -38,7 +38,4 @@ class EglContext {
   ContextInfo info_;
 };
 
-// Throws InternalError naming `where` if GL has recorded an error.
-void checkGl(const char* where);
-
 }  // namespace cl::gl

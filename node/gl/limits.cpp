@@ -2,7 +2,7 @@
 
 #include <epoxy/gl.h>
 
-#include "node/memory.hpp"
+#include "core/host_memory.hpp"
 
 namespace cl::gl {
 

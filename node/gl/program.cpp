@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace cl::gl {
 

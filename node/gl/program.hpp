@@ -2,7 +2,7 @@
 // A linked GLSL program built from embedded shader files.
 #include <string_view>
 
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/shader_source.hpp"
 

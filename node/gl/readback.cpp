@@ -1,7 +1,7 @@
 #include "node/gl/readback.hpp"
 
-#include "mpi/check.hpp"
-#include "node/gl/egl_context.hpp"
+#include "core/check.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl::gl {
 

@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/gl/objects.hpp"
 
 namespace cl::gl {

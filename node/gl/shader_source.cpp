@@ -4,8 +4,8 @@
 #include <regex>
 #include <sstream>
 
-#include "mpi/errors.hpp"
-#include "node/embedded_file.hpp"
+#include "core/embedded_file.hpp"
+#include "core/errors.hpp"
 
 namespace cl::gl {
 

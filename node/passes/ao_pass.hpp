@@ -3,7 +3,7 @@
 // then the depth- and normal-aware blur (shaders/ao/ao_blur.comp). Both write full-frame R32F
 // textures at window coordinates, so a region reads its neighbours' G-buffer texels (the halo)
 // exactly where one rank would.
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
 #include "node/passes/ao_params.hpp"

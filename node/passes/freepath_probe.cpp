@@ -5,7 +5,7 @@
 #include <chrono>
 #include <string>
 
-#include "node/gl/egl_context.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 

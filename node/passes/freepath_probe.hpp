@@ -6,7 +6,7 @@
 #include <glm/vec3.hpp>
 
 #include "node/gl/program.hpp"
-#include "node/gpu_volume.hpp"
+#include "node/gpu/gpu_volume.hpp"
 
 namespace cl {
 

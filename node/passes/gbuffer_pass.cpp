@@ -1,7 +1,7 @@
 #include "node/passes/gbuffer_pass.hpp"
 
-#include "mpi/errors.hpp"
-#include "node/gl/egl_context.hpp"
+#include "core/errors.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 

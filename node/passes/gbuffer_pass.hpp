@@ -3,10 +3,10 @@
 // world normal and albedo (RGBA16F) — at the full image size. Only the scissor region is
 // rasterised: every rank uses the one full-frame projection, so a pixel's values do not depend
 // on which rank renders it (the tile-mode invariant, bit for bit).
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
-#include "node/gpu_scene.hpp"
+#include "node/gpu/gpu_scene.hpp"
 
 namespace cl {
 

@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "node/gl/egl_context.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 

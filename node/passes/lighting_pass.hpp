@@ -3,7 +3,7 @@
 // region's size, the sky through the ambient transfer of the obscurance; beside it the AOVs
 // (O, T.rgb); with a volume, the sun is attenuated by its optical depth map. See
 // shaders/lighting.comp for the formulas.
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
 #include "node/passes/ao_params.hpp"

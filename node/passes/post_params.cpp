@@ -2,31 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace cl {
-
-namespace {
-
-const std::pair<FilterMethod, const char*> kMethods[] = {{FilterMethod::kFull, "full"},
-                                                         {FilterMethod::kLinear, "linear"},
-                                                         {FilterMethod::kImportance, "importance"}};
-
-}  // namespace
-
-std::string filterMethodName(FilterMethod m) {
-  for (const auto& [value, name] : kMethods)
-    if (value == m) return name;
-  return "?";
-}
-
-FilterMethod filterMethodFromName(const std::string& name) {
-  for (const auto& [value, n] : kMethods)
-    if (name == n) return value;
-  throw InternalError("unknown filter method '" + name + "'");
-}
 
 std::vector<FilterTap> diskTaps(int count) {
   constexpr double kGoldenAngle = 2.39996322972865332;

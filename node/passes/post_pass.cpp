@@ -4,8 +4,8 @@
 #include <limits>
 #include <vector>
 
-#include "mpi/check.hpp"
-#include "node/gl/egl_context.hpp"
+#include "core/check.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 

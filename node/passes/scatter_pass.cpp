@@ -1,6 +1,6 @@
 #include "node/passes/scatter_pass.hpp"
 
-#include "node/gl/egl_context.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 

@@ -3,7 +3,7 @@
 // marched per pixel against the shadow map with interleaved step offsets
 // (shaders/scatter/scatter.comp), then the geometry-aware gather that merges the pattern and puts
 // the medium in front of the lit surfaces (shaders/scatter/scatter_gather.comp).
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
 #include "node/passes/scatter_params.hpp"

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "mpi/check.hpp"
-#include "mpi/errors.hpp"
-#include "node/gl/egl_context.hpp"
+#include "core/check.hpp"
+#include "core/errors.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 

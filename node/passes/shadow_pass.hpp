@@ -8,7 +8,7 @@
 
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
-#include "node/gpu_scene.hpp"
+#include "node/gpu/gpu_scene.hpp"
 #include "node/scene/mesh.hpp"
 
 namespace cl {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <string>
 
-#include "mpi/check.hpp"
-#include "node/gl/egl_context.hpp"
+#include "core/check.hpp"
+#include "node/gl/check.hpp"
 
 namespace cl {
 
@@ -65,8 +65,8 @@ void VolumePass::render(const VolumeInputs& in, const Region& glRegion,
   });
 }
 
-void VolumePass::renderBlocks(const VolumeInputs& in, const compositor::BlockInterleave& plan,
-                              int rank, const VolumeProgress& progress) {
+void VolumePass::renderBlocks(const VolumeInputs& in, const decomp::BlockInterleave& plan, int rank,
+                              const VolumeProgress& progress) {
   CL_CHECK_EQ(plan.size(), 8);  // one work group a block
   const int count = plan.count(rank);
   const int width = plan.compactWidth(), height = plan.compactHeight(rank);

@@ -7,11 +7,11 @@
 #include <span>
 #include <vector>
 
-#include "compositor/block_interleave.hpp"
-#include "mpi/region.hpp"
+#include "core/region.hpp"
+#include "decomp/block_interleave.hpp"
 #include "node/gl/objects.hpp"
 #include "node/gl/program.hpp"
-#include "node/gpu_volume.hpp"
+#include "node/gpu/gpu_volume.hpp"
 
 namespace cl {
 
@@ -40,7 +40,7 @@ class VolumePass {
   void render(const VolumeInputs& in, const Region& glRegion, const VolumeProgress& progress);
   // The same over `rank`'s blocks of `plan` (8-pixel blocks): accumulated() then holds its compact
   // image (plan.compactWidth() × plan.compactHeight(rank), texture rows = image rows from the top).
-  void renderBlocks(const VolumeInputs& in, const compositor::BlockInterleave& plan, int rank,
+  void renderBlocks(const VolumeInputs& in, const decomp::BlockInterleave& plan, int rank,
                     const VolumeProgress& progress);
   [[nodiscard]] GLuint accumulated() const { return accum_.id(); }
   [[nodiscard]] VolumeCounters counters() const { return volume_.readCounters(); }

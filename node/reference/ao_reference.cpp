@@ -9,7 +9,7 @@
 #include <cmath>
 #include <thread>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 #include "node/scene/camera.hpp"
 
 namespace cl {

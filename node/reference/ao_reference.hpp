@@ -15,9 +15,9 @@
 
 #include "compositor/fragment.hpp"
 #include "compositor/image.hpp"
-#include "mpi/region.hpp"
+#include "core/region.hpp"
 #include "node/reference/embree_scene.hpp"
-#include "node/scene/config.hpp"
+#include "node/settings/settings.hpp"
 
 namespace cl {
 

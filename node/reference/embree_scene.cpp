@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace cl {
 

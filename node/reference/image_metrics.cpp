@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 
 namespace cl {
 

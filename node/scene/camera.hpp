@@ -2,7 +2,7 @@
 // The pinhole camera of the config as matrices for a width × height image.
 #include <glm/mat4x4.hpp>
 
-#include "node/scene/config.hpp"
+#include "node/settings/settings.hpp"
 
 namespace cl {
 

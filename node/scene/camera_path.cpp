@@ -28,7 +28,7 @@ glm::vec3 catmullRom(const glm::vec3& p0, const glm::vec3& p1, const glm::vec3& 
 
 CameraSettings cameraAt(const CameraSettings& camera, const SequenceSettings& sequence, int frame) {
   CameraSettings c = camera;
-  if (sequence.path == "orbit") {
+  if (sequence.path == CameraPath::kOrbit) {
     if (sequence.frames <= 1) return c;
     const float angle = glm::radians(sequence.orbitDegrees) * static_cast<float>(frame) /
                         static_cast<float>(sequence.frames);

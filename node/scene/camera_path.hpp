@@ -3,7 +3,7 @@
 // about the axis camera.up through camera.look_at, evenly over the frames (a full turn loops
 // without repeating a frame), or keyframes joined by Catmull–Rom splines (position and look_at;
 // fov_y linearly), held before the first keyframe and after the last.
-#include "node/scene/config.hpp"
+#include "node/settings/settings.hpp"
 
 namespace cl {
 

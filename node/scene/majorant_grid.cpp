@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <tuple>
 
-#include "mpi/check.hpp"
+#include "core/check.hpp"
 
 namespace cl {
 

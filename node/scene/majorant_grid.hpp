@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "node/passes/volume_params.hpp"
 #include "node/scene/volume.hpp"
+#include "node/settings/volume_settings.hpp"
 
 namespace cl {
 

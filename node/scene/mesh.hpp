@@ -3,21 +3,11 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
-#include <limits>
 #include <vector>
 
+#include "core/bounds.hpp"
+
 namespace cl {
-
-struct Bounds {
-  glm::vec3 lo{std::numeric_limits<float>::infinity()};
-  glm::vec3 hi{-std::numeric_limits<float>::infinity()};
-
-  void extend(const glm::vec3& p);
-  void extend(const Bounds& b);
-  [[nodiscard]] bool empty() const { return lo.x > hi.x; }
-  [[nodiscard]] glm::vec3 center() const { return 0.5f * (lo + hi); }
-  [[nodiscard]] float radius() const;  // of the bounding sphere about center()
-};
 
 struct Mesh {
   std::vector<glm::vec3> positions;

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace cl {
 

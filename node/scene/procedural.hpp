@@ -1,7 +1,7 @@
 #pragma once
 // Built-in primitives, generated in their local frame (see config.hpp for each one's extent).
-#include "node/scene/config.hpp"
 #include "node/scene/mesh.hpp"
+#include "node/settings/settings.hpp"
 
 namespace cl {
 

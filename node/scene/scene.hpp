@@ -2,8 +2,8 @@
 // The scene a rank renders: every configured object as a world-space mesh.
 #include <vector>
 
-#include "node/scene/config.hpp"
 #include "node/scene/mesh.hpp"
+#include "node/settings/settings.hpp"
 
 namespace cl {
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <mutex>
 
-#include "mpi/check.hpp"
-#include "mpi/errors.hpp"
+#include "core/check.hpp"
+#include "core/errors.hpp"
 
 namespace cl {
 
@@ -319,7 +319,7 @@ DenseVolume loadVolumeBlock(const VolumeSettings& settings, const Bounds& clip, 
   const openvdb::FloatGrid::Ptr grid =
       proceduralGrid(proceduralKind(settings.source), box, settings.voxelSize, settings.density,
                      "density", clip, ghost);
-  return denseBlock(*grid, clip, ghost, "procedural " + volumeSourceName(settings.source));
+  return denseBlock(*grid, clip, ghost, "procedural " + kVolumeSources.name(settings.source));
 }
 
 }  // namespace cl

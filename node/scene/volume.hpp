@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "node/passes/volume_params.hpp"
 #include "node/scene/mesh.hpp"
+#include "node/settings/volume_settings.hpp"
 
 namespace cl {
 

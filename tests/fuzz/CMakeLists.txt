@@ -1,7 +1,7 @@
 # libFuzzer targets (clang, -DCLUSTERLIGHT_FUZZ=ON; scripts/fuzz builds and runs them). The whole
 # build is instrumented with ASan and UBSan; only these executables link libFuzzer's main.
 add_executable(config_fuzz config_fuzz.cpp)
-target_link_libraries(config_fuzz PRIVATE clusterlight_node clusterlight_warnings)
+target_link_libraries(config_fuzz PRIVATE clusterlight_app clusterlight_warnings)
 add_executable(run_length_fuzz run_length_fuzz.cpp)
 target_link_libraries(run_length_fuzz PRIVATE clusterlight_compositor clusterlight_warnings)
 foreach(target config_fuzz run_length_fuzz)

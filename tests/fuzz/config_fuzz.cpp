@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "mpi/errors.hpp"
-#include "node/scene/config.hpp"
+#include "core/errors.hpp"
+#include "node/config/config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view input(reinterpret_cast<const char*>(data), size);

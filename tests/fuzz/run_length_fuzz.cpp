@@ -19,7 +19,7 @@
 #include "compositor/operators.hpp"
 #include "compositor/pixel_layout.hpp"
 #include "compositor/run_length.hpp"
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 
 namespace {
 

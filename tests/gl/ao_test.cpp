@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "node/config_file.hpp"
+#include "node/app/config_file.hpp"
+#include "node/config/config.hpp"
 #include "node/reference/ao_reference.hpp"
 #include "node/reference/embree_scene.hpp"
 #include "node/reference/image_metrics.hpp"

@@ -4,7 +4,7 @@
 
 #include <cstdlib>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 #include "tests/gl/gl_environment.hpp"
 
 namespace cl {

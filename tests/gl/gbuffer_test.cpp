@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "node/config/config.hpp"
 #include "tests/gl/gl_environment.hpp"
 #include "tests/gl/render_helpers.hpp"
 

@@ -6,7 +6,8 @@
 #include <cstdio>
 #include <random>
 
-#include "node/log_average.hpp"
+#include "node/config/config.hpp"
+#include "node/frame/log_average.hpp"
 #include "node/passes/post_pass.hpp"
 #include "node/reference/image_metrics.hpp"
 #include "tests/gl/gl_environment.hpp"

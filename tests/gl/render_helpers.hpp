@@ -4,11 +4,11 @@
 #include <glm/mat3x3.hpp>
 
 #include "compositor/image.hpp"
-#include "node/renderer.hpp"
+#include "node/config/config.hpp"
+#include "node/render/renderer.hpp"
 #include "node/scene/camera.hpp"
-#include "node/scene/config.hpp"
 #include "node/scene/scene.hpp"
-#include "node/volume_data.hpp"
+#include "node/scene/volume_data.hpp"
 
 namespace cl::testing {
 

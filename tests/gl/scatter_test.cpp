@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "node/config/config.hpp"
 #include "node/reference/image_metrics.hpp"
 #include "tests/gl/gl_environment.hpp"
 #include "tests/gl/render_helpers.hpp"

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 #include "node/gl/program.hpp"
 #include "tests/gl/gl_environment.hpp"
 

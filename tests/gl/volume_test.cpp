@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "node/config/config.hpp"
 #include "node/passes/freepath_probe.hpp"
-#include "node/scene/config.hpp"
 #include "tests/common/estimate.hpp"
 #include "tests/gl/gl_environment.hpp"
 #include "tests/gl/render_helpers.hpp"
@@ -122,8 +122,8 @@ TEST(FreePath, HomogeneousTransmittanceIsTheClosedForm) {
     for (const ProbeRay& ray : {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
                                 ProbeRay{{0.05f, 0.1f, 0.2f}, diagonal, 0.0f, 1.7f / diagonal.x}}) {
       const ProbeResult r = probe.run({ray}, kSamples);
-      const std::string what =
-          samplerName(sampler) + ", homogeneous, length " + std::to_string(ray.t1 - ray.t0);
+      const std::string what = kFreePathSamplers.name(sampler) + ", homogeneous, length " +
+                               std::to_string(ray.t1 - ray.t0);
       expectTransmittance(what.c_str(), r, std::exp(-0.9 * (ray.t1 - ray.t0)));
     }
   }
@@ -139,7 +139,7 @@ TEST(FreePath, LinearRampTransmittanceIsTheClosedForm) {
       const ProbeResult r = probe.run({ray}, kSamples);
       const double a = std::min(ray.origin.x, ray.origin.x + ray.direction.x * ray.t1);
       const double b = std::max(ray.origin.x, ray.origin.x + ray.direction.x * ray.t1);
-      const std::string what = samplerName(sampler) + ", ramp, x from " +
+      const std::string what = kFreePathSamplers.name(sampler) + ", ramp, x from " +
                                std::to_string(ray.origin.x) + " towards " +
                                std::to_string(ray.direction.x);
       expectTransmittance(what.c_str(), r, std::exp(-0.375 * (b * b - a * a)));
@@ -158,9 +158,9 @@ TEST(FreePath, DistancesFollowTheAnalyticDistribution) {
       const ProbeResult r = probe.run({ray}, kSamples);
       const double p = freePathChiSquare(r.distance, 2.0,
                                          [&](double t) { return ramp ? 0.375 * t * t : 0.9 * t; });
-      std::printf("χ² of free paths, %s, %s: p = %.4f\n", samplerName(sampler).c_str(),
+      std::printf("χ² of free paths, %s, %s: p = %.4f\n", kFreePathSamplers.name(sampler).c_str(),
                   ramp ? "ramp" : "homogeneous", p);
-      EXPECT_GT(p, 1e-3) << samplerName(sampler) << (ramp ? " ramp" : " homogeneous");
+      EXPECT_GT(p, 1e-3) << kFreePathSamplers.name(sampler) << (ramp ? " ramp" : " homogeneous");
     }
   }
   // The test can fail: fixed-step marching with a step of half the ray (density read at one
@@ -183,7 +183,7 @@ TEST(FreePath, MajorantGridDoesLessWorkForTheSameAnswer) {
     const ProbeResult r =
         probe.run({ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f}}, kSamples);
     std::printf("%s on a shell: %.3f look-ups, %.3f DDA steps per path\n",
-                samplerName(sampler).c_str(),
+                kFreePathSamplers.name(sampler).c_str(),
                 static_cast<double>(r.counters.lookups) / r.counters.paths,
                 static_cast<double>(r.counters.ddaSteps) / r.counters.paths);
     EXPECT_EQ(r.counters.paths, static_cast<std::uint64_t>(kSamples));

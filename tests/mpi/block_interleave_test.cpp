@@ -12,8 +12,8 @@
 #include <chrono>
 #include <thread>
 
-#include "compositor/block_interleave.hpp"
-#include "mpi/tile_grid.hpp"
+#include "compositor/redistribute.hpp"
+#include "decomp/tile_grid.hpp"
 #include "mpi/work_counter.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
@@ -38,7 +38,7 @@ compositor::Fragment randomFrame(int w, int h, unsigned seed) {
 
 // What a rank traced: its blocks of `frame`, at their places in its compact image.
 compositor::Fragment compactOf(const compositor::Fragment& frame,
-                               const compositor::BlockInterleave& plan, int rank) {
+                               const decomp::BlockInterleave& plan, int rank) {
   compositor::Fragment compact(plan.compactWidth(), plan.compactHeight(rank), layout());
   for (int k = rank; k < plan.blockCount(); k += plan.ranks()) {
     const Region b = plan.block(k);
@@ -61,7 +61,7 @@ std::size_t differingRows(const compositor::Fragment& got, const compositor::Fra
 }
 
 std::vector<std::vector<Region>> regionSets(int n, int w, int h) {
-  std::vector<std::vector<Region>> sets{mpi::tileRegions(n, w, h)};
+  std::vector<std::vector<Region>> sets{decomp::tileRegions(n, w, h)};
   std::vector<Region> bands, odd;
   for (int r = 0; r < n; ++r) {
     bands.push_back({0, r * h / n, w, (r + 1) * h / n - r * h / n});
@@ -82,7 +82,7 @@ TEST(BlockInterleave, RegionsReassembleExactly) {
     if (!comm.valid()) continue;
     for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}, {803, 450}})
       for (int size : {8, 5}) {
-        const compositor::BlockInterleave plan(w, h, n, size);
+        const decomp::BlockInterleave plan(w, h, n, size);
         const compositor::Fragment frame = randomFrame(w, h, static_cast<unsigned>(w * 7 + h));
         int set = 0;
         for (const std::vector<Region>& regions : regionSets(n, w, h)) {
@@ -122,7 +122,7 @@ TEST(BlockInterleave, ChunksOfAnyOwnersReassembleExactly) {
     if (!comm.valid()) continue;
     for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {803, 450}}) {
       const int C = 3 * n + 1;
-      const compositor::BlockInterleave plan(w, h, C);
+      const decomp::BlockInterleave plan(w, h, C);
       const compositor::Fragment frame = randomFrame(w, h, static_cast<unsigned>(w + h * 3));
       std::mt19937 rng(static_cast<unsigned>(n * 1000 + w));  // the same owners on every rank
       std::vector<int> owners(C);

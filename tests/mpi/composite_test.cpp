@@ -18,7 +18,7 @@
 #include "compositor/frame_memory.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/strategy.hpp"
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
 namespace cl::compositor {
@@ -365,13 +365,13 @@ TEST(Composite, CompressionSendsMostlyActiveImagesRaw) {
     const auto raw = composite(comm, f, Operator::kDepthNearest, {}, {s, {}, false});
     const auto rle = composite(comm, f, Operator::kDepthNearest, {}, {s, {}, true});
     const std::uint64_t headers = 32 * 2 * static_cast<std::uint64_t>(comm.size());  // generous
-    EXPECT_GE(rle.stats.bytesSent, raw.stats.bytesSent) << strategyName(s);
+    EXPECT_GE(rle.stats.bytesSent, raw.stats.bytesSent) << kStrategies.name(s);
     EXPECT_LE(rle.stats.bytesSent, raw.stats.bytesSent + headers)
-        << strategyName(s) << ": compressed " << rle.stats.bytesSent << " vs raw "
+        << kStrategies.name(s) << ": compressed " << rle.stats.bytesSent << " vs raw "
         << raw.stats.bytesSent;
     // A rank folded away owns no rows (empty storage: no memcmp on null).
     const auto a = rle.pixels.bytes(), b = raw.pixels.bytes();
-    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << strategyName(s);
+    EXPECT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << kStrategies.name(s);
   }
 }
 

@@ -14,12 +14,13 @@
 #include <vector>
 
 #include "compositor/frame_memory.hpp"
-#include "node/brick_frame.hpp"
-#include "node/bricks.hpp"
-#include "node/frame.hpp"
-#include "node/output.hpp"
+#include "node/app/output.hpp"
+#include "node/config/config.hpp"
+#include "node/frame/brick_frame.hpp"
+#include "node/frame/bricks.hpp"
+#include "node/frame/tile_frame.hpp"
 #include "node/scene/scene.hpp"
-#include "node/volume_data.hpp"
+#include "node/scene/volume_data.hpp"
 #include "tests/common/estimate.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
@@ -171,7 +172,7 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
           if (!comm.valid()) continue;
           Config c = config;
           c.compositor.strategy = strategy;
-          const mpi::KdTree tree = brickTree(scene, n);
+          const decomp::KdTree tree = brickTree(scene, n);
           const Scene brick = brickScene(scene, tree, comm.rank());
           EXPECT_LT(brick.triangleCount(), scene.triangleCount());
           Renderer renderer(c, brick, scene.bounds);
@@ -205,11 +206,12 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
               if (std::abs(a - b) <= 1e-5f * std::max(a, b)) ++ties;
             }
           const std::string label = std::string(method) + ", " + std::to_string(n) + " ranks, " +
-                                    compositor::strategyName(strategy) +
+                                    compositor::kStrategies.name(strategy) +
                                     (shared ? ", shared memory" : ", heap");
           if (differing != 0)
             writeMismatch("brick_invariance_" + std::string(method) + "_n" + std::to_string(n) +
-                              "_" + compositor::strategyName(strategy) + (shared ? "_shared" : ""),
+                              "_" + compositor::kStrategies.name(strategy) +
+                              (shared ? "_shared" : ""),
                           reference, frame.image);
           EXPECT_EQ(ties, 0u) << label << ": depth ties between bricks";
           EXPECT_EQ(differing, 0u) << label << ": pixels that differ from 1 rank";
@@ -246,7 +248,7 @@ TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
   scene.bounds.extend(extent.bounds);
   // At 3 ranks the fragments are in the node's shared memory (read in place), at 2 on the heap.
   auto render = [&](const mpi::Communicator& comm) {
-    const mpi::KdTree tree = brickTree(scene, comm.size(), &extent.bounds);
+    const decomp::KdTree tree = brickTree(scene, comm.size(), &extent.bounds);
     const Scene brick = brickScene(scene, tree, comm.rank());
     const Bounds box = brickBounds(tree, comm.rank());
     const VolumeData volume = volumeData(config.volume, extent, &box, comm.rank());

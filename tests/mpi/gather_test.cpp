@@ -8,7 +8,7 @@
 #include <random>
 
 #include "compositor/gather.hpp"
-#include "mpi/tile_grid.hpp"
+#include "decomp/tile_grid.hpp"
 #include "tests/mpi/mpi_environment.hpp"
 
 namespace cl {
@@ -30,7 +30,7 @@ TEST(Gather, TilesReassembleExactly) {
     if (!comm.valid()) continue;
     for (auto [w, h] : {std::pair{1, 1}, {203, 157}, {257, 129}, {2, 9}}) {
       const compositor::Image frame = randomFrame(w, h, static_cast<unsigned>(w * 31 + h));
-      const Region mine = mpi::tileRegions(comm.size(), w, h)[comm.rank()];
+      const Region mine = decomp::tileRegions(comm.size(), w, h)[comm.rank()];
       const compositor::Image tile = frame.crop(mine);
       const std::uint64_t before = comm.bytesSent();
       const compositor::Image got = compositor::gatherRegions(comm, tile, mine, w, h, 0);

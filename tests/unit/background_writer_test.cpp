@@ -6,8 +6,8 @@
 #include <chrono>
 #include <thread>
 
-#include "mpi/errors.hpp"
-#include "node/background_writer.hpp"
+#include "core/errors.hpp"
+#include "node/app/background_writer.hpp"
 
 namespace cl {
 namespace {

@@ -2,13 +2,16 @@
 #include <gtest/gtest.h>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
+#include <glm/geometric.hpp>
 
 #include <string>
 #include <vector>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
+#include "node/config/config.hpp"
 #include "node/scene/camera_path.hpp"
-#include "node/scene/config.hpp"
 
 namespace cl {
 namespace {
@@ -26,7 +29,7 @@ TEST(CameraPath, OrbitTurnsAboutUpThroughLookAt) {
   const Config c = parseConfig(
       "[camera]\nposition = [4, 2, 0]\nlook_at = [1, 1, 0]\n[sequence]\nframes = 8\n", "o.toml");
   ASSERT_EQ(c.sequence.frames, 8);
-  EXPECT_EQ(c.sequence.path, "orbit");
+  EXPECT_EQ(c.sequence.path, CameraPath::kOrbit);
   for (int f = 0; f < 8; ++f) {
     const CameraSettings cam = cameraAt(c.camera, c.sequence, f);
     // Same height, same distance from the axis, the look-at kept.

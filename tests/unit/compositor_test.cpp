@@ -9,13 +9,13 @@
 #include <random>
 #include <vector>
 
-#include "compositor/block_interleave.hpp"
 #include "compositor/depth_select.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/run_length.hpp"
 #include "compositor/strategy.hpp"
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
+#include "decomp/block_interleave.hpp"
 
 namespace cl::compositor {
 namespace {
@@ -163,7 +163,7 @@ TEST(BlockInterleave, BlocksCoverTheFrameOnce) {
   for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}, {800, 450}, {0, 5}})
     for (int ranks : {1, 2, 3, 7, 16})
       for (int size : {8, 5}) {
-        const BlockInterleave plan(w, h, ranks, size);
+        const decomp::BlockInterleave plan(w, h, ranks, size);
         std::vector<int> covered(static_cast<std::size_t>(w) * h, 0);
         int total = 0;
         for (int r = 0; r < ranks; ++r) {

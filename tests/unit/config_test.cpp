@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "mpi/errors.hpp"
-#include "node/scene/config.hpp"
+#include "core/errors.hpp"
+#include "node/config/config.hpp"
 
 namespace cl {
 namespace {

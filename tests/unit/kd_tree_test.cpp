@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <random>
 
-#include "mpi/kd_tree.hpp"
+#include "decomp/kd_tree.hpp"
 
-namespace cl::mpi {
+namespace cl::decomp {
 namespace {
 
 std::vector<Point3> randomPoints(int n, unsigned seed) {
@@ -80,4 +80,4 @@ TEST(KdTree, FrontToBackOrdersAreVisibilityOrders) {
 }
 
 }  // namespace
-}  // namespace cl::mpi
+}  // namespace cl::decomp

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 #include "node/scene/mesh_import.hpp"
 
 namespace cl {

@@ -4,8 +4,9 @@
 
 #include <string>
 
-#include "mpi/errors.hpp"
-#include "node/resources.hpp"
+#include "core/errors.hpp"
+#include "node/app/resources.hpp"
+#include "node/config/config.hpp"
 
 namespace cl {
 namespace {

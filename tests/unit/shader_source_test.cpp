@@ -1,7 +1,7 @@
 // Shader sources: includes expanded with #line bookkeeping, compiler logs mapped back to files.
 #include <gtest/gtest.h>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 #include "node/gl/shader_source.hpp"
 
 namespace cl::gl {

@@ -3,9 +3,9 @@
 
 #include <vector>
 
-#include "mpi/tile_grid.hpp"
+#include "decomp/tile_grid.hpp"
 
-namespace cl::mpi {
+namespace cl::decomp {
 namespace {
 
 TEST(TileGrid, CoversEveryPixelExactlyOnce) {
@@ -40,4 +40,4 @@ TEST(TileGrid, TilesDifferByAtMostOnePixel) {
 }
 
 }  // namespace
-}  // namespace cl::mpi
+}  // namespace cl::decomp

@@ -2,6 +2,8 @@
 // through the same path, and the majorant grid's bound.
 #include <gtest/gtest.h>
 
+#include <glm/common.hpp>
+
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
@@ -12,7 +14,7 @@
 #include <random>
 #include <string>
 
-#include "mpi/errors.hpp"
+#include "core/errors.hpp"
 #include "node/scene/majorant_grid.hpp"
 #include "node/scene/volume.hpp"
 

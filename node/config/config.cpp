@@ -1,0 +1,317 @@
+#include "node/config/config.hpp"
+
+#include <glm/geometric.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+
+#include "core/embedded_file.hpp"
+#include "core/errors.hpp"
+#include "node/config/config_reader.hpp"
+#include "node/scene/camera_path.hpp"
+
+namespace cl {
+
+namespace {
+
+constexpr float kBig = 1.0e6f;
+// Sanity bounds; what a GPU can render is checked against its GL limits (node/resources.hpp).
+constexpr int kMaxImageSize = 32768;
+constexpr int kMaxFrames = 1000000;
+
+ImageSettings readImage(ConfigReader& r) {
+  ImageSettings s;
+  s.width = static_cast<int>(r.integer("image.width", s.width, 1, kMaxImageSize));
+  s.height = static_cast<int>(r.integer("image.height", s.height, 1, kMaxImageSize));
+  return s;
+}
+
+// Why a camera has no view: its look-at at its eye, or looking along up (a zero up included).
+enum class CameraFault { kNone, kAtEye, kAlongUp };
+CameraFault cameraFault(const CameraSettings& s) {
+  const glm::vec3 forward = s.lookAt - s.position;
+  if (!(glm::length(forward) >= 1e-6f)) return CameraFault::kAtEye;
+  if (!(glm::length(glm::cross(glm::normalize(forward), glm::normalize(s.up))) >= 1e-4f))
+    return CameraFault::kAlongUp;
+  return CameraFault::kNone;
+}
+
+CameraSettings readCamera(ConfigReader& r) {
+  CameraSettings s;
+  s.position = r.vec3("camera.position", s.position, -kBig, kBig);
+  s.lookAt = r.vec3("camera.look_at", s.lookAt, -kBig, kBig);
+  s.up = r.vec3("camera.up", s.up, -kBig, kBig);
+  s.fovYDegrees = static_cast<float>(r.real("camera.fov_y", s.fovYDegrees, 0.0, 179.0, true));
+  s.nearPlane = static_cast<float>(r.real("camera.near", s.nearPlane, 0.0, kBig, true));
+  s.farPlane = static_cast<float>(r.real("camera.far", s.farPlane, 0.0, kBig, true));
+  const CameraFault fault = cameraFault(s);
+  if (fault == CameraFault::kAtEye) r.fail("camera.look_at", "must differ from camera.position");
+  if (glm::length(s.up) < 1e-6f) r.fail("camera.up", "must not be zero");
+  if (fault == CameraFault::kAlongUp)
+    r.fail("camera.up", "must not be parallel to the view direction");
+  if (s.farPlane <= s.nearPlane) r.fail("camera.far", "must be greater than camera.near");
+  return s;
+}
+
+SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
+  SequenceSettings s;
+  s.frames = static_cast<int>(r.integer("sequence.frames", s.frames, 1, kMaxFrames));
+  s.path = r.choice("sequence.path", s.path, kCameraPaths);
+  s.orbitDegrees = static_cast<float>(r.real("sequence.degrees", s.orbitDegrees, -3600.0, 3600.0));
+  s.writeBehind = r.choice("sequence.write_behind", s.writeBehind, kWriteBehindModes);
+  // Keyframes are read (and checked) whichever the path, so that --set sequence.path switches.
+  const std::size_t count = r.tableCount("sequence.keyframe");
+  if (s.path == CameraPath::kKeyframes && count == 0)
+    r.fail("sequence.keyframe", "path \"keyframes\" needs [[sequence.keyframe]]s");
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string p = "sequence.keyframe[" + std::to_string(i) + "]";
+    Keyframe k;
+    k.frame = static_cast<int>(r.integer(p + ".frame", std::nullopt, 0, kMaxFrames - 1));
+    if (!s.keyframes.empty() && k.frame <= s.keyframes.back().frame)
+      r.fail(p + ".frame", "must be greater than the keyframe before's (" +
+                               std::to_string(s.keyframes.back().frame) + ")");
+    k.position = r.vec3(p + ".position", camera.position, -kBig, kBig);
+    k.lookAt = r.vec3(p + ".look_at", camera.lookAt, -kBig, kBig);
+    k.fovYDegrees = static_cast<float>(r.real(p + ".fov_y", camera.fovYDegrees, 0.0, 179.0, true));
+    s.keyframes.push_back(k);
+  }
+  // Every frame's camera must be a camera (a spline can pass through its look_at).
+  for (int f = 0; f < s.frames; ++f)
+    if (const CameraFault fault = cameraFault(cameraAt(camera, s, f)); fault != CameraFault::kNone)
+      r.fail(s.path == CameraPath::kOrbit ? "sequence.degrees" : "sequence.keyframe",
+             "the camera of frame " + std::to_string(f) + ": " +
+                 (fault == CameraFault::kAtEye
+                      ? "look_at must differ from the camera's position"
+                      : "camera.up must not be parallel to the view direction"));
+  return s;
+}
+
+SunSettings readSun(ConfigReader& r) {
+  SunSettings s;
+  s.direction = r.vec3("sun.direction", s.direction, -kBig, kBig);
+  if (glm::length(s.direction) < 1e-6f) r.fail("sun.direction", "must not be zero");
+  s.direction = glm::normalize(s.direction);
+  s.irradiance = r.vec3("sun.color", s.irradiance, 0.0f, kBig);
+  s.shadowMapSize =
+      static_cast<int>(r.integer("sun.shadow_map_size", s.shadowMapSize, 16, kMaxImageSize));
+  return s;
+}
+
+Transform readTransform(ConfigReader& r, const std::string& p) {
+  Transform t;
+  t.translate = r.vec3(p + ".translate", t.translate, -kBig, kBig);
+  t.rotateDegrees = r.vec3(p + ".rotate", t.rotateDegrees, -3600.0f, 3600.0f);
+  t.scale = r.scalarOrVec3(p + ".scale", t.scale, 0.0f, kBig);
+  return t;
+}
+
+float positive(ConfigReader& r, const std::string& key, float fallback) {
+  return static_cast<float>(r.real(key, fallback, 0.0, kBig, true));
+}
+
+Shape readShape(ConfigReader& r, const std::string& p, const std::string& type,
+                const std::filesystem::path& baseDir) {
+  if (type == "box") {
+    BoxShape s;
+    s.size = r.vec3(p + ".size", s.size, 0.0f, kBig);
+    for (int i = 0; i < 3; ++i)
+      if (s.size[i] <= 0.0f) r.fail(p + ".size", "every extent must be > 0");
+    return s;
+  }
+  if (type == "plane") {
+    PlaneShape s;
+    s.width = positive(r, p + ".width", s.width);
+    s.depth = positive(r, p + ".depth", s.depth);
+    return s;
+  }
+  if (type == "sphere") {
+    SphereShape s;
+    s.radius = positive(r, p + ".radius", s.radius);
+    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 4, 1024));
+    return s;
+  }
+  if (type == "cylinder") {
+    CylinderShape s;
+    s.radius = positive(r, p + ".radius", s.radius);
+    s.height = positive(r, p + ".height", s.height);
+    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 3, 1024));
+    return s;
+  }
+  if (type == "arch") {
+    ArchShape s;
+    s.width = positive(r, p + ".width", s.width);
+    s.height = positive(r, p + ".height", s.height);
+    s.thickness = positive(r, p + ".thickness", s.thickness);
+    s.span = positive(r, p + ".span", s.span);
+    s.spring = static_cast<float>(r.real(p + ".spring", s.spring, 0.0, kBig));
+    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 2, 1024));
+    if (s.span >= s.width) r.fail(p + ".span", "must be less than the arch's width");
+    if (s.spring + 0.5f * s.span >= s.height)
+      r.fail(p + ".spring", "spring + span/2 must be below the arch's height");
+    return s;
+  }
+  if (type == "stairs") {
+    StairsShape s;
+    s.steps = static_cast<int>(r.integer(p + ".steps", s.steps, 1, 10000));
+    s.width = positive(r, p + ".width", s.width);
+    s.rise = positive(r, p + ".rise", s.rise);
+    s.run = positive(r, p + ".run", s.run);
+    return s;
+  }
+  MeshFile m;
+  const std::string file = r.string(p + ".file", std::nullopt);
+  if (file.empty()) r.fail(p + ".file", "must not be empty");
+  const std::filesystem::path path(file);
+  m.path = (path.is_absolute() ? path : baseDir / path).lexically_normal().string();
+  return m;
+}
+
+AoSettings readAo(ConfigReader& r) {
+  AoSettings a;
+  a.method = r.choice("ao.method", a.method, kAoMethods);
+  a.transfer = r.choice("ao.transfer", a.transfer, kAoTransfers);
+  a.radius = static_cast<float>(r.real("ao.radius", a.radius, 0.0, 1e4, true));
+  a.samples = static_cast<int>(r.integer("ao.samples", a.samples, 1, 256));
+  a.falloffExponent =
+      static_cast<float>(r.real("ao.falloff_exponent", a.falloffExponent, 0.0, 16.0, true));
+  a.interleave = static_cast<int>(r.integer("ao.interleave", a.interleave, 1, 8));
+  a.blurRadius = static_cast<int>(r.integer("ao.blur", a.blurRadius, 0, 8));
+  a.maxScreenFraction =
+      static_cast<float>(r.real("ao.max_screen_radius", a.maxScreenFraction, 0.0, 1.0, true));
+  a.bias = static_cast<float>(r.real("ao.bias", a.bias, 0.0, 0.5));
+  return a;
+}
+
+FogSettings readFog(ConfigReader& r) {
+  FogSettings f;
+  f.enabled = r.boolean("fog.enabled", f.enabled);
+  f.scattering = r.scalarOrVec3("fog.scattering", f.scattering, 0.0f, 100.0f, false);
+  f.absorption = r.scalarOrVec3("fog.absorption", f.absorption, 0.0f, 100.0f, false);
+  f.g = static_cast<float>(r.real("fog.g", f.g, -0.99, 0.99));
+  f.maxDistance = static_cast<float>(r.real("fog.max_distance", f.maxDistance, 0.0, 1e5, true));
+  f.steps = static_cast<int>(r.integer("fog.steps", f.steps, 1, 4096));
+  f.interleave = static_cast<int>(r.integer("fog.interleave", f.interleave, 1, 8));
+  f.gather = r.boolean("fog.gather", f.gather);
+  return f;
+}
+
+VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir) {
+  VolumeSettings v;
+  v.source = r.choice("volume.type", v.source, kVolumeSources);
+  // Every key is read (and checked) whatever the type, so that `--set volume.type="none"` turns a
+  // configured volume off without making its other keys unknown.
+  if (v.source == VolumeSource::kFile || r.has("volume.file")) {
+    const std::string file = r.string("volume.file", std::nullopt);
+    if (file.empty()) r.fail("volume.file", "must not be empty");
+    const std::filesystem::path path(file);
+    v.file = (path.is_absolute() ? path : baseDir / path).lexically_normal().string();
+  }
+  v.grid = r.string("volume.grid", v.grid);
+  if (v.grid.empty()) r.fail("volume.grid", "must not be empty");
+  v.lo = r.vec3("volume.min", v.lo, -kBig, kBig);
+  v.hi = r.vec3("volume.max", v.hi, -kBig, kBig);
+  for (int a = 0; a < 3; ++a)
+    if (!(v.hi[a] > v.lo[a])) r.fail("volume.max", "must exceed volume.min on every axis");
+  const glm::vec3 extent = v.hi - v.lo;
+  const float longest = std::max({extent.x, extent.y, extent.z});
+  v.voxelSize = static_cast<float>(
+      r.real("volume.voxel_size", longest / 64.0f, longest / 8192.0, longest, true));
+  v.density = static_cast<float>(r.real("volume.density", v.density, 0.0, 1e6));
+  v.extinction = static_cast<float>(r.real("volume.extinction", v.extinction, 0.0, 1e6));
+  v.albedo = r.scalarOrVec3("volume.albedo", v.albedo, 0.0f, 1.0f, false);
+  v.g = static_cast<float>(r.real("volume.g", v.g, -0.99, 0.99));
+  v.emission = r.scalarOrVec3("volume.emission", v.emission, 0.0f, 1e4f, false);
+  v.sampler = r.choice("volume.sampler", v.sampler, kFreePathSamplers);
+  v.step = static_cast<float>(r.real("volume.step", v.step, 0.0, 1e4));
+  v.cellVoxels = static_cast<int>(r.integer("volume.majorant_cell", v.cellVoxels, 0, 256));
+  v.runs = r.choice("volume.majorant_runs", v.runs, kMajorantRunModes);
+  v.samples = static_cast<int>(r.integer("volume.samples", v.samples, 1, 1 << 16));
+  v.bounces = static_cast<int>(r.integer("volume.bounces", v.bounces, 1, 1024));
+  v.seed = static_cast<int>(r.integer("volume.seed", v.seed, 0, 1 << 30));
+  v.lightMapSize = static_cast<int>(r.integer("volume.light_map", v.lightMapSize, 8, 1024));
+  v.lightMapSlices =
+      static_cast<int>(r.integer("volume.light_map_slices", v.lightMapSlices, 2, 512));
+  return v;
+}
+
+}  // namespace
+
+Config parseConfig(const std::string& text, const std::string& file,
+                   const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw InputError::at(file, static_cast<int>(e.source().begin.line),
+                         static_cast<int>(e.source().begin.column), "",
+                         "TOML syntax error: " + std::string(e.description()));
+  }
+  for (const std::string& assignment : overrides) applyOverride(root, assignment);
+
+  ConfigReader r(root, file);
+  Config c;
+  c.file = file;
+  c.image = readImage(r);
+  c.camera = readCamera(r);
+  c.sequence = readSequence(r, c.camera);
+  c.sun = readSun(r);
+  c.skyRadiance = r.vec3("sky.color", c.skyRadiance, 0.0f, kBig);
+  c.tonemap.exposure =
+      static_cast<float>(r.real("tonemap.exposure", c.tonemap.exposure, 0.0, 1e4, true));
+  c.tonemap.key = static_cast<float>(r.real("tonemap.key", c.tonemap.key, 0.0, 100.0, true));
+  c.tonemap.white = static_cast<float>(r.real("tonemap.white", c.tonemap.white, 0.0, 1e6, true));
+  c.bloom.enabled = r.boolean("bloom.enabled", c.bloom.enabled);
+  c.bloom.threshold = static_cast<float>(r.real("bloom.threshold", c.bloom.threshold, 0.0, 1e4));
+  c.bloom.intensity = static_cast<float>(r.real("bloom.intensity", c.bloom.intensity, 0.0, 100.0));
+  c.bloom.sigma = static_cast<float>(r.real("bloom.sigma", c.bloom.sigma, 0.0, 256.0, true));
+  c.bloom.method = r.choice("bloom.method", c.bloom.method, kFilterMethods);
+  c.bloom.taps = static_cast<int>(r.integer("bloom.taps", c.bloom.taps, 0, 4096));
+  c.dof.enabled = r.boolean("dof.enabled", c.dof.enabled);
+  c.dof.focusDistance =
+      static_cast<float>(r.real("dof.focus_distance", c.dof.focusDistance, 0.0, 1e5, true));
+  c.dof.aperture = static_cast<float>(r.real("dof.aperture", c.dof.aperture, 0.0, 10.0));
+  c.dof.maxRadius = static_cast<float>(r.real("dof.max_radius", c.dof.maxRadius, 0.0, 128.0, true));
+  // The gather has no linear variant: a subset of the filter methods.
+  c.dof.method = kFilterMethods.parse(
+      r.string("dof.method", kFilterMethods.name(c.dof.method), {"importance", "full"}));
+  c.dof.taps = static_cast<int>(r.integer("dof.taps", c.dof.taps, 0, 65536));
+  c.render.mode = r.choice("render.mode", c.render.mode, kRenderModes);
+  c.compositor.strategy =
+      r.choice("compositor.strategy", c.compositor.strategy, compositor::kStrategies);
+  for (std::int64_t k : r.integers("compositor.radix_factors", {}, 1, 1 << 20))
+    c.compositor.radixFactors.push_back(static_cast<int>(k));
+  c.compositor.compress = r.boolean("compositor.compress", c.compositor.compress);
+  c.compositor.sharedMemory = r.boolean("compositor.shared_memory", c.compositor.sharedMemory);
+  c.ao = readAo(r);
+  c.fog = readFog(r);
+
+  const std::filesystem::path baseDir = file == kDefaultConfigName
+                                            ? std::filesystem::current_path()
+                                            : std::filesystem::absolute(file).parent_path();
+  c.volume = readVolume(r, baseDir);
+  const std::size_t count = r.tableCount("object");
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string p = "object[" + std::to_string(i) + "]";
+    ObjectSettings o;
+    o.where = r.location(p) + ": " + p;
+    const std::string type =
+        r.string(p + ".type", std::nullopt,
+                 {"box", "plane", "sphere", "cylinder", "arch", "stairs", "mesh"});
+    o.shape = readShape(r, p, type, baseDir);
+    o.albedo = r.vec3(p + ".albedo", o.albedo, 0.0f, 1.0f);
+    o.transform = readTransform(r, p);
+    c.objects.push_back(std::move(o));
+  }
+  r.rejectUnknownKeys();
+  c.resolved = r.resolved();
+  return c;
+}
+
+std::string defaultConfigText() {
+  for (const EmbeddedFile& f : embeddedConfigs())
+    if (f.path == "default.toml") return std::string(f.text);
+  throw InternalError("configs/default.toml is not embedded");
+}
+
+}  // namespace cl

@@ -1,0 +1,94 @@
+#include "node/frame/brick_frame.hpp"
+
+#include <limits>
+
+#include "compositor/gather.hpp"
+#include "compositor/halo.hpp"
+#include "node/frame/log_average.hpp"
+#include "node/render/pass_timer.hpp"
+
+namespace cl {
+
+FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
+                             const Config& config, const decomp::KdTree& tree, int root) {
+  const std::uint64_t sentBefore = comm.bytesSent();
+  FrameResult out;
+  PassTimer laps(out.passes, &renderer.passObserver());
+
+  // 1. Shadow map of this brick, then the minimum over all bricks: the map of the whole scene.
+  renderer.renderShadowMap();
+  laps.lap("shadow", true);
+  std::vector<float> depths = renderer.readShadowMap();
+  comm.allreduce(std::span<float>(depths), mpi::ReduceOp::kMin);
+  renderer.uploadShadowMap(depths);
+  laps.lap("shadow-min", true);
+  if (renderer.hasVolume() && !renderer.hasVolumeLightTotal()) {
+    // Optical depth is additive and the bricks partition space: the sum of the shares is the
+    // whole volume's light map. The sun and the volume stay, so a sequence sums them once.
+    std::vector<float> light = renderer.volumeLightShare();
+    comm.allreduce(std::span<float>(light), mpi::ReduceOp::kSum);
+    renderer.setVolumeLightTotal(light);
+    laps.lap("volume-light", true);
+  }
+
+  // 2. G-buffer of this brick over the whole frame, 3. depth-composited into owned bands.
+  compositor::Fragment gbuffer = renderer.renderGBufferFragment();
+  laps.lap("gbuffer", true);
+  const compositor::Composited band = compositor::composite(
+      comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, config.compositor);
+  laps.lap("composite", false);
+  out.compositePlan = band.stats.plan;
+  out.compositeBytes = band.stats.bytesSent;
+  out.compositeBytesReadInPlace = band.stats.bytesReadInPlace;
+
+  // The rows around the band that the screen-space passes read, from the ranks that own them.
+  const compositor::BandWithHalo withHalo =
+      compositor::exchangeHalo(comm, band, config.image.height, renderer.halo());
+  laps.lap("halo", false);
+
+  // 4. Ambient occlusion and lighting on the owned band.
+  out.region = band.owned;
+  compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows);
+  laps.lap("shading", true);
+
+  // 5. The volume: each brick's part over the whole frame, clipped at the composited depth that
+  // every rank now learns (the bands are disjoint, +inf elsewhere: a minimum joins them).
+  if (renderer.hasVolume()) {
+    const int width = config.image.width;
+    std::vector<float> depth(static_cast<std::size_t>(width) * config.image.height,
+                             std::numeric_limits<float>::infinity());
+    for (int y = 0; y < band.owned.height; ++y)
+      for (int x = 0; x < width; ++x)
+        depth[static_cast<std::size_t>(band.owned.y + y) * width + x] =
+            *reinterpret_cast<const float*>(band.pixels.pixel(x, y));  // channel 0: Z
+    comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
+    laps.lap("volume-depth", false);
+    compositor::Fragment part = renderer.renderVolumeFragment(depth, out.volume);
+    laps.lap("volume", true);
+    const glm::vec3 eye = config.camera.position;
+    const compositor::Composited joined =
+        compositor::composite(comm, std::move(part), compositor::Operator::kOver,
+                              tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
+    // The over-composite's bands differ from the G-buffer's (they follow the brick order, and
+    // the plan may differ with the bytes): its rows for this rank's band from their owners.
+    const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);
+    if (!band.owned.empty()) composeVolume(shaded, rows.pixels, 0);
+    out.compositeBytes += joined.stats.bytesSent;
+    out.compositeBytesReadInPlace += joined.stats.bytesReadInPlace;
+    laps.lap("volume-composite", false);
+  }
+
+  // 8. Gather ("wait" is load imbalance, "gather" the transfer).
+  comm.barrier();
+  laps.lap("wait", false);
+  // After the wait, so its all-reduce does not hide the imbalance.
+  out.logAverage = logAverageLuminance(comm, shaded, config.tonemap.exposure);
+  laps.lap("log-average", false);
+  out.image = compositor::gatherRegions(comm, shaded, band.owned, config.image.width,
+                                        config.image.height, root);
+  laps.lap("gather", false);
+  out.bytesSent = comm.bytesSent() - sentBefore;
+  return out;
+}
+
+}  // namespace cl

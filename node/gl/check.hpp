@@ -1,0 +1,9 @@
+#pragma once
+// Every GL call checked (CONVENTIONS.md, lane 3): a recorded GL error becomes an InternalError.
+
+namespace cl::gl {
+
+// Throws InternalError naming `where` if GL has recorded an error.
+void checkGl(const char* where);
+
+}  // namespace cl::gl

@@ -1,0 +1,126 @@
+#include "node/gpu/gpu_volume.hpp"
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "node/gl/check.hpp"
+
+namespace cl {
+
+namespace {
+
+// World → light-map coordinates over `whole`: w along the sun's rays (0 on the sun side), u and v
+// across them, each spanning the box's projection.
+glm::mat4 lightMapMatrix(const Bounds& whole, const glm::vec3& sun, glm::mat4& inverse,
+                         float& depthSpan) {
+  const glm::vec3 w = -glm::normalize(sun);
+  const glm::vec3 helper = std::abs(w.y) < 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+  const glm::vec3 u = glm::normalize(glm::cross(helper, w)), v = glm::cross(w, u);
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (int c = 0; c < 8; ++c) {
+    const glm::vec3 p((c & 1) ? whole.hi.x : whole.lo.x, (c & 2) ? whole.hi.y : whole.lo.y,
+                      (c & 4) ? whole.hi.z : whole.lo.z);
+    const glm::vec3 q(glm::dot(p, u), glm::dot(p, v), glm::dot(p, w));
+    lo = glm::min(lo, q), hi = glm::max(hi, q);
+  }
+  const glm::vec3 span = glm::max(hi - lo, glm::vec3(1e-6f));
+  depthSpan = span.z;
+  // Rows of the matrix: (dot(p, axis) − lo) / span.
+  glm::mat4 m(0.0f);
+  const std::array<glm::vec3, 3> axes = {u, v, w};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m[c][r] = axes[r][c] / span[r];
+    m[3][r] = -lo[r] / span[r];
+  }
+  m[3][3] = 1.0f;
+  inverse = glm::inverse(m);
+  return m;
+}
+
+}  // namespace
+
+GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
+                     const glm::vec3& sunDirection)
+    : settings_(settings),
+      voxelSize_(data.block.voxelSize),
+      params_(gl::Buffer::create()),
+      counters_(gl::Buffer::create()) {
+  const DenseVolume& v = data.block;
+  const double opticalPerVoxel = static_cast<double>(settings.extinction) * v.voxelSize;
+  const MajorantChoice choice =
+      chooseMajorant(v, opticalPerVoxel, settings.cellVoxels, settings.runs);
+  cellVoxels_ = choice.cellVoxels;
+  runs_ = choice.runs;
+  const MajorantGrid& grid = choice.grid;
+  const float globalMax =
+      v.values.empty() ? 0.0f : *std::max_element(v.values.begin(), v.values.end());
+
+  VolumeBlock& b = block_;
+  b.worldToTexel =
+      glm::vec4(-v.origin / v.voxelSize - glm::vec3(v.first) + 0.5f, 1.0f / v.voxelSize);
+  b.texels = glm::vec4(glm::vec3(v.size), static_cast<float>(cellVoxels_));
+  b.boxLo = glm::vec4(data.traced.lo, settings.extinction);
+  b.boxHi = glm::vec4(data.traced.hi, settings.extinction * globalMax);
+  b.albedo = glm::vec4(settings.albedo, settings.g);
+  b.emission = glm::vec4(settings.emission, settings.step > 0.0f ? settings.step : v.voxelSize);
+  b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 + data.brick : 0);
+  b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
+  b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, lightDepth_);
+  glNamedBufferStorage(params_.id(), sizeof(VolumeBlock), &block_, GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(counters_.id(), 10 * sizeof(std::uint32_t), nullptr,
+                       GL_DYNAMIC_STORAGE_BIT | GL_MAP_READ_BIT);
+  clearCounters();
+
+  density_ = gl::makeTexture3D(v.size.x, v.size.y, v.size.z, GL_LINEAR, v.values.data());
+  if (runs_) {
+    // Per cell the majorant of its run and the run's reach, one fetch for both.
+    std::vector<float> cells(2 * grid.max.size());
+    for (std::size_t c = 0; c < grid.max.size(); ++c)
+      cells[2 * c] = choice.walk.majorant[c], cells[2 * c + 1] = choice.walk.reach[c];
+    majorant_ =
+        gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, cells.data(), 2);
+  } else {
+    majorant_ =
+        gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, grid.max.data());
+  }
+  gl::checkGl("uploading the volume");
+}
+
+gl::Defines GpuVolume::defines() const {
+  return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
+          {"MAJORANT_RUNS", runs_ ? "1" : "0"}};
+}
+
+void GpuVolume::bind() const {
+  glBindBufferBase(GL_UNIFORM_BUFFER, kVolumeParamsBinding, params_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, counters_.id());
+  glBindTextureUnit(6, density_.id());
+  glBindTextureUnit(7, majorant_.id());
+}
+
+void GpuVolume::setBatch(int first, int count) {
+  block_.counts.z = first;
+  block_.counts.w = count;
+  glNamedBufferSubData(params_.id(), offsetof(VolumeBlock, counts), sizeof(glm::ivec4),
+                       &block_.counts);
+}
+
+void GpuVolume::clearCounters() {
+  const std::uint32_t zero = 0;
+  glClearNamedBufferData(counters_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+}
+
+VolumeCounters GpuVolume::readCounters() const {
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  std::uint32_t raw[10];
+  glGetNamedBufferSubData(counters_.id(), 0, sizeof(raw), raw);
+  auto at = [&](int i) { return (static_cast<std::uint64_t>(raw[2 * i + 1]) << 32) | raw[2 * i]; };
+  return {at(0), at(1), at(2), at(3), at(4)};
+}
+
+}  // namespace cl

@@ -1,0 +1,145 @@
+#pragma once
+// The render settings: every table of the config (configs/README.md documents each key), with its
+// defaults. node/config/config.hpp reads and validates them from TOML.
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "compositor/composite_settings.hpp"
+#include "core/enum_table.hpp"
+#include "node/settings/ao_settings.hpp"
+#include "node/settings/fog_settings.hpp"
+#include "node/settings/post_settings.hpp"
+#include "node/settings/volume_settings.hpp"
+
+namespace cl {
+
+struct ImageSettings {
+  int width = 800;
+  int height = 450;
+};
+
+struct CameraSettings {
+  glm::vec3 position{0.0f, 1.6f, 8.0f};
+  glm::vec3 lookAt{0.0f, 1.0f, 0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovYDegrees = 50.0f;
+  float nearPlane = 0.05f;
+  float farPlane = 500.0f;
+};
+
+// A camera path: many frames from one launch (node/scene/camera_path.hpp).
+struct Keyframe {
+  int frame = 0;
+  glm::vec3 position{0.0f};
+  glm::vec3 lookAt{0.0f};
+  float fovYDegrees = 50.0f;
+};
+enum class CameraPath { kOrbit, kKeyframes };
+inline constexpr EnumTable<CameraPath, 2> kCameraPaths{
+    "camera path", {{{CameraPath::kOrbit, "orbit"}, {CameraPath::kKeyframes, "keyframes"}}}};
+// A frame's files written on a thread while the next frame renders: always, never, or where it
+// pays (node/app/background_writer.hpp).
+enum class WriteBehind { kAuto, kOn, kOff };
+inline constexpr EnumTable<WriteBehind, 3> kWriteBehindModes{
+    "write-behind mode",
+    {{{WriteBehind::kAuto, "auto"}, {WriteBehind::kOn, "on"}, {WriteBehind::kOff, "off"}}}};
+struct SequenceSettings {
+  int frames = 1;  // 1: a still of [camera]
+  CameraPath path = CameraPath::kOrbit;
+  float orbitDegrees = 360.0f;  // orbit: the turn over all frames, about camera.up through look_at
+  std::vector<Keyframe> keyframes;  // keyframes: in increasing frame order
+  WriteBehind writeBehind = WriteBehind::kAuto;
+};
+
+struct SunSettings {
+  glm::vec3 direction{0.4f, 0.8f, 0.3f};  // towards the sun, normalised on load
+  glm::vec3 irradiance{3.0f};             // at normal incidence, per channel
+  int shadowMapSize = 2048;
+};
+
+// Sort-first tiles of the image, or sort-last kd-tree bricks of the scene.
+enum class RenderMode { kTiles, kBricks };
+inline constexpr EnumTable<RenderMode, 2> kRenderModes{
+    "render mode", {{{RenderMode::kTiles, "tiles"}, {RenderMode::kBricks, "bricks"}}}};
+struct RenderSettings {
+  RenderMode mode = RenderMode::kTiles;
+};
+
+struct Transform {
+  glm::vec3 translate{0.0f};
+  glm::vec3 rotateDegrees{0.0f};  // about x, then y, then z
+  glm::vec3 scale{1.0f};
+};
+
+// Procedural primitives in their local frame (y up), before the transform.
+struct BoxShape {
+  glm::vec3 size{1.0f};  // centred on the origin
+};
+struct PlaneShape {
+  float width = 10.0f;  // along x, centred; normal +y
+  float depth = 10.0f;  // along z
+};
+struct SphereShape {
+  float radius = 0.5f;
+  int segments = 32;
+};
+struct CylinderShape {
+  float radius = 0.25f;
+  float height = 3.0f;  // from y = 0 up
+  int segments = 32;
+};
+// A wall with a round-headed opening: outer width × height, the opening `span` wide, its
+// semicircle springing at height `spring`; `thickness` along z.
+struct ArchShape {
+  float width = 3.0f;
+  float height = 3.5f;
+  float thickness = 0.5f;
+  float span = 2.0f;
+  float spring = 1.8f;
+  int segments = 24;
+};
+// `steps` steps rising along +z from y = 0, each `rise` high and `run` deep, `width` along x.
+struct StairsShape {
+  int steps = 5;
+  float width = 3.0f;
+  float rise = 0.18f;
+  float run = 0.3f;
+};
+struct MeshFile {
+  std::string path;  // resolved against the config file's folder
+};
+
+using Shape = std::variant<BoxShape, PlaneShape, SphereShape, CylinderShape, ArchShape, StairsShape,
+                           MeshFile>;
+
+struct ObjectSettings {
+  std::string where;  // "file:line: object[3]", for messages about this object
+  Shape shape;
+  glm::vec3 albedo{0.7f};
+  Transform transform;
+};
+
+struct Config {
+  std::string file;  // where it came from ("<embedded default.toml>" for the default)
+  ImageSettings image;
+  CameraSettings camera;
+  SequenceSettings sequence;
+  SunSettings sun;
+  glm::vec3 skyRadiance{0.25f, 0.3f, 0.4f};
+  TonemapSettings tonemap;
+  BloomSettings bloom;
+  DofSettings dof;
+  RenderSettings render;
+  compositor::CompositeSettings compositor;
+  AoSettings ao;
+  FogSettings fog;
+  VolumeSettings volume;
+  std::vector<ObjectSettings> objects;
+  nlohmann::json resolved;  // every setting with its value, defaults included
+};
+
+}  // namespace cl
