@@ -42,7 +42,7 @@ foreach(_dir IN LISTS _oiio_includes)
   endif()
 endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
-# Debian ships OpenVDB's find module here (see DESIGN.md, known pitfalls).
+# Debian ships OpenVDB's find module here (docs/design.md, building on Debian 12).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 find_package(GTest REQUIRED)

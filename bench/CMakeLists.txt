@@ -1,6 +1,7 @@
-# Benchmarks print figures; they are not tests.
+# Benchmarks print figures; they are not tests. Each links only the layers it uses, so that the
+# GPU check carries small closures (composite_bench: the compositor and MPI alone).
 add_executable(frame_bench frame_bench.cpp)
-target_link_libraries(frame_bench PRIVATE clusterlight_app clusterlight_warnings)
+target_link_libraries(frame_bench PRIVATE clusterlight_frame clusterlight_config clusterlight_warnings)
 
 add_executable(composite_bench composite_bench.cpp)
 target_link_libraries(composite_bench PRIVATE clusterlight_compositor clusterlight_warnings)
@@ -11,7 +12,8 @@ target_link_libraries(ao_quality PRIVATE clusterlight_app OpenImageIO::OpenImage
 target_compile_definitions(ao_quality PRIVATE CLUSTERLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(post post.cpp)
-target_link_libraries(post PRIVATE clusterlight_app clusterlight_warnings)
+target_link_libraries(post PRIVATE clusterlight_render clusterlight_reference clusterlight_config clusterlight_mpi
+                                   clusterlight_warnings)
 
 add_executable(freepath freepath.cpp)
-target_link_libraries(freepath PRIVATE clusterlight_app clusterlight_warnings)
+target_link_libraries(freepath PRIVATE clusterlight_passes clusterlight_mpi clusterlight_warnings)

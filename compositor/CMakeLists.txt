@@ -11,6 +11,7 @@ add_library(clusterlight_compositor STATIC
   pixel_layout.cpp
   redistribute.cpp
   run_length.cpp
-  strategy.cpp)
+  strategy.cpp
+  transport.cpp)
 target_link_libraries(clusterlight_compositor PUBLIC clusterlight_core clusterlight_decomp clusterlight_mpi
                                                PRIVATE Imath::Imath clusterlight_warnings)

@@ -3,13 +3,12 @@
 #include <cstdint>
 #include <cstring>
 
+#include "compositor/tags.hpp"
 #include "core/check.hpp"
 
 namespace cl::compositor {
 
 namespace {
-
-constexpr int kTileTag = 4101;
 
 struct Header {
   std::int32_t x, y, width, height;
@@ -17,15 +16,17 @@ struct Header {
 
 }  // namespace
 
-void gatherRows(const mpi::Communicator& comm, const std::byte* region, const Region& where,
+void gatherRows(const mpi::Communicator& given, const std::byte* region, const Region& where,
                 std::size_t pixelBytes, std::byte* frame, int width, int height, int root) {
+  const mpi::Communicator& comm = given.isolated();
   // Every rank's region to the root (16 bytes each), then each region goes straight into its
   // place in the root's frame: one copy per byte, no staging buffer.
   const Header header{where.x, where.y, where.width, where.height};
   const auto headers = comm.gather(std::as_bytes(std::span(&header, 1)), root);
   const std::size_t regionRow = static_cast<std::size_t>(where.width) * pixelBytes;
   if (comm.rank() != root) {
-    if (!where.empty()) comm.send(std::span(region, where.area() * pixelBytes), root, kTileTag);
+    if (!where.empty())
+      comm.send(std::span(region, where.area() * pixelBytes), root, tags::kGather);
     return;
   }
   const std::size_t frameRow = static_cast<std::size_t>(width) * pixelBytes;
@@ -44,7 +45,7 @@ void gatherRows(const mpi::Communicator& comm, const std::byte* region, const Re
         std::memcpy(first + y * frameRow, region + y * regionRow, regionRow);
       continue;
     }
-    comm.recvRows(first, rr.height, rr.width * pixelBytes, frameRow, r, kTileTag);
+    comm.recvRows(first, rr.height, rr.width * pixelBytes, frameRow, r, tags::kGather);
   }
   CL_CHECK_EQ(covered, static_cast<std::size_t>(width) * height);
 }

@@ -4,14 +4,13 @@
 #include <cstring>
 #include <vector>
 
+#include "compositor/tags.hpp"
 #include "core/check.hpp"
 #include "mpi/requests.hpp"
 
 namespace cl::compositor {
 
 namespace {
-
-constexpr int kTag = 5300;
 
 struct Rows {
   int y0 = 0, y1 = 0;
@@ -24,8 +23,9 @@ Rows intersect(Rows a, Rows b) {
 
 }  // namespace
 
-BandWithHalo fetchRows(const mpi::Communicator& comm, const Composited& part,
+BandWithHalo fetchRows(const mpi::Communicator& given, const Composited& part,
                        const Region& wanted) {
+  const mpi::Communicator& comm = given.isolated();
   const int P = comm.size(), me = comm.rank();
   // Full-width rows: the frame's width, from whichever of the two this rank has.
   const int width = std::max(part.owned.width, wanted.width);
@@ -63,12 +63,12 @@ BandWithHalo fetchRows(const mpi::Communicator& comm, const Composited& part,
     if (!from.empty())
       messages.recv(std::span(out.pixels.pixel(0, from.y0 - want.y0),
                               static_cast<std::size_t>(from.y1 - from.y0) * rowBytes),
-                    r, kTag);
+                    r, tags::kHalo);
     const Rows to = intersect(need(r), mine);  // rows I own that r wants
     if (!to.empty())
       messages.send(std::span(part.pixels.pixel(0, to.y0 - mine.y0),
                               static_cast<std::size_t>(to.y1 - to.y0) * rowBytes),
-                    r, kTag);
+                    r, tags::kHalo);
   }
   messages.waitAll();
   return out;

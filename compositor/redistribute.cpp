@@ -4,14 +4,13 @@
 #include <cstring>
 #include <vector>
 
+#include "compositor/tags.hpp"
 #include "core/check.hpp"
 #include "mpi/requests.hpp"
 
 namespace cl::compositor {
 
 namespace {
-
-constexpr int kTag = 5400;
 
 // Calls f(k, piece) for every block k of `source` that meets `region`, in increasing k, with
 // piece = the block ∩ region — the order in which both ends of a message pack and unpack.
@@ -60,9 +59,10 @@ Fragment redistribute(const mpi::Communicator& comm, const decomp::BlockInterlea
   return redistribute(comm, plan, owners, std::span(&compact, 1), compact.layout(), regions);
 }
 
-Fragment redistribute(const mpi::Communicator& comm, const decomp::BlockInterleave& plan,
+Fragment redistribute(const mpi::Communicator& given, const decomp::BlockInterleave& plan,
                       std::span<const int> owners, std::span<const Fragment> chunks,
                       const PixelLayout& layout, std::span<const Region> regions) {
+  const mpi::Communicator& comm = given.isolated();
   const int P = comm.size(), me = comm.rank(), C = plan.ranks();
   CL_CHECK_EQ(static_cast<int>(owners.size()), C);
   CL_CHECK_EQ(static_cast<int>(regions.size()), P);
@@ -103,7 +103,7 @@ Fragment redistribute(const mpi::Communicator& comm, const decomp::BlockInterlea
   for (int r = 0; r < P; ++r) {
     if (r == me) continue;
     incoming[r].resize(bytesFrom(r, mine));
-    if (!incoming[r].empty()) messages.recv(incoming[r], r, kTag);
+    if (!incoming[r].empty()) messages.recv(incoming[r], r, tags::kRedistribute);
     std::vector<std::byte>& send = outgoing[r];
     send.resize(bytesFrom(me, regions[r]));
     if (send.empty()) continue;
@@ -113,7 +113,7 @@ Fragment redistribute(const mpi::Communicator& comm, const decomp::BlockInterlea
         copyPiece(plan, k, piece, chunks[i], to, piece.width * pixelBytes);
         to += piece.area() * pixelBytes;
       });
-    messages.send(send, r, kTag);
+    messages.send(send, r, tags::kRedistribute);
   }
   // This rank's own chunks in its region while the messages move.
   for (std::size_t i = 0; i < mineChunks.size(); ++i)

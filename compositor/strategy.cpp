@@ -7,19 +7,15 @@
 #include <sstream>
 #include <tuple>
 
-#include "compositor/frame_memory.hpp"
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
+#include "compositor/tags.hpp"
+#include "compositor/transport.hpp"
 #include "core/check.hpp"
-#include "mpi/requests.hpp"
 
 namespace cl::compositor {
 
 namespace {
-
-constexpr int kTagBase = 5200;
-// A piece is sent encoded only where its encoding takes at most this share of its raw bytes.
-constexpr double kEncodedShare = 2.0 / 3.0;
 
 // Rows [y0, y1) split k ways: part j.
 std::pair<int, int> partRows(int y0, int y1, int k, int j) {
@@ -54,14 +50,6 @@ std::string describe(const Plan& p) {
   for (std::size_t i = 0; i < p.factors.size(); ++i) s << (i ? "x" : "") << p.factors[i];
   return s.str();
 }
-
-// A band of rows of the frame held by this rank, as raw bytes (rows y0..y1, full width).
-struct Band {
-  int y0 = 0, y1 = 0;
-  Region active;   // frame coordinates: outside it every pixel of the band is the identity
-  ByteBuffer own;  // storage the band lives in (mine's, then reused pieces')
-  std::byte* data = nullptr;  // rows y0..y1, inside `own`
-};
 
 Region boundingBox(const Region& a, const Region& b) {
   if (a.empty()) return b.empty() ? Region{0, 0, 0, 0} : b;
@@ -166,25 +154,168 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
 
 namespace {
 
-Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Operator op,
+// What every round of one composite shares.
+struct Rounds {
+  Operator op;
+  const PixelLayout& layout;
+  int width, height;
+  std::size_t rowBytes;
+  Transport& transport;
+  std::uint64_t bytesRead = 0;  // composited straight from node partners' memory
+};
+
+bool allWithHeader(const std::vector<ReceivedPiece>& pieces) {
+  return std::all_of(pieces.begin(), pieces.end(),
+                     [](const ReceivedPiece& p) { return p.withHeader; });
+}
+
+// Folds `bytes` (of `piece`), frame rows [r0, r1), behind or in front of `acc` (the same rows).
+// A raw piece is composited only inside its active rectangle: outside it the piece is the
+// identity, as the encoded form skips it.
+void foldPiece(Rounds& c, bool inFront, std::byte* acc, int r0, int r1,
+               std::span<const std::byte> bytes, const ReceivedPiece& piece) {
+  const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * c.width;
+  if (!piece.raw) {
+    if (inFront)
+      compositeEncodedInFront(c.op, c.layout, acc, pixels, bytes);
+    else
+      compositeEncodedBehind(c.op, c.layout, acc, pixels, bytes);
+    return;
+  }
+  const Region& a = piece.active;
+  const int top = std::max(r0, a.y), bottom = std::min(r1, a.y + a.height);
+  if (a.empty() || bottom <= top) return;
+  auto apply = [&](std::size_t at, std::size_t count) {
+    if (piece.inPlace) c.bytesRead += count * c.layout.pixelBytes();
+    if (inFront)
+      compositeInFront(c.op, c.layout, acc + at, bytes.data() + at, count);
+    else
+      compositeBehind(c.op, c.layout, acc + at, bytes.data() + at, count);
+  };
+  if (a.x == 0 && a.width == c.width) {
+    apply(static_cast<std::size_t>(top - r0) * c.rowBytes,
+          static_cast<std::size_t>(bottom - top) * c.width);
+    return;
+  }
+  for (int y = top; y < bottom; ++y)
+    apply(static_cast<std::size_t>(y - r0) * c.rowBytes +
+              static_cast<std::size_t>(a.x) * c.layout.pixelBytes(),
+          static_cast<std::size_t>(a.width));
+}
+
+// The fold before the rounds: of each pair (2i, 2i+1) with 2i+1 < 2·fold, the back one hands its
+// whole image forward. `v`: this rank's place in the front-to-back order. Returns whether this
+// rank takes part in the rounds (and sets `w`, its index among those that do).
+bool foldRound(Rounds& c, Band& band, const Plan& plan, const std::vector<int>& rankAt, int v,
+               int tag, int& w) {
+  w = v;
+  if (plan.fold == 0) return true;
+  if (v >= 2 * plan.fold) {
+    w = v - plan.fold;
+    return true;
+  }
+  if (v % 2 == 1) {
+    const auto sent = c.transport.exchange(band, {rankAt[v - 1]}, {{0, c.height}}, 0, tag);
+    c.transport.doneReading({rankAt[v - 1]}, sent, tag);
+    return false;
+  }
+  const auto got = c.transport.exchange(band, {rankAt[v + 1]}, {{0, 0}},
+                                        static_cast<std::size_t>(c.height) * c.rowBytes, tag);
+  foldPiece(c, false, band.data, 0, c.height, got[0].bytes, got[0]);
+  c.transport.doneReading({rankAt[v + 1]}, got, tag);
+  band.active = allWithHeader(got) ? boundingBox(band.active, got[0].active)
+                                   : Region{0, 0, c.width, c.height};
+  w = v / 2;
+  return true;
+}
+
+// One radix round: this rank (digit `digit` of a group of k) sends the group's other parts of its
+// band to `partners` and composites its own part of all k contributions, in front-to-back (digit)
+// order, into storage that can be reused: its own band (in place) when it is in front, else the
+// front piece.
+void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>& partners,
+                int tag) {
+  std::vector<std::pair<int, int>> sendRows;
+  for (int j = 0; j < k; ++j)
+    if (j != digit) sendRows.push_back(partRows(band.y0, band.y1, k, j));
+  const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
+  const std::vector<ReceivedPiece> got = c.transport.exchange(
+      band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag);
+  std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * c.rowBytes;
+  Band next{m0, m1, {0, m0, c.width, m1 - m0}, {}, nullptr};
+  std::byte* acc = nullptr;
+  int at = digit;  // the contribution whose storage holds the result
+  // (A band in shared memory stays there: partners may read it in place next round.)
+  if (digit == 0 || !got[0].raw || got[0].inPlace || c.transport.shareable()) {
+    acc = myRows;  // in place, inside the band's storage
+    next.own = std::move(band.own);
+  } else {
+    // The front piece came raw: fold into it as received (no copy of mine).
+    at = 0;
+    next.own = c.transport.takeReceived(0);
+    acc = next.own.data();
+  }
+  // got[] holds the contributions of every digit but mine, in digit order.
+  auto index = [&](int j) { return static_cast<std::size_t>(j < digit ? j : j - 1); };
+  // Behind the result's own piece, in order; then in front of it, nearest last — rows [b0, b1)
+  // of every contribution at a time.
+  auto foldRows = [&](int b0, int b1) {
+    const std::size_t skip = static_cast<std::size_t>(b0 - m0) * c.rowBytes;
+    const std::size_t count = static_cast<std::size_t>(b1 - b0) * c.width;
+    for (int j = at + 1; j < k; ++j) {
+      if (j == digit)
+        compositeBehind(c.op, c.layout, acc + skip, myRows + skip, count);
+      else
+        foldPiece(c, false, acc + skip, b0, b1, got[index(j)].bytes.subspan(skip), got[index(j)]);
+    }
+    for (int j = at - 1; j >= 0; --j) {
+      if (j == digit)
+        compositeInFront(c.op, c.layout, acc + skip, myRows + skip, count);
+      else
+        foldPiece(c, true, acc + skip, b0, b1, got[index(j)].bytes.subspan(skip), got[index(j)]);
+    }
+  };
+  // With three or more contributions of raw rows, in blocks of about 256 KB that stay in cache
+  // from one contribution to the next (the result is read and written once per block, not once
+  // per contribution); encoded pieces are folded whole.
+  const bool allRaw =
+      std::all_of(got.begin(), got.end(), [](const ReceivedPiece& p) { return p.raw; });
+  const int blockRows = k > 2 && allRaw
+                            ? std::max(1, static_cast<int>((std::size_t{256} << 10) /
+                                                           std::max<std::size_t>(c.rowBytes, 1)))
+                            : std::max(m1 - m0, 1);
+  for (int b0 = m0; b0 < m1; b0 += blockRows) foldRows(b0, std::min(m1, b0 + blockRows));
+  c.transport.doneReading(partners, got, tag);
+  // The band's active rectangle: the bounding box of every contribution's.
+  Region box = activeIn(band, m0, m1);
+  if (!box.empty()) box.y += m0;
+  for (const ReceivedPiece& p : got) box = boundingBox(box, p.active);
+  next.active = allWithHeader(got) ? box : Region{0, m0, c.width, m1 - m0};
+  next.data = acc;
+  band = std::move(next);
+}
+
+// Position in the front-to-back order → rank (`order` checked to be a permutation).
+std::vector<int> ranksInOrder(const std::vector<int>& order, int P) {
+  std::vector<int> rankAt(P);
+  std::iota(rankAt.begin(), rankAt.end(), 0);
+  if (order.empty()) return rankAt;
+  CL_CHECK_EQ(static_cast<int>(order.size()), P);
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < P; ++i) CL_CHECK_EQ(sorted[i], i);
+  return order;
+}
+
+Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Operator op,
                              const std::vector<int>& order, const CompositeSettings& settings) {
+  const mpi::Communicator& comm = given.isolated();
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t sentBefore = comm.bytesSent();
   const PixelLayout layout = mine.layout();  // a copy: mine gives up its storage below
   checkLayoutFor(op, layout);
   const int P = comm.size(), W = mine.width(), H = mine.height();
-  const std::size_t rowBytes = static_cast<std::size_t>(W) * layout.pixelBytes();
-
-  // Virtual index = position in the front-to-back order.
-  std::vector<int> rankAt(P);
-  std::iota(rankAt.begin(), rankAt.end(), 0);
-  if (!order.empty()) {
-    CL_CHECK_EQ(static_cast<int>(order.size()), P);
-    rankAt = order;
-    std::vector<int> sorted = order;
-    std::sort(sorted.begin(), sorted.end());
-    for (int i = 0; i < P; ++i) CL_CHECK_EQ(sorted[i], i);
-  }
+  const std::vector<int> rankAt = ranksInOrder(order, P);
   const int v =
       static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
   const Plan plan = planComposite(P, settings, mine.pixelCount() * layout.pixelBytes());
@@ -194,289 +325,32 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   std::size_t offset = 0;
   std::tie(band.own, offset) = std::move(mine).takeStorage();
   band.data = band.own.data() + offset;
-  // Ranks whose fragments lie in the node's shared memory (FrameMemory on this communicator) read
-  // the pieces of partners on their node in place: a header says where the rows are, the reader
-  // composites straight from the partner's segment, and a message back says it is done with them.
-  // Which ranks can is learnt up front (node per rank, −1: cannot), so both sides of a pair agree.
-  auto* memory = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
-  const bool shareable =
-      memory != nullptr && memory->window().comm().congruent(comm) &&
-      memory->offsetOf(band.data, static_cast<std::size_t>(H) * rowBytes).has_value();
-  std::vector<std::int32_t> nodes(P, -1);
-  if (shareable) nodes[comm.rank()] = memory->window().nodeOf(comm.rank());
-  comm.allreduce(std::span<std::int32_t>(nodes), mpi::ReduceOp::kMax);
-  auto inPlaceWith = [&](int rank) {
-    return shareable && nodes[rank] == nodes[comm.rank()] && rank != comm.rank();
-  };
-  // Done-with-your-rows messages, both ways, completed before returning: no partner reads this
-  // rank's memory once composite() is over.
-  mpi::RequestSet finished(comm);
-  std::uint64_t bytesRead = 0;
-  // Encoded pieces, kept until their sends complete.
-  std::vector<ByteBuffer> outgoing;
-  // The rows' part of the band's active rectangle, in the rows' own coordinates.
-  auto activeIn = [&](const Band& b, int r0, int r1) {
-    const int top = std::max(r0, b.active.y), bottom = std::min(r1, b.active.y + b.active.height);
-    if (b.active.empty() || bottom <= top) return Region{0, 0, 0, 0};
-    return Region{b.active.x, top - r0, b.active.width, bottom - top};
-  };
-  // A piece on the wire: its rows as they are (raw), or their active-pixel encoding where that is
-  // at most kEncodedShare of the raw bytes — past that, encoding (a copy of the active pixels on
-  // the sender) costs more than the bytes it saves.
-  struct Piece {
-    std::span<const std::byte> bytes;
-    bool raw = true;
-  };
-  auto payload = [&](const Band& b, int r0, int r1) -> Piece {
-    const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes;
-    const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes;
-    if (!settings.compress) return {{first, bytes}, true};
-    ByteBuffer encoded;
-    if (!encodeActiveRowsWithin(layout, first, W, r1 - r0, activeIn(b, r0, r1),
-                                static_cast<std::size_t>(bytes * kEncodedShare), encoded))
-      return {{first, bytes}, true};
-    outgoing.push_back(std::move(encoded));
-    return {outgoing.back(), false};
-  };
-  // The active rectangles of the pieces the last exchange received, whether each came raw, and
-  // whether it was read in place (from a node partner's memory); the buffers of those received.
-  std::vector<Region> lastActive;
-  std::vector<char> lastRaw, lastInPlace;
-  // Whether piece j of an exchange goes with a header, and whether every piece of the last one did.
-  auto withHeader = [&](std::size_t j) { return settings.compress || lastInPlace[j] != 0; };
-  auto lastHeaders = [&] {
-    for (std::size_t j = 0; j < lastInPlace.size(); ++j)
-      if (!withHeader(j)) return false;
-    return true;
-  };
-  std::vector<ByteBuffer> received;
-  // Exchanges with `partners` (sendRows[j] to partner j, receive from partner j), each piece with
-  // its header when compressed or read in place. Returns the pieces (in `received` or in the
-  // partners' memory).
-  auto exchange = [&](const std::vector<int>& partners,
-                      const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes,
-                      int tag) {
-    struct Meta {
-      std::uint64_t bytes, offset;
-      std::int32_t x, y, width, height, raw, unused;
-    };
-    const std::size_t n = partners.size();
-    lastInPlace.assign(n, 0);
-    bool anyInPlace = false;
-    for (std::size_t j = 0; j < n; ++j) anyInPlace |= (lastInPlace[j] = inPlaceWith(partners[j]));
-    std::vector<Piece> sends;
-    for (std::size_t j = 0; j < n; ++j) {
-      const auto [r0, r1] = sendRows[j];
-      sends.push_back(lastInPlace[j]
-                          ? Piece{{band.data + static_cast<std::size_t>(r0 - band.y0) * rowBytes,
-                                   static_cast<std::size_t>(r1 - r0) * rowBytes},
-                                  true}
-                          : payload(band, r0, r1));
-    }
-    // A header says a piece's size, form and active rectangle (frame coordinates) — so the
-    // receiver can size its buffer and keep knowing where its band is empty — and, for a piece
-    // read in place, where its rows are in the sender's segment. Compressed, headers and pieces
-    // are posted together: the only wait before the pieces move is for the partners' headers,
-    // which travel eagerly. Raw pieces over MPI go without one.
-    std::vector<std::uint64_t> sizes(n, receiveBytes);
-    lastActive.assign(n, Region{0, 0, W, H});
-    lastRaw.assign(n, 1);
-    std::vector<Meta> ours(n), theirs(n);
-    // My rows are stored before any partner hears they are ready.
-    if (anyInPlace) memory->window().sync();
-    mpi::RequestSet outbound(comm);
-    mpi::RequestSet headers(comm);
-    bool anyHeader = false;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (!withHeader(j)) continue;
-      anyHeader = true;
-      const auto [r0, r1] = sendRows[j];
-      const Region a = activeIn(band, r0, r1);
-      const std::uint64_t at =
-          lastInPlace[j] ? *memory->offsetOf(sends[j].bytes.data(), sends[j].bytes.size()) : 0;
-      ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
-                 sends[j].raw ? 1 : 0,  0};
-      outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
-      if (!lastInPlace[j]) outbound.send(sends[j].bytes, partners[j], tag + 1);
-      headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
-    }
-    if (anyHeader) headers.waitAll();
-    if (anyInPlace) memory->window().sync();  // the partners' stores, now visible here
-    for (std::size_t j = 0; j < n; ++j) {
-      if (!withHeader(j)) continue;
-      sizes[j] = theirs[j].bytes;
-      lastActive[j] = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
-      lastRaw[j] = theirs[j].raw != 0 ? 1 : 0;
-    }
-    received.assign(n, ByteBuffer());
-    std::vector<std::span<const std::byte>> pieces(n);
-    mpi::RequestSet data(comm);
-    for (std::size_t j = 0; j < n; ++j) {
-      if (lastInPlace[j]) {
-        const std::span<const std::byte> segment = memory->window().of(partners[j]);
-        CL_CHECK_LE(theirs[j].offset + sizes[j], segment.size());
-        pieces[j] = segment.subspan(theirs[j].offset, sizes[j]);
-        continue;
-      }
-      received[j].resize(sizes[j]);
-      pieces[j] = received[j];
-      data.recv(received[j], partners[j], tag + 1);
-      // Raw: the receive posted before the send (sending first was 0–1.6 ms slower in 3 A/B runs).
-      if (!settings.compress) outbound.send(sends[j].bytes, partners[j], tag + 1);
-    }
-    data.waitAll();
-    outbound.waitAll();
-    outgoing.clear();
-    return pieces;
-  };
-  // After a round's compositing: tells the partners read in place that their rows are done with,
-  // and hears the same of mine (completed at the end).
-  auto doneReading = [&](const std::vector<int>& partners, int tag) {
-    for (std::size_t j = 0; j < partners.size(); ++j) {
-      if (!lastInPlace[j]) continue;
-      finished.send({}, partners[j], tag + 1);
-      finished.recv({}, partners[j], tag + 1);
-    }
-  };
-  // Folds piece j, rows [r0, r1) of the frame, behind or in front of `acc` (the same rows).
-  // A raw piece is composited only inside its active rectangle: outside it the piece is the
-  // identity, as the encoded form skips it.
-  auto foldPiece = [&](bool inFront, std::byte* acc, int r0, int r1,
-                       std::span<const std::byte> piece, std::size_t j) {
-    const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * W;
-    if (!lastRaw[j]) {
-      if (inFront)
-        compositeEncodedInFront(op, layout, acc, pixels, piece);
-      else
-        compositeEncodedBehind(op, layout, acc, pixels, piece);
-      return;
-    }
-    const Region& a = lastActive[j];
-    const int top = std::max(r0, a.y), bottom = std::min(r1, a.y + a.height);
-    if (a.empty() || bottom <= top) return;
-    auto apply = [&](std::size_t at, std::size_t count) {
-      if (lastInPlace[j]) bytesRead += count * layout.pixelBytes();
-      if (inFront)
-        compositeInFront(op, layout, acc + at, piece.data() + at, count);
-      else
-        compositeBehind(op, layout, acc + at, piece.data() + at, count);
-    };
-    if (a.x == 0 && a.width == W) {
-      apply(static_cast<std::size_t>(top - r0) * rowBytes,
-            static_cast<std::size_t>(bottom - top) * W);
-      return;
-    }
-    for (int y = top; y < bottom; ++y)
-      apply(static_cast<std::size_t>(y - r0) * rowBytes +
-                static_cast<std::size_t>(a.x) * layout.pixelBytes(),
-            static_cast<std::size_t>(a.width));
-  };
+  Transport transport(comm, layout, W, H, band, settings.compress);
+  Rounds rounds{op, layout, W, H, static_cast<std::size_t>(W) * layout.pixelBytes(), transport};
 
-  int tag = kTagBase;
+  int tag = tags::kRoundBase;
   int w = v;  // index among the ranks that take part in the rounds
-  bool active = true;
-  // Fold: of each pair (2i, 2i+1) with 2i+1 < 2·fold, the back one hands its whole image forward.
-  if (plan.fold > 0) {
-    if (v < 2 * plan.fold) {
-      if (v % 2 == 1) {
-        (void)exchange({rankAt[v - 1]}, {{0, H}}, 0, tag);  // sends, receives nothing
-        doneReading({rankAt[v - 1]}, tag);
-        active = false;
-      } else {
-        auto got = exchange({rankAt[v + 1]}, {{0, 0}}, static_cast<std::size_t>(H) * rowBytes, tag);
-        foldPiece(false, band.data, 0, H, got[0], 0);
-        doneReading({rankAt[v + 1]}, tag);
-        band.active = lastHeaders() ? boundingBox(band.active, lastActive[0]) : Region{0, 0, W, H};
-        w = v / 2;
-      }
-    } else {
-      w = v - plan.fold;
-    }
-    tag += 2;
-  }
+  const bool active = foldRound(rounds, band, plan, rankAt, v, tag, w);
+  if (plan.fold > 0) tag += 2;
   // Map from round index to rank for the survivors.
   std::vector<int> rankOfW;
   for (int u = 0; u < P; ++u)
     if (u >= 2 * plan.fold || u % 2 == 0) rankOfW.push_back(rankAt[u]);
-
-  if (active) {
-    int stride = 1;
-    for (int k : plan.factors) {
-      if (k > 1) {
-        const int digit = (w / stride) % k;
-        std::vector<int> partners;
-        std::vector<int> digits;
-        std::vector<std::pair<int, int>> sendRows;
-        for (int j = 0; j < k; ++j) {
-          if (j == digit) continue;
-          partners.push_back(rankOfW[w + (j - digit) * stride]);
-          digits.push_back(j);
-          sendRows.push_back(partRows(band.y0, band.y1, k, j));
-        }
-        const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
-        const auto got =
-            exchange(partners, sendRows, static_cast<std::size_t>(m1 - m0) * rowBytes, tag);
-        // Fold the k contributions of my piece in front-to-back (digit) order, into storage
-        // that can be reused: my own band (in place) when I am in front, else the front piece.
-        std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * rowBytes;
-        Band next{m0, m1, {0, m0, W, m1 - m0}, {}, nullptr};
-        std::byte* acc = nullptr;
-        int at = digit;  // the contribution whose storage holds the result
-        // (A band in shared memory stays there: partners may read it in place next round.)
-        if (digit == 0 || !lastRaw[0] || lastInPlace[0] || shareable) {
-          acc = myRows;  // in place, inside the band's storage
-          next.own = std::move(band.own);
-        } else {
-          // The front piece came raw: fold into it as received (no copy of mine).
-          at = 0;
-          next.own = std::move(received[0]);
-          acc = next.own.data();
-        }
-        // got[] and lastRaw[] hold the contributions of every digit but mine, in digit order.
-        auto index = [&](int j) { return static_cast<std::size_t>(j < digit ? j : j - 1); };
-        // Behind the result's own piece, in order; then in front of it, nearest last — rows
-        // [b0, b1) of every contribution at a time.
-        auto foldRows = [&](int b0, int b1) {
-          const std::size_t skip = static_cast<std::size_t>(b0 - m0) * rowBytes;
-          const std::size_t count = static_cast<std::size_t>(b1 - b0) * W;
-          for (int j = at + 1; j < k; ++j) {
-            if (j == digit)
-              compositeBehind(op, layout, acc + skip, myRows + skip, count);
-            else
-              foldPiece(false, acc + skip, b0, b1, got[index(j)].subspan(skip), index(j));
-          }
-          for (int j = at - 1; j >= 0; --j) {
-            if (j == digit)
-              compositeInFront(op, layout, acc + skip, myRows + skip, count);
-            else
-              foldPiece(true, acc + skip, b0, b1, got[index(j)].subspan(skip), index(j));
-          }
-        };
-        // With three or more contributions of raw rows, in blocks of about 256 KB that stay in
-        // cache from one contribution to the next (the result is read and written once per
-        // block, not once per contribution); encoded pieces are folded whole.
-        const bool allRaw = std::all_of(lastRaw.begin(), lastRaw.end(), [](char c) { return c; });
-        const int blockRows =
-            k > 2 && allRaw ? std::max(1, static_cast<int>((std::size_t{256} << 10) /
-                                                           std::max<std::size_t>(rowBytes, 1)))
-                            : std::max(m1 - m0, 1);
-        for (int b0 = m0; b0 < m1; b0 += blockRows) foldRows(b0, std::min(m1, b0 + blockRows));
-        doneReading(partners, tag);
-        // The band's active rectangle: the bounding box of every contribution's.
-        Region box = activeIn(band, m0, m1);
-        if (!box.empty()) box.y += m0;
-        for (const Region& r : lastActive) box = boundingBox(box, r);
-        next.active = lastHeaders() ? box : Region{0, m0, W, m1 - m0};
-        next.data = acc;
-        band = std::move(next);
-      }
-      stride *= k;
-      tag += 2;
+  int stride = 1;
+  for (int k : plan.factors) {
+    if (active && k > 1) {
+      const int digit = (w / stride) % k;
+      std::vector<int> partners;
+      for (int j = 0; j < k; ++j)
+        if (j != digit) partners.push_back(rankOfW[w + (j - digit) * stride]);
+      radixRound(rounds, band, k, digit, partners, tag);
     }
+    stride *= k;
+    tag += 2;
   }
 
   // Nobody reads this rank's memory past here.
-  finished.waitAll();
+  transport.finish();
   Composited out;
   if (active) {
     const int rows = band.y1 - band.y0;
@@ -490,7 +364,7 @@ Composited compositeInLayout(const mpi::Communicator& comm, Fragment mine, Opera
   }
   out.stats.plan = describe(plan);
   out.stats.bytesSent = comm.bytesSent() - sentBefore;
-  out.stats.bytesReadInPlace = bytesRead;
+  out.stats.bytesReadInPlace = rounds.bytesRead;
   out.stats.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -113,6 +113,16 @@ Communicator Communicator::splitShared() const {
   return Communicator(adopt(out));
 }
 
+const Communicator& Communicator::isolated() const {
+  const Impl& self = impl();
+  if (!self.isolated) {
+    MPI_Comm out = MPI_COMM_NULL;
+    check(MPI_Comm_dup(self.comm, &out), "MPI_Comm_dup");
+    self.isolated.reset(new Communicator(adopt(out)));
+  }
+  return *self.isolated;
+}
+
 bool Communicator::congruent(const Communicator& other) const {
   int result = MPI_UNEQUAL;
   check(MPI_Comm_compare(impl().comm, other.impl().comm, &result), "MPI_Comm_compare");
@@ -214,7 +224,7 @@ std::vector<std::string> Communicator::gather(const std::string& text, int root)
 }
 
 std::uint64_t Communicator::bytesSent() const {
-  return impl().bytesSent.load();
+  return impl().bytesSent.load() + (impl().isolated ? impl().isolated->bytesSent() : 0);
 }
 
 }  // namespace cl::mpi

@@ -90,7 +90,15 @@ class Communicator {
                                                            int root) const;
   [[nodiscard]] std::vector<std::string> gather(const std::string& text, int root) const;
 
+  // Bytes this rank sent on this communicator (messages and collectives), its isolated()
+  // duplicate's included.
   [[nodiscard]] std::uint64_t bytesSent() const;
+
+  // A duplicate of this communicator (MPI_Comm_dup), made on the first call — a collective, so
+  // every rank makes that call at the same point — and kept with this one. A module that sends
+  // all its messages on it (the compositor) can never match another module's messages, whatever
+  // the tags.
+  [[nodiscard]] const Communicator& isolated() const;
 
  public:
   struct Impl;  // defined in mpi/communicator_impl.hpp, where <mpi.h> is

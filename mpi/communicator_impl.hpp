@@ -6,6 +6,7 @@
 #include <climits>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "core/errors.hpp"
@@ -19,6 +20,7 @@ struct Communicator::Impl {
   int rank = 0;
   int size = 1;
   mutable std::atomic<std::uint64_t> bytesSent{0};
+  mutable std::unique_ptr<Communicator> isolated;  // Communicator::isolated(), once made
 
   ~Impl() {
     int finalized = 0;

@@ -9,7 +9,7 @@ namespace cl::mpi {
 Environment::Environment(int& argc, char**& argv) {
   if (MPI_Init(&argc, &argv) != MPI_SUCCESS) throw InternalError("MPI_Init failed");
   // Return codes instead of the default abort, so every failed call reaches our error policy
-  // with its message (CONVENTIONS.md, lane 3).
+  // with its message (docs/design.md, errors).
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
 }
 

@@ -10,6 +10,7 @@ namespace cl::mpi {
 
 Failure failureFrom(const std::exception& e) {
   if (dynamic_cast<const InputError*>(&e) != nullptr) return {kExitBadInput, e.what()};
+  if (dynamic_cast<const EnvironmentError*>(&e) != nullptr) return {kExitEnvironment, e.what()};
   return {kExitInternal, e.what()};
 }
 

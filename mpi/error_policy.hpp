@@ -37,7 +37,8 @@ class JobFailure : public std::runtime_error {
 // Collective: throws JobFailure on every rank if any rank passes a failure.
 void agree(const Communicator& comm, const std::optional<Failure>& local);
 
-// The failure an exception stands for: InputError → status 2, anything else → status 1.
+// The failure an exception stands for: InputError → status 2, EnvironmentError → 3, anything
+// else → 1.
 Failure failureFrom(const std::exception& e);
 
 // Runs f on every rank, then agrees on the outcome (see above).

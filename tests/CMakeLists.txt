@@ -21,6 +21,7 @@ add_executable(unit_tests
   unit/background_writer_test.cpp
   unit/camera_path_test.cpp
   unit/compositor_test.cpp
+  unit/config_schema_test.cpp
   unit/config_test.cpp
   unit/image_test.cpp
   unit/kd_tree_test.cpp
@@ -31,7 +32,11 @@ add_executable(unit_tests
   unit/tile_grid_test.cpp
   unit/volume_test.cpp)
 target_link_libraries(unit_tests PRIVATE clusterlight_app GTest::gtest_main clusterlight_warnings)
+target_compile_definitions(unit_tests PRIVATE CLUSTERLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60 LABELS unit)
+# All of them in one process, for the quick label (a discovered test takes one label here).
+add_test(NAME unit.all COMMAND unit_tests)
+set_tests_properties(unit.all PROPERTIES TIMEOUT 120 LABELS quick)
 
 # --- GL tests: one process, one EGL context (llvmpipe on CI) --------------------------------------
 add_executable(gl_tests
@@ -256,3 +261,8 @@ clusterlight_cli_test(cli.volume_downsampled.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECOND
 clusterlight_cli_test(cli.render_mesh.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
   ARGS render ${DATA}/small_mesh.toml -o ${CLI_OUT}/mesh.exr
   FILES ${CLI_OUT}/mesh.exr ${CLI_OUT}/mesh.png)
+
+# The edit loop's label (scripts/test -L quick, under 2 minutes on 2 cores): the layers, the unit
+# tests (labelled where they are discovered), and a few MPI and end-to-end checks.
+set_property(TEST mpi.composite.n2 mpi.gather.n2 mpi.error_policy.n2 mpi.frame_memory.n2
+                  mpi.block_interleave.n2 cli.help cli.render_mesh.n2 APPEND PROPERTY LABELS quick)

@@ -8,6 +8,7 @@ add_library(clusterlight_app STATIC
   output.cpp
   progress.cpp
   reference_command.cpp
+  render_command.cpp
   resources.cpp
   stats.cpp)
 target_link_libraries(clusterlight_app

@@ -39,16 +39,17 @@ float srgbEncode(float linear) {
   return linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
 }
 
-// Writes with OpenImageIO in the named format to `temp`; throws InputError on failure.
+// Writes with OpenImageIO in the named format to `temp`; a failure (the folder was checked up
+// front: a full disk, an I/O error) throws EnvironmentError.
 void writeWithOiio(const std::string& format, const std::string& temp, const OIIO::ImageSpec& spec,
                    OIIO::TypeDesc type, const void* pixels, const std::string& finalPath) {
   auto out = OIIO::ImageOutput::create(format);
-  if (!out) throw InternalError("OpenImageIO has no " + format + " writer: " + OIIO::geterror());
+  if (!out) throw EnvironmentError("OpenImageIO has no " + format + " writer: " + OIIO::geterror());
   if (!out->open(temp, spec) || !out->write_image(type, pixels) || !out->close()) {
     const std::string why = out->geterror();
     std::error_code ec;
     fs::remove(temp, ec);
-    throw InputError(finalPath + ": cannot write image: " + why);
+    throw EnvironmentError(finalPath + ": cannot write image: " + why);
   }
 }
 
@@ -115,7 +116,7 @@ std::vector<unsigned char> toneMapSrgb8(const compositor::Image& image, float ex
 
 namespace {
 
-// A text file under its temporary name; throws InputError (removing it) on failure.
+// A text file under its temporary name; throws EnvironmentError (removing it) on failure.
 void writeTemporaryText(const std::string& temp, const std::string& path, const std::string& text) {
   std::ofstream out(temp, std::ios::binary | std::ios::trunc);
   out << text;
@@ -123,7 +124,7 @@ void writeTemporaryText(const std::string& temp, const std::string& path, const 
   if (!out) {
     std::error_code ec;
     fs::remove(temp, ec);
-    throw InputError(path + ": cannot write file");
+    throw EnvironmentError(path + ": cannot write file");
   }
 }
 

@@ -5,6 +5,7 @@
 #include "compositor/gather.hpp"
 #include "compositor/halo.hpp"
 #include "node/frame/log_average.hpp"
+#include "node/render/channels.hpp"
 #include "node/render/pass_timer.hpp"
 
 namespace cl {
@@ -21,19 +22,19 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   std::vector<float> depths = renderer.readShadowMap();
   comm.allreduce(std::span<float>(depths), mpi::ReduceOp::kMin);
   renderer.uploadShadowMap(depths);
-  laps.lap("shadow-min", true);
+  laps.lap("shadow-min", false);
   if (renderer.hasVolume() && !renderer.hasVolumeLightTotal()) {
     // Optical depth is additive and the bricks partition space: the sum of the shares is the
     // whole volume's light map. The sun and the volume stay, so a sequence sums them once.
     std::vector<float> light = renderer.volumeLightShare();
     comm.allreduce(std::span<float>(light), mpi::ReduceOp::kSum);
     renderer.setVolumeLightTotal(light);
-    laps.lap("volume-light", true);
+    laps.lap("volume-light", false);
   }
 
   // 2. G-buffer of this brick over the whole frame, 3. depth-composited into owned bands.
   compositor::Fragment gbuffer = renderer.renderGBufferFragment();
-  laps.lap("gbuffer", true);
+  laps.lap("gbuffer", false);
   const compositor::Composited band = compositor::composite(
       comm, std::move(gbuffer), compositor::Operator::kDepthNearest, {}, config.compositor);
   laps.lap("composite", false);
@@ -49,7 +50,7 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   // 4. Ambient occlusion and lighting on the owned band.
   out.region = band.owned;
   compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows);
-  laps.lap("shading", true);
+  laps.lap("shading", false);
 
   // 5. The volume: each brick's part over the whole frame, clipped at the composited depth that
   // every rank now learns (the bands are disjoint, +inf elsewhere: a minimum joins them).
@@ -60,11 +61,11 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
     for (int y = 0; y < band.owned.height; ++y)
       for (int x = 0; x < width; ++x)
         depth[static_cast<std::size_t>(band.owned.y + y) * width + x] =
-            *reinterpret_cast<const float*>(band.pixels.pixel(x, y));  // channel 0: Z
+            reinterpret_cast<const float*>(band.pixels.pixel(x, y))[channels::kGbufferDepth.offset];
     comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
     laps.lap("volume-depth", false);
     compositor::Fragment part = renderer.renderVolumeFragment(depth, out.volume);
-    laps.lap("volume", true);
+    laps.lap("volume", false);
     const glm::vec3 eye = config.camera.position;
     const compositor::Composited joined =
         compositor::composite(comm, std::move(part), compositor::Operator::kOver,
@@ -87,6 +88,7 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   out.image = compositor::gatherRegions(comm, shaded, band.owned, config.image.width,
                                         config.image.height, root);
   laps.lap("gather", false);
+  laps.finish();
   out.bytesSent = comm.bytesSent() - sentBefore;
   return out;
 }

@@ -40,7 +40,7 @@ FrameResult renderFrame(const mpi::Communicator& comm, Renderer& renderer, const
   out.volume = tile.volume;
 
   // "wait" is load imbalance (time until the slowest rank is done), "gather" the transfer itself.
-  PassTimer laps(out.passes, &renderer.passObserver());
+  PassTimer laps(out.passes, &renderer.passObserver(), false);
   comm.barrier();
   laps.lap("wait", false);
   if (deal) deal->frameDone();  // every rank has drawn its last chunk

@@ -1,5 +1,5 @@
 #pragma once
-// Every GL call checked (CONVENTIONS.md, lane 3): a recorded GL error becomes an InternalError.
+// Every GL call checked (docs/design.md, errors): a recorded GL error becomes an InternalError.
 
 namespace cl::gl {
 

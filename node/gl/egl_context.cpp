@@ -1,6 +1,6 @@
 #include "node/gl/egl_context.hpp"
 
-// epoxy's GL header first, then its EGL header (DESIGN.md: never <EGL/egl.h> beside epoxy).
+// epoxy's GL header first, then its EGL header (docs/design.md: never <EGL/egl.h> beside epoxy).
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 #include <spdlog/spdlog.h>
@@ -137,14 +137,14 @@ EglContext::EglContext(const ContextOptions& options) {
     deviceFailure = "EGL_EXT_platform_device is not available";
   }
   if (platform == "device" && context_ == nullptr)
-    throw InternalError("EGL device platform: " + deviceFailure);
+    throw EnvironmentError("EGL device platform: " + deviceFailure);
 
   // 2. Mesa's surfaceless platform.
   if (context_ == nullptr) {
     if (!deviceFailure.empty()) spdlog::warn("{}; falling back to EGL surfaceless", deviceFailure);
     if (!hasExtension(clientExtensions, "EGL_MESA_platform_surfaceless"))
-      throw InternalError("no headless EGL platform: " + deviceFailure +
-                          ", and EGL_MESA_platform_surfaceless is not available");
+      throw EnvironmentError("no headless EGL platform: " + deviceFailure +
+                             ", and EGL_MESA_platform_surfaceless is not available");
     EGLDisplay display =
         eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     EGLint major = 0, minor = 0;
@@ -174,7 +174,7 @@ EglContext::EglContext(const ContextOptions& options) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
     eglTerminate(display_);
-    throw InternalError("OpenGL 4.5 is required; the context has " + info_.version);
+    throw EnvironmentError("OpenGL 4.5 is required; the context has " + info_.version);
   }
   if (options.debug) {
     glEnable(GL_DEBUG_OUTPUT);

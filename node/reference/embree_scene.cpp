@@ -30,7 +30,7 @@ void check(RTCDevice device, const char* what) {
 
 EmbreeScene::EmbreeScene(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   impl_->device = rtcNewDevice(nullptr);
-  if (!impl_->device) throw InternalError("Embree: cannot create a device");
+  if (!impl_->device) throw EnvironmentError("Embree: cannot create a device");
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
   for (const Mesh& mesh : scene.meshes) {

@@ -8,6 +8,7 @@
 #include "core/check.hpp"
 #include "node/gl/check.hpp"
 #include "node/gl/readback.hpp"
+#include "node/render/channels.hpp"
 #include "node/render/pass_timer.hpp"
 #include "node/scene/camera.hpp"
 
@@ -43,32 +44,40 @@ FrameConstants makeConstants(const Config& config, const Bounds& bounds) {
 
 }  // namespace
 
-const std::vector<std::string>& frameChannels() {
-  static const std::vector<std::string> kChannels = {
-      "R",          "G",          "B",          "A",         "Z",         "normal.X",
-      "normal.Y",   "normal.Z",   "albedo.R",   "albedo.G",  "albedo.B",  "ao",
-      "transfer.R", "transfer.G", "transfer.B", "scatter.R", "scatter.G", "scatter.B",
-      "volume.R",   "volume.G",   "volume.B",   "volume.T"};
-  return kChannels;
-}
-
-const compositor::PixelLayout& volumeLayout() {
-  static const compositor::PixelLayout kLayout =
-      compositor::PixelLayout::floats({"R", "G", "B", "A"});
-  return kLayout;
-}
-
 namespace {
 
-constexpr int kChannels = 22;
-constexpr int kVolumeChannel = 18;
+using channels::kFrameCount;
 
 // One pixel of the frame's channels under the medium's radiance L and transmittance T.
 void composePixel(float* out, const float* L, float T) {
-  for (int c = 0; c < 3; ++c) out[c] = L[c] + T * out[c];
+  for (int c = 0; c < 3; ++c) out[channels::kColor.offset + c] = L[c] + T * out[c];
   out[3] = 1.0f - T * (1.0f - out[3]);
-  for (int c = 0; c < 3; ++c) out[kVolumeChannel + c] = L[c];
-  out[kVolumeChannel + 3] = T;
+  for (int c = 0; c < 3; ++c) out[channels::kVolume.offset + c] = L[c];
+  out[channels::kVolume.offset + 3] = T;
+}
+
+// GL's images are bottom-up: calls f(y, x, i) for every pixel of a width × height region, y
+// counted from the top row, i the pixel's index in GL's row order.
+template <class F>
+void forEachPixelFromGl(int width, int height, F&& f) {
+  for (int y = 0; y < height; ++y) {
+    const std::size_t glRow = static_cast<std::size_t>(height - 1 - y) * width;
+    for (int x = 0; x < width; ++x) f(y, x, glRow + x);
+  }
+}
+
+// `group` of the frame's channels at `out` from pixel i of a plane of `stride` floats a pixel.
+void copyPlane(float* out, channels::Group group, std::span<const float> plane, std::size_t i,
+               int stride) {
+  for (int c = 0; c < group.count; ++c) out[group.offset + c] = plane[stride * i + c];
+}
+
+// Depth as GL stores it (0 where nothing was drawn) and as the frame carries it (+inf there).
+float frameDepth(float glDepth) {
+  return glDepth > 0.0f ? glDepth : std::numeric_limits<float>::infinity();
+}
+float glDepthOf(float frameDepth) {
+  return std::isinf(frameDepth) ? 0.0f : frameDepth;
 }
 
 // No medium: L = 0, T = 1 (the colour unchanged, the AOVs set).
@@ -84,7 +93,7 @@ void volumeMeans(const float* sums, float* out, float invSamples) {
 
 void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow,
                    int firstColumn) {
-  CL_CHECK_EQ(region.channelCount(), kChannels);
+  CL_CHECK_EQ(region.channelCount(), kFrameCount);
   CL_CHECK(volume.layout() == volumeLayout());
   CL_CHECK_GE(firstColumn, 0);
   CL_CHECK_LE(firstColumn + region.width(), volume.width());
@@ -92,15 +101,9 @@ void composeVolume(compositor::Image& region, const compositor::Fragment& volume
   for (int y = 0; y < region.height(); ++y) {
     const auto* px = reinterpret_cast<const float*>(volume.pixel(firstColumn, firstRow + y));
     float* out = region.row(y).data();
-    for (int x = 0; x < region.width(); ++x, out += kChannels, px += 4)
+    for (int x = 0; x < region.width(); ++x, out += kFrameCount, px += 4)
       composePixel(out, px, 1.0f - px[3]);
   }
-}
-
-const compositor::PixelLayout& gbufferLayout() {
-  static const compositor::PixelLayout kLayout = compositor::PixelLayout::floats(
-      {"Z", "normal.X", "normal.Y", "normal.Z", "albedo.R", "albedo.G", "albedo.B"});
-  return kLayout;
 }
 
 Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& worldBounds,
@@ -204,9 +207,12 @@ RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
           volumeMeans(&acc[4 * i], px, invSamples);
       });
     }
-    timer.lap("volume");
+    timer.lap("volume", false);
   }
-  if (region.empty()) return result;
+  if (region.empty()) {
+    timer.finish();
+    return result;
+  }
 
   // One read-back of colour, AOVs and G-buffer together, interleaved into the frame's channels
   // straight from the mapped buffer (GL's rows are bottom-up). Brick mode
@@ -219,29 +225,24 @@ RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
       {gbuffer_.normal(), glRegion, 4}, {gbuffer_.albedo(), glRegion, 4},
       {lighting_.aov(), local, 4},      {fog ? scatter_.scatter() : 0, local, 4}};
   compositor::Image& img = result.image;
-  CL_CHECK_EQ(img.channelCount(), kChannels);
-  const float inf = std::numeric_limits<float>::infinity();
+  CL_CHECK_EQ(img.channelCount(), kFrameCount);
   // The scatter plane only with fog.
-  reader_.read(
-      std::span(requests, fog ? 6 : 5), [&](std::span<const std::span<const float>> planes) {
-        for (int y = 0; y < region.height; ++y) {
-          const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-          float* out = img.row(y).data();
-          for (int x = 0; x < region.width; ++x, out += kChannels) {
-            const std::size_t i = glRow + x;
-            for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * i + c];
-            const float depth = planes[1][i];
-            out[4] = depth > 0.0f ? depth : inf;  // +inf where nothing was hit
-            for (int c = 0; c < 3; ++c) out[5 + c] = planes[2][4 * i + c];
-            for (int c = 0; c < 3; ++c) out[8 + c] = planes[3][4 * i + c];
-            for (int c = 0; c < 4; ++c) out[11 + c] = planes[4][4 * i + c];
-            for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[5][4 * i + c] : 0.0f;
-            // A medium is composed once its pixels are redistributed (composeVolume).
-            if (!volume_) composePixel(out, kNoMedium, 1.0f);
-          }
-        }
-      });
-  timer.lap("readback");
+  reader_.read(std::span(requests, fog ? 6 : 5),
+               [&](std::span<const std::span<const float>> planes) {
+                 forEachPixelFromGl(region.width, region.height, [&](int y, int x, std::size_t i) {
+                   float* out = img.row(y).data() + static_cast<std::size_t>(x) * kFrameCount;
+                   copyPlane(out, channels::kColor, planes[0], i, 4);
+                   out[channels::kDepth.offset] = frameDepth(planes[1][i]);
+                   copyPlane(out, channels::kNormal, planes[2], i, 4);
+                   copyPlane(out, channels::kAlbedo, planes[3], i, 4);
+                   copyPlane(out, channels::kAmbient, planes[4], i, 4);
+                   if (fog) copyPlane(out, channels::kScatter, planes[5], i, 4);
+                   // A medium is composed once its pixels are redistributed (composeVolume).
+                   if (!volume_) composePixel(out, kNoMedium, 1.0f);
+                 });
+               });
+  timer.lap("readback", false);
+  timer.finish();
   return result;
 }
 
@@ -263,25 +264,19 @@ compositor::Fragment Renderer::readGBuffer(const Region& region) {
   const gl::ReadRequest requests[] = {{gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},
                                       {gbuffer_.albedo(), glRegion, 4}};
-  const float inf = std::numeric_limits<float>::infinity();
   int x0 = region.width, y0 = region.height, x1 = -1, y1 = -1;
-  // Straight from the mapped buffer, flipping GL's bottom-up rows.
   reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
-    for (int y = 0; y < region.height; ++y) {
-      const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-      auto* px = reinterpret_cast<float*>(out.pixel(0, y));
-      for (int x = 0; x < region.width; ++x, px += 7) {
-        const std::size_t i = glRow + x;
-        const float depth = planes[0][i];
-        px[0] = depth > 0.0f ? depth : inf;  // nothing drawn: the identity (Z = inf, zeros)
-        for (int c = 0; c < 3; ++c) px[1 + c] = planes[1][4 * i + c];
-        for (int c = 0; c < 3; ++c) px[4 + c] = planes[2][4 * i + c];
-        if (depth > 0.0f) {
-          x0 = std::min(x0, x), x1 = std::max(x1, x);
-          y0 = std::min(y0, y), y1 = std::max(y1, y);
-        }
+    forEachPixelFromGl(region.width, region.height, [&](int y, int x, std::size_t i) {
+      auto* px = reinterpret_cast<float*>(out.pixel(x, y));
+      const float depth = planes[0][i];
+      px[channels::kGbufferDepth.offset] = frameDepth(depth);  // nothing drawn: the identity
+      copyPlane(px, channels::kGbufferNormal, planes[1], i, 4);
+      copyPlane(px, channels::kGbufferAlbedo, planes[2], i, 4);
+      if (depth > 0.0f) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x);
+        y0 = std::min(y0, y), y1 = std::max(y1, y);
       }
-    }
+    });
   });
   // What this rank drew: the compositor skips the rest.
   out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
@@ -291,28 +286,27 @@ compositor::Fragment Renderer::readGBuffer(const Region& region) {
 compositor::Image Renderer::readShaded(const Region& region, const compositor::Fragment& gbuffer,
                                        int firstRow) {
   compositor::Image img(region.width, region.height, frameChannels());
-  CL_CHECK_EQ(img.channelCount(), kChannels);
-  CL_CHECK_EQ(gbufferLayout().count(), 7);
+  CL_CHECK_EQ(img.channelCount(), kFrameCount);
+  CL_CHECK_EQ(gbufferLayout().count(), channels::kGbufferCount);
   const Region local{0, 0, region.width, region.height};
   const bool fog = scatter_.settings().enabled;
   const gl::ReadRequest requests[] = {{lighting_.color(), local, 4},
                                       {lighting_.aov(), local, 4},
                                       {fog ? scatter_.scatter() : 0, local, 4}};
-  reader_.read(
-      std::span(requests, fog ? 3 : 2), [&](std::span<const std::span<const float>> planes) {
-        for (int y = 0; y < region.height; ++y) {
-          const std::size_t glRow = static_cast<std::size_t>(region.height - 1 - y) * region.width;
-          const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(0, firstRow + y));
-          float* out = img.row(y).data();
-          for (int x = 0; x < region.width; ++x, out += kChannels, px += 7) {
-            for (int c = 0; c < 4; ++c) out[c] = planes[0][4 * (glRow + x) + c];
-            for (int c = 0; c < 7; ++c) out[4 + c] = px[c];
-            for (int c = 0; c < 4; ++c) out[11 + c] = planes[1][4 * (glRow + x) + c];
-            for (int c = 0; c < 3; ++c) out[15 + c] = fog ? planes[2][4 * (glRow + x) + c] : 0.0f;
-            composePixel(out, kNoMedium, 1.0f);  // brick mode joins the volume later
-          }
-        }
-      });
+  reader_.read(std::span(requests, fog ? 3 : 2),
+               [&](std::span<const std::span<const float>> planes) {
+                 forEachPixelFromGl(region.width, region.height, [&](int y, int x, std::size_t i) {
+                   const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(x, firstRow + y));
+                   float* out = img.row(y).data() + static_cast<std::size_t>(x) * kFrameCount;
+                   copyPlane(out, channels::kColor, planes[0], i, 4);
+                   // The G-buffer's channels are the frame's from Z on, in the same order.
+                   for (int c = 0; c < channels::kGbufferCount; ++c)
+                     out[channels::kDepth.offset + c] = px[c];
+                   copyPlane(out, channels::kAmbient, planes[1], i, 4);
+                   if (fog) copyPlane(out, channels::kScatter, planes[2], i, 4);
+                   composePixel(out, kNoMedium, 1.0f);  // brick mode joins the volume later
+                 });
+               });
   return img;
 }
 
@@ -330,17 +324,17 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   // The composited band and its halo back into the G-buffer textures, GL row order.
   const std::size_t n = gbufferRows.area();
   std::vector<float> depth(n), normal(4 * n), albedo(4 * n);
-  for (int y = 0; y < gbufferRows.height; ++y) {
-    const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(0, y));
-    const std::size_t glRow = static_cast<std::size_t>(gbufferRows.height - 1 - y) * width_;
-    for (int x = 0; x < width_; ++x, px += 7) {
-      const std::size_t i = glRow + x;
-      depth[i] = std::isinf(px[0]) ? 0.0f : px[0];
-      for (int c = 0; c < 3; ++c) normal[4 * i + c] = px[1 + c], albedo[4 * i + c] = px[4 + c];
-      normal[4 * i + 3] = 0.0f;
-      albedo[4 * i + 3] = std::isinf(px[0]) ? 0.0f : 1.0f;
+  forEachPixelFromGl(width_, gbufferRows.height, [&](int y, int x, std::size_t i) {
+    const auto* px = reinterpret_cast<const float*>(gbuffer.pixel(x, y));
+    const float z = px[channels::kGbufferDepth.offset];
+    depth[i] = glDepthOf(z);
+    for (int c = 0; c < 3; ++c) {
+      normal[4 * i + c] = px[channels::kGbufferNormal.offset + c];
+      albedo[4 * i + c] = px[channels::kGbufferAlbedo.offset + c];
     }
-  }
+    normal[4 * i + 3] = 0.0f;
+    albedo[4 * i + 3] = std::isinf(z) ? 0.0f : 1.0f;
+  });
   const Region glRows = toGl(gbufferRows);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(gbuffer_.viewDepth(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
@@ -361,11 +355,9 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   bindConstants();
   // The composited depth of the whole frame into the G-buffer's depth texture (GL rows).
   std::vector<float> depth(viewDepth.size());
-  for (int y = 0; y < height_; ++y)
-    for (int x = 0; x < width_; ++x) {
-      const float d = viewDepth[static_cast<std::size_t>(y) * width_ + x];
-      depth[static_cast<std::size_t>(height_ - 1 - y) * width_ + x] = std::isinf(d) ? 0.0f : d;
-    }
+  forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
+    depth[i] = glDepthOf(viewDepth[static_cast<std::size_t>(y) * width_ + x]);
+  });
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(gbuffer_.viewDepth(), 0, 0, 0, width_, height_, GL_RED, GL_FLOAT,
                       depth.data());
@@ -377,17 +369,14 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   const gl::ReadRequest request{volume_->accumulated(), full, 4};
   reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
-    for (int y = 0; y < height_; ++y) {
-      const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
-      auto* px = reinterpret_cast<float*>(out.pixel(0, y));
-      for (int x = 0; x < width_; ++x, px += 4) {
-        volumeMeans(&planes[0][4 * (glRow + x)], px, inv);
-        if (px[0] != 0.0f || px[1] != 0.0f || px[2] != 0.0f || px[3] != 0.0f) {
-          x0 = std::min(x0, x), x1 = std::max(x1, x);
-          y0 = std::min(y0, y), y1 = std::max(y1, y);
-        }
+    forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
+      auto* px = reinterpret_cast<float*>(out.pixel(x, y));
+      volumeMeans(&planes[0][4 * i], px, inv);
+      if (px[0] != 0.0f || px[1] != 0.0f || px[2] != 0.0f || px[3] != 0.0f) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x);
+        y0 = std::min(y0, y), y1 = std::max(y1, y);
       }
-    }
+    });
   });
   out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
   return out;

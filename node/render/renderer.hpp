@@ -1,6 +1,6 @@
 #pragma once
 // One rank's renderer: the GL resources for a configured scene, and the passes that turn them into
-// the rank's region of the frame (DESIGN.md, "One frame").
+// the rank's region of the frame (docs/design.md, "One frame").
 #include <functional>
 #include <memory>
 #include <span>
@@ -21,6 +21,7 @@
 #include "node/passes/scatter_pass.hpp"
 #include "node/passes/shadow_pass.hpp"
 #include "node/passes/volume_pass.hpp"
+#include "node/render/channels.hpp"
 #include "node/scene/scene.hpp"
 #include "node/settings/settings.hpp"
 
@@ -55,16 +56,6 @@ struct VolumeDeal {
   const decomp::BlockInterleave& chunks;
   std::function<int()> next;
 };
-
-// The channels of a rendered frame, as they go into the EXR (documented in configs/README.md).
-[[nodiscard]] const std::vector<std::string>& frameChannels();
-
-// The G-buffer as the compositor carries it (float channels; background = the layout's identity).
-[[nodiscard]] const compositor::PixelLayout& gbufferLayout();
-
-// A volume's contribution as the compositor carries it: premultiplied R, G, B (its radiance L)
-// and A = 1 − T, joined with over in front-to-back brick order.
-[[nodiscard]] const compositor::PixelLayout& volumeLayout();
 
 // The medium in front of the surfaces of a region (frameChannels()): colour L + T·colour, alpha
 // 1 − T·(1 − alpha), and the AOVs volume.R/G/B (L) and volume.T. `volume` in volumeLayout(),

@@ -1,5 +1,5 @@
 #pragma once
-// Thesis 3.2's majorant grid (groundwork for issue 6): a coarse grid of upper bounds of the
+// Thesis 3.2's majorant grid: a coarse grid of upper bounds of the
 // density, each cell the maximum over the voxels its trilinear footprint can reach — for cell
 // [c·s, (c + 1)·s) in stored voxels that is voxels c·s − 1 … (c + 1)·s, since a point in the cell
 // interpolates the two voxel centres around it along each axis.
@@ -67,7 +67,7 @@ struct MajorantCost {
                                         double opticalPerVoxel, bool runs = false);
 
 // A DDA step costs about as much as a density look-up: bench/freepath's times on llvmpipe fit
-// t ≈ a·look-ups + b·steps with b/a ≈ 1.0 (README, "Free-path sampling").
+// t ≈ a·look-ups + b·steps with b/a ≈ 1.0 (bench/README.md, free-path sampling).
 inline constexpr double kDdaStepCost = 1.0;
 
 // How many extra tentative collisions per cell crossed a run of cells may cost (majorantRuns):
@@ -75,9 +75,8 @@ inline constexpr double kDdaStepCost = 1.0;
 inline constexpr double kRunExcess = 0.25 * kDdaStepCost;
 
 // A step of the walk over runs costs more than a plain one (it reads a run's reach and may restart
-// the DDA): on the default scene's cloud at 32-voxel cells, where no run is longer than one cell,
-// the same 7.47 M steps and 12.87 M look-ups took 1216–1333 ms against 1029–1082 ms on llvmpipe
-// (one rank, 5 runs each): 1.2× the whole pass, so at least that per step.
+// the DDA): measured on the default cloud where no run is longer than one cell, the same steps and
+// look-ups took 1.2× the plain walk's time (bench/README.md, free-path sampling).
 inline constexpr double kRunStepCost = 1.25 * kDdaStepCost;
 
 // The cell size among 1, 2, 4, …, 64 voxels (or `cellVoxels` if > 0) and whether to walk runs

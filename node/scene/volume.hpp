@@ -1,5 +1,5 @@
 #pragma once
-// Participating media for issue 6 (groundwork): a float density grid from an OpenVDB file or
+// Participating media (thesis 3.1, 3.2): a float density grid from an OpenVDB file or
 // built procedurally through the OpenVDB API — one path for both — and the dense copy of a
 // world-space box of it (a rank's brick, plus a ghost layer of voxels for trilinear look-ups) that
 // a rank uploads as a 3D texture. Voxel centres sit at integer index coordinates.

@@ -178,3 +178,4 @@ foreach(n 1 2)
     ONCE NO_FILES ${out} ${pngout} ${CLI_OUT}/bad_n${n}.0000.exr)
 endforeach()
 
+set_property(TEST cli.bad_mode.n2 cli.bad_strategy.n2 APPEND PROPERTY LABELS quick)

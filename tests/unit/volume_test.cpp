@@ -1,4 +1,4 @@
-// Volumes (issue 6 groundwork): OpenVDB files read as dense blocks of a clip box, procedural grids
+// Volumes: OpenVDB files read as dense blocks of a clip box, procedural grids
 // through the same path, and the majorant grid's bound.
 #include <gtest/gtest.h>
 

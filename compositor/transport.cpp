@@ -1,0 +1,139 @@
+#include "compositor/transport.hpp"
+
+#include <algorithm>
+
+#include "compositor/run_length.hpp"
+#include "core/check.hpp"
+
+namespace cl::compositor {
+
+namespace {
+
+// A piece is sent encoded only where its encoding takes at most this share of its raw bytes: past
+// that, encoding (a copy of the active pixels on the sender) costs more than the bytes it saves.
+constexpr double kEncodedShare = 2.0 / 3.0;
+
+}  // namespace
+
+Region activeIn(const Band& b, int r0, int r1) {
+  const int top = std::max(r0, b.active.y), bottom = std::min(r1, b.active.y + b.active.height);
+  if (b.active.empty() || bottom <= top) return Region{0, 0, 0, 0};
+  return Region{b.active.x, top - r0, b.active.width, bottom - top};
+}
+
+Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, int width,
+                     int height, const Band& band, bool compress)
+    : comm_(comm),
+      layout_(layout),
+      width_(width),
+      height_(height),
+      rowBytes_(static_cast<std::size_t>(width) * layout.pixelBytes()),
+      compress_(compress),
+      nodes_(comm.size(), -1),
+      finished_(comm) {
+  memory_ = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
+  const std::size_t bytes = static_cast<std::size_t>(band.y1 - band.y0) * rowBytes_;
+  shareable_ = memory_ != nullptr && memory_->window().comm().congruent(comm) &&
+               memory_->offsetOf(band.data, bytes).has_value();
+  if (shareable_) nodes_[comm.rank()] = memory_->window().nodeOf(comm.rank());
+  comm.allreduce(std::span<std::int32_t>(nodes_), mpi::ReduceOp::kMax);
+}
+
+bool Transport::inPlaceWith(int rank) const {
+  return shareable_ && nodes_[rank] == nodes_[comm_.rank()] && rank != comm_.rank();
+}
+
+Transport::Outgoing Transport::payload(const Band& b, int r0, int r1) {
+  const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes_;
+  const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes_;
+  if (!compress_) return {{first, bytes}, true};
+  ByteBuffer encoded;
+  if (!encodeActiveRowsWithin(layout_, first, width_, r1 - r0, activeIn(b, r0, r1),
+                              static_cast<std::size_t>(bytes * kEncodedShare), encoded))
+    return {{first, bytes}, true};
+  outgoing_.push_back(std::move(encoded));
+  return {outgoing_.back(), false};
+}
+
+std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vector<int>& partners,
+                                               const std::vector<std::pair<int, int>>& sendRows,
+                                               std::size_t receiveBytes, int tag) {
+  const std::size_t n = partners.size();
+  std::vector<ReceivedPiece> pieces(n);
+  bool anyInPlace = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    pieces[j].inPlace = inPlaceWith(partners[j]);
+    pieces[j].withHeader = compress_ || pieces[j].inPlace;
+    anyInPlace |= pieces[j].inPlace;
+  }
+  std::vector<Outgoing> sends;
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto [r0, r1] = sendRows[j];
+    sends.push_back(pieces[j].inPlace
+                        ? Outgoing{{band.data + static_cast<std::size_t>(r0 - band.y0) * rowBytes_,
+                                    static_cast<std::size_t>(r1 - r0) * rowBytes_},
+                                   true}
+                        : payload(band, r0, r1));
+  }
+  // Compressed, headers and pieces are posted together: the only wait before the pieces move is
+  // for the partners' headers, which travel eagerly. Raw pieces over MPI go without one.
+  std::vector<std::uint64_t> sizes(n, receiveBytes);
+  for (ReceivedPiece& p : pieces) p.active = {0, 0, width_, height_};
+  std::vector<PieceHeader> ours(n), theirs(n);
+  // My rows are stored before any partner hears they are ready.
+  if (anyInPlace) memory_->window().sync();
+  mpi::RequestSet outbound(comm_);
+  mpi::RequestSet headers(comm_);
+  bool anyHeader = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!pieces[j].withHeader) continue;
+    anyHeader = true;
+    const auto [r0, r1] = sendRows[j];
+    const Region a = activeIn(band, r0, r1);
+    const std::uint64_t at =
+        pieces[j].inPlace ? *memory_->offsetOf(sends[j].bytes.data(), sends[j].bytes.size()) : 0;
+    ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
+               sends[j].raw ? 1 : 0,  0};
+    outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
+    if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
+    headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
+  }
+  if (anyHeader) headers.waitAll();
+  if (anyInPlace) memory_->window().sync();  // the partners' stores, now visible here
+  for (std::size_t j = 0; j < n; ++j) {
+    if (!pieces[j].withHeader) continue;
+    sizes[j] = theirs[j].bytes;
+    pieces[j].active = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
+    pieces[j].raw = theirs[j].raw != 0;
+  }
+  received_.assign(n, ByteBuffer());
+  mpi::RequestSet data(comm_);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (pieces[j].inPlace) {
+      const std::span<const std::byte> segment = memory_->window().of(partners[j]);
+      CL_CHECK_LE(theirs[j].offset + sizes[j], segment.size());
+      pieces[j].bytes = segment.subspan(theirs[j].offset, sizes[j]);
+      continue;
+    }
+    received_[j].resize(sizes[j]);
+    pieces[j].bytes = received_[j];
+    data.recv(received_[j], partners[j], tag + 1);
+    // Raw: the receive posted before the send (sending first was slower, measured).
+    if (!compress_) outbound.send(sends[j].bytes, partners[j], tag + 1);
+  }
+  data.waitAll();
+  outbound.waitAll();
+  outgoing_.clear();
+  return pieces;
+}
+
+void Transport::doneReading(const std::vector<int>& partners,
+                            const std::vector<ReceivedPiece>& pieces, int tag) {
+  for (std::size_t j = 0; j < partners.size(); ++j) {
+    if (!pieces[j].inPlace) continue;
+    finished_.send({}, partners[j], tag + 1);
+    finished_.recv({}, partners[j], tag + 1);
+  }
+}
+
+}  // namespace cl::compositor
