@@ -238,7 +238,9 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
   std::vector<std::pair<int, int>> sendRows;
   for (int j = 0; j < k; ++j)
     if (j != digit) sendRows.push_back(partRows(band.y0, band.y1, k, j));
-  const auto [m0, m1] = partRows(band.y0, band.y1, k, digit);
+  // (Plain ints, not a structured binding: the lambdas below capture them.)
+  const std::pair<int, int> myPart = partRows(band.y0, band.y1, k, digit);
+  const int m0 = myPart.first, m1 = myPart.second;
   const std::vector<ReceivedPiece> got = c.transport.exchange(
       band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag);
   std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * c.rowBytes;
