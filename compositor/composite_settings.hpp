@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/enum_table.hpp"
+#include "core/range.hpp"
 
 namespace cl::compositor {
 
@@ -19,7 +20,8 @@ inline constexpr EnumTable<Strategy, 4> kStrategies{"compositing strategy",
 struct CompositeSettings {
   Strategy strategy = Strategy::kAuto;
   std::vector<int> radixFactors;  // radix-k; empty: factors of N of at most 8 (IceT's k = 8)
-  bool compress = true;           // active-pixel run-length encoding on the wire
+  static constexpr Range kRadixFactorsRange{1, 1 << 20};
+  bool compress = true;  // active-pixel run-length encoding on the wire
   // Brick mode: fragments in the node's shared memory, read in place by partners on the node
   // (compositor/frame_memory.hpp); off: every piece moves by MPI messages.
   bool sharedMemory = true;

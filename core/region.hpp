@@ -1,5 +1,7 @@
 #pragma once
 // A rectangle of image pixels: [x, x + width) × [y, y + height), y counted from the top row.
+// The same type carries GL's texel rectangles (y counted from the bottom row); the code names those
+// `glRegion` everywhere, and converts at one place (the renderer's toGl).
 #include <cstddef>
 
 namespace cl {

@@ -15,15 +15,13 @@ namespace cl {
 
 namespace {
 
-constexpr float kBig = 1.0e6f;
-// Sanity bounds; what a GPU can render is checked against its GL limits (node/resources.hpp).
-constexpr int kMaxImageSize = 32768;
-constexpr int kMaxFrames = 1000000;
+// Each setting's range is written beside its default (node/settings/). What a GPU can render is
+// checked against its GL limits later (node/app/resources.hpp).
 
 ImageSettings readImage(ConfigReader& r) {
   ImageSettings s;
-  s.width = static_cast<int>(r.integer("image.width", s.width, 1, kMaxImageSize));
-  s.height = static_cast<int>(r.integer("image.height", s.height, 1, kMaxImageSize));
+  s.width = static_cast<int>(r.integer("image.width", s.width, ImageSettings::kWidthRange));
+  s.height = static_cast<int>(r.integer("image.height", s.height, ImageSettings::kHeightRange));
   return s;
 }
 
@@ -39,12 +37,14 @@ CameraFault cameraFault(const CameraSettings& s) {
 
 CameraSettings readCamera(ConfigReader& r) {
   CameraSettings s;
-  s.position = r.vec3("camera.position", s.position, -kBig, kBig);
-  s.lookAt = r.vec3("camera.look_at", s.lookAt, -kBig, kBig);
-  s.up = r.vec3("camera.up", s.up, -kBig, kBig);
-  s.fovYDegrees = static_cast<float>(r.real("camera.fov_y", s.fovYDegrees, 0.0, 179.0, true));
-  s.nearPlane = static_cast<float>(r.real("camera.near", s.nearPlane, 0.0, kBig, true));
-  s.farPlane = static_cast<float>(r.real("camera.far", s.farPlane, 0.0, kBig, true));
+  s.position = r.vec3("camera.position", s.position, CameraSettings::kPositionRange);
+  s.lookAt = r.vec3("camera.look_at", s.lookAt, CameraSettings::kLookAtRange);
+  s.up = r.vec3("camera.up", s.up, CameraSettings::kUpRange);
+  s.fovYDegrees =
+      static_cast<float>(r.real("camera.fov_y", s.fovYDegrees, CameraSettings::kFovYDegreesRange));
+  s.nearPlane =
+      static_cast<float>(r.real("camera.near", s.nearPlane, CameraSettings::kNearPlaneRange));
+  s.farPlane = static_cast<float>(r.real("camera.far", s.farPlane, CameraSettings::kFarPlaneRange));
   const CameraFault fault = cameraFault(s);
   if (fault == CameraFault::kAtEye) r.fail("camera.look_at", "must differ from camera.position");
   if (glm::length(s.up) < 1e-6f) r.fail("camera.up", "must not be zero");
@@ -56,9 +56,11 @@ CameraSettings readCamera(ConfigReader& r) {
 
 SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
   SequenceSettings s;
-  s.frames = static_cast<int>(r.integer("sequence.frames", s.frames, 1, kMaxFrames));
+  s.frames =
+      static_cast<int>(r.integer("sequence.frames", s.frames, SequenceSettings::kFramesRange));
   s.path = r.choice("sequence.path", s.path, kCameraPaths);
-  s.orbitDegrees = static_cast<float>(r.real("sequence.degrees", s.orbitDegrees, -3600.0, 3600.0));
+  s.orbitDegrees = static_cast<float>(
+      r.real("sequence.degrees", s.orbitDegrees, SequenceSettings::kOrbitDegreesRange));
   s.writeBehind = r.choice("sequence.write_behind", s.writeBehind, kWriteBehindModes);
   // Keyframes are read (and checked) whichever the path, so that --set sequence.path switches.
   const std::size_t count = r.tableCount("sequence.keyframe");
@@ -67,13 +69,14 @@ SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
   for (std::size_t i = 0; i < count; ++i) {
     const std::string p = "sequence.keyframe[" + std::to_string(i) + "]";
     Keyframe k;
-    k.frame = static_cast<int>(r.integer(p + ".frame", std::nullopt, 0, kMaxFrames - 1));
+    k.frame = static_cast<int>(r.integer(p + ".frame", std::nullopt, Keyframe::kFrameRange));
     if (!s.keyframes.empty() && k.frame <= s.keyframes.back().frame)
       r.fail(p + ".frame", "must be greater than the keyframe before's (" +
                                std::to_string(s.keyframes.back().frame) + ")");
-    k.position = r.vec3(p + ".position", camera.position, -kBig, kBig);
-    k.lookAt = r.vec3(p + ".look_at", camera.lookAt, -kBig, kBig);
-    k.fovYDegrees = static_cast<float>(r.real(p + ".fov_y", camera.fovYDegrees, 0.0, 179.0, true));
+    k.position = r.vec3(p + ".position", camera.position, CameraSettings::kPositionRange);
+    k.lookAt = r.vec3(p + ".look_at", camera.lookAt, CameraSettings::kLookAtRange);
+    k.fovYDegrees = static_cast<float>(
+        r.real(p + ".fov_y", camera.fovYDegrees, CameraSettings::kFovYDegreesRange));
     s.keyframes.push_back(k);
   }
   // Every frame's camera must be a camera (a spline can pass through its look_at).
@@ -89,63 +92,66 @@ SequenceSettings readSequence(ConfigReader& r, const CameraSettings& camera) {
 
 SunSettings readSun(ConfigReader& r) {
   SunSettings s;
-  s.direction = r.vec3("sun.direction", s.direction, -kBig, kBig);
+  s.direction = r.vec3("sun.direction", s.direction, SunSettings::kDirectionRange);
   if (glm::length(s.direction) < 1e-6f) r.fail("sun.direction", "must not be zero");
   s.direction = glm::normalize(s.direction);
-  s.irradiance = r.vec3("sun.color", s.irradiance, 0.0f, kBig);
-  s.shadowMapSize =
-      static_cast<int>(r.integer("sun.shadow_map_size", s.shadowMapSize, 16, kMaxImageSize));
+  s.irradiance = r.vec3("sun.color", s.irradiance, SunSettings::kIrradianceRange);
+  s.shadowMapSize = static_cast<int>(
+      r.integer("sun.shadow_map_size", s.shadowMapSize, SunSettings::kShadowMapSizeRange));
   return s;
 }
 
 Transform readTransform(ConfigReader& r, const std::string& p) {
   Transform t;
-  t.translate = r.vec3(p + ".translate", t.translate, -kBig, kBig);
-  t.rotateDegrees = r.vec3(p + ".rotate", t.rotateDegrees, -3600.0f, 3600.0f);
-  t.scale = r.scalarOrVec3(p + ".scale", t.scale, 0.0f, kBig);
+  t.translate = r.vec3(p + ".translate", t.translate, Transform::kTranslateRange);
+  t.rotateDegrees = r.vec3(p + ".rotate", t.rotateDegrees, Transform::kRotateDegreesRange);
+  t.scale = r.scalarOrVec3(p + ".scale", t.scale, Transform::kScaleRange);
   return t;
 }
 
-float positive(ConfigReader& r, const std::string& key, float fallback) {
-  return static_cast<float>(r.real(key, fallback, 0.0, kBig, true));
+float real(ConfigReader& r, const std::string& key, float fallback, const Range& range) {
+  return static_cast<float>(r.real(key, fallback, range));
 }
 
 Shape readShape(ConfigReader& r, const std::string& p, const std::string& type,
                 const std::filesystem::path& baseDir) {
   if (type == "box") {
     BoxShape s;
-    s.size = r.vec3(p + ".size", s.size, 0.0f, kBig);
+    s.size = r.vec3(p + ".size", s.size, BoxShape::kSizeRange);
     for (int i = 0; i < 3; ++i)
       if (s.size[i] <= 0.0f) r.fail(p + ".size", "every extent must be > 0");
     return s;
   }
   if (type == "plane") {
     PlaneShape s;
-    s.width = positive(r, p + ".width", s.width);
-    s.depth = positive(r, p + ".depth", s.depth);
+    s.width = real(r, p + ".width", s.width, PlaneShape::kWidthRange);
+    s.depth = real(r, p + ".depth", s.depth, PlaneShape::kDepthRange);
     return s;
   }
   if (type == "sphere") {
     SphereShape s;
-    s.radius = positive(r, p + ".radius", s.radius);
-    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 4, 1024));
+    s.radius = real(r, p + ".radius", s.radius, SphereShape::kRadiusRange);
+    s.segments =
+        static_cast<int>(r.integer(p + ".segments", s.segments, SphereShape::kSegmentsRange));
     return s;
   }
   if (type == "cylinder") {
     CylinderShape s;
-    s.radius = positive(r, p + ".radius", s.radius);
-    s.height = positive(r, p + ".height", s.height);
-    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 3, 1024));
+    s.radius = real(r, p + ".radius", s.radius, CylinderShape::kRadiusRange);
+    s.height = real(r, p + ".height", s.height, CylinderShape::kHeightRange);
+    s.segments =
+        static_cast<int>(r.integer(p + ".segments", s.segments, CylinderShape::kSegmentsRange));
     return s;
   }
   if (type == "arch") {
     ArchShape s;
-    s.width = positive(r, p + ".width", s.width);
-    s.height = positive(r, p + ".height", s.height);
-    s.thickness = positive(r, p + ".thickness", s.thickness);
-    s.span = positive(r, p + ".span", s.span);
-    s.spring = static_cast<float>(r.real(p + ".spring", s.spring, 0.0, kBig));
-    s.segments = static_cast<int>(r.integer(p + ".segments", s.segments, 2, 1024));
+    s.width = real(r, p + ".width", s.width, ArchShape::kWidthRange);
+    s.height = real(r, p + ".height", s.height, ArchShape::kHeightRange);
+    s.thickness = real(r, p + ".thickness", s.thickness, ArchShape::kThicknessRange);
+    s.span = real(r, p + ".span", s.span, ArchShape::kSpanRange);
+    s.spring = static_cast<float>(r.real(p + ".spring", s.spring, ArchShape::kSpringRange));
+    s.segments =
+        static_cast<int>(r.integer(p + ".segments", s.segments, ArchShape::kSegmentsRange));
     if (s.span >= s.width) r.fail(p + ".span", "must be less than the arch's width");
     if (s.spring + 0.5f * s.span >= s.height)
       r.fail(p + ".spring", "spring + span/2 must be below the arch's height");
@@ -153,10 +159,10 @@ Shape readShape(ConfigReader& r, const std::string& p, const std::string& type,
   }
   if (type == "stairs") {
     StairsShape s;
-    s.steps = static_cast<int>(r.integer(p + ".steps", s.steps, 1, 10000));
-    s.width = positive(r, p + ".width", s.width);
-    s.rise = positive(r, p + ".rise", s.rise);
-    s.run = positive(r, p + ".run", s.run);
+    s.steps = static_cast<int>(r.integer(p + ".steps", s.steps, StairsShape::kStepsRange));
+    s.width = real(r, p + ".width", s.width, StairsShape::kWidthRange);
+    s.rise = real(r, p + ".rise", s.rise, StairsShape::kRiseRange);
+    s.run = real(r, p + ".run", s.run, StairsShape::kRunRange);
     return s;
   }
   MeshFile m;
@@ -171,27 +177,30 @@ AoSettings readAo(ConfigReader& r) {
   AoSettings a;
   a.method = r.choice("ao.method", a.method, kAoMethods);
   a.transfer = r.choice("ao.transfer", a.transfer, kAoTransfers);
-  a.radius = static_cast<float>(r.real("ao.radius", a.radius, 0.0, 1e4, true));
-  a.samples = static_cast<int>(r.integer("ao.samples", a.samples, 1, 256));
-  a.falloffExponent =
-      static_cast<float>(r.real("ao.falloff_exponent", a.falloffExponent, 0.0, 16.0, true));
-  a.interleave = static_cast<int>(r.integer("ao.interleave", a.interleave, 1, 8));
-  a.blurRadius = static_cast<int>(r.integer("ao.blur", a.blurRadius, 0, 8));
-  a.maxScreenFraction =
-      static_cast<float>(r.real("ao.max_screen_radius", a.maxScreenFraction, 0.0, 1.0, true));
-  a.bias = static_cast<float>(r.real("ao.bias", a.bias, 0.0, 0.5));
+  a.radius = static_cast<float>(r.real("ao.radius", a.radius, AoSettings::kRadiusRange));
+  a.samples = static_cast<int>(r.integer("ao.samples", a.samples, AoSettings::kSamplesRange));
+  a.falloffExponent = static_cast<float>(
+      r.real("ao.falloff_exponent", a.falloffExponent, AoSettings::kFalloffExponentRange));
+  a.interleave =
+      static_cast<int>(r.integer("ao.interleave", a.interleave, AoSettings::kInterleaveRange));
+  a.blurRadius = static_cast<int>(r.integer("ao.blur", a.blurRadius, AoSettings::kBlurRadiusRange));
+  a.maxScreenFraction = static_cast<float>(
+      r.real("ao.max_screen_radius", a.maxScreenFraction, AoSettings::kMaxScreenFractionRange));
+  a.bias = static_cast<float>(r.real("ao.bias", a.bias, AoSettings::kBiasRange));
   return a;
 }
 
 FogSettings readFog(ConfigReader& r) {
   FogSettings f;
   f.enabled = r.boolean("fog.enabled", f.enabled);
-  f.scattering = r.scalarOrVec3("fog.scattering", f.scattering, 0.0f, 100.0f, false);
-  f.absorption = r.scalarOrVec3("fog.absorption", f.absorption, 0.0f, 100.0f, false);
-  f.g = static_cast<float>(r.real("fog.g", f.g, -0.99, 0.99));
-  f.maxDistance = static_cast<float>(r.real("fog.max_distance", f.maxDistance, 0.0, 1e5, true));
-  f.steps = static_cast<int>(r.integer("fog.steps", f.steps, 1, 4096));
-  f.interleave = static_cast<int>(r.integer("fog.interleave", f.interleave, 1, 8));
+  f.scattering = r.scalarOrVec3("fog.scattering", f.scattering, FogSettings::kScatteringRange);
+  f.absorption = r.scalarOrVec3("fog.absorption", f.absorption, FogSettings::kAbsorptionRange);
+  f.g = static_cast<float>(r.real("fog.g", f.g, FogSettings::kGRange));
+  f.maxDistance =
+      static_cast<float>(r.real("fog.max_distance", f.maxDistance, FogSettings::kMaxDistanceRange));
+  f.steps = static_cast<int>(r.integer("fog.steps", f.steps, FogSettings::kStepsRange));
+  f.interleave =
+      static_cast<int>(r.integer("fog.interleave", f.interleave, FogSettings::kInterleaveRange));
   f.gather = r.boolean("fog.gather", f.gather);
   return f;
 }
@@ -209,29 +218,35 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   }
   v.grid = r.string("volume.grid", v.grid);
   if (v.grid.empty()) r.fail("volume.grid", "must not be empty");
-  v.lo = r.vec3("volume.min", v.lo, -kBig, kBig);
-  v.hi = r.vec3("volume.max", v.hi, -kBig, kBig);
+  v.lo = r.vec3("volume.min", v.lo, VolumeSettings::kBoxRange);
+  v.hi = r.vec3("volume.max", v.hi, VolumeSettings::kBoxRange);
   for (int a = 0; a < 3; ++a)
     if (!(v.hi[a] > v.lo[a])) r.fail("volume.max", "must exceed volume.min on every axis");
   const glm::vec3 extent = v.hi - v.lo;
   const float longest = std::max({extent.x, extent.y, extent.z});
   v.voxelSize = static_cast<float>(
       r.real("volume.voxel_size", longest / 64.0f, longest / 8192.0, longest, true));
-  v.density = static_cast<float>(r.real("volume.density", v.density, 0.0, 1e6));
-  v.extinction = static_cast<float>(r.real("volume.extinction", v.extinction, 0.0, 1e6));
-  v.albedo = r.scalarOrVec3("volume.albedo", v.albedo, 0.0f, 1.0f, false);
-  v.g = static_cast<float>(r.real("volume.g", v.g, -0.99, 0.99));
-  v.emission = r.scalarOrVec3("volume.emission", v.emission, 0.0f, 1e4f, false);
+  v.density =
+      static_cast<float>(r.real("volume.density", v.density, VolumeSettings::kDensityRange));
+  v.extinction = static_cast<float>(
+      r.real("volume.extinction", v.extinction, VolumeSettings::kExtinctionRange));
+  v.albedo = r.scalarOrVec3("volume.albedo", v.albedo, VolumeSettings::kAlbedoRange);
+  v.g = static_cast<float>(r.real("volume.g", v.g, VolumeSettings::kGRange));
+  v.emission = r.scalarOrVec3("volume.emission", v.emission, VolumeSettings::kEmissionRange);
   v.sampler = r.choice("volume.sampler", v.sampler, kFreePathSamplers);
-  v.step = static_cast<float>(r.real("volume.step", v.step, 0.0, 1e4));
-  v.cellVoxels = static_cast<int>(r.integer("volume.majorant_cell", v.cellVoxels, 0, 256));
+  v.step = static_cast<float>(r.real("volume.step", v.step, VolumeSettings::kStepRange));
+  v.cellVoxels = static_cast<int>(
+      r.integer("volume.majorant_cell", v.cellVoxels, VolumeSettings::kCellVoxelsRange));
   v.runs = r.choice("volume.majorant_runs", v.runs, kMajorantRunModes);
-  v.samples = static_cast<int>(r.integer("volume.samples", v.samples, 1, 1 << 16));
-  v.bounces = static_cast<int>(r.integer("volume.bounces", v.bounces, 1, 1024));
-  v.seed = static_cast<int>(r.integer("volume.seed", v.seed, 0, 1 << 30));
-  v.lightMapSize = static_cast<int>(r.integer("volume.light_map", v.lightMapSize, 8, 1024));
-  v.lightMapSlices =
-      static_cast<int>(r.integer("volume.light_map_slices", v.lightMapSlices, 2, 512));
+  v.samples =
+      static_cast<int>(r.integer("volume.samples", v.samples, VolumeSettings::kSamplesRange));
+  v.bounces =
+      static_cast<int>(r.integer("volume.bounces", v.bounces, VolumeSettings::kBouncesRange));
+  v.seed = static_cast<int>(r.integer("volume.seed", v.seed, VolumeSettings::kSeedRange));
+  v.lightMapSize = static_cast<int>(
+      r.integer("volume.light_map", v.lightMapSize, VolumeSettings::kLightMapSizeRange));
+  v.lightMapSlices = static_cast<int>(
+      r.integer("volume.light_map_slices", v.lightMapSlices, VolumeSettings::kLightMapSlicesRange));
   return v;
 }
 
@@ -256,30 +271,38 @@ Config parseConfig(const std::string& text, const std::string& file,
   c.camera = readCamera(r);
   c.sequence = readSequence(r, c.camera);
   c.sun = readSun(r);
-  c.skyRadiance = r.vec3("sky.color", c.skyRadiance, 0.0f, kBig);
-  c.tonemap.exposure =
-      static_cast<float>(r.real("tonemap.exposure", c.tonemap.exposure, 0.0, 1e4, true));
-  c.tonemap.key = static_cast<float>(r.real("tonemap.key", c.tonemap.key, 0.0, 100.0, true));
-  c.tonemap.white = static_cast<float>(r.real("tonemap.white", c.tonemap.white, 0.0, 1e6, true));
+  c.skyRadiance = r.vec3("sky.color", c.skyRadiance, Config::kSkyRadianceRange);
+  c.tonemap.exposure = static_cast<float>(
+      r.real("tonemap.exposure", c.tonemap.exposure, TonemapSettings::kExposureRange));
+  c.tonemap.key =
+      static_cast<float>(r.real("tonemap.key", c.tonemap.key, TonemapSettings::kKeyRange));
+  c.tonemap.white =
+      static_cast<float>(r.real("tonemap.white", c.tonemap.white, TonemapSettings::kWhiteRange));
   c.bloom.enabled = r.boolean("bloom.enabled", c.bloom.enabled);
-  c.bloom.threshold = static_cast<float>(r.real("bloom.threshold", c.bloom.threshold, 0.0, 1e4));
-  c.bloom.intensity = static_cast<float>(r.real("bloom.intensity", c.bloom.intensity, 0.0, 100.0));
-  c.bloom.sigma = static_cast<float>(r.real("bloom.sigma", c.bloom.sigma, 0.0, 256.0, true));
+  c.bloom.threshold = static_cast<float>(
+      r.real("bloom.threshold", c.bloom.threshold, BloomSettings::kThresholdRange));
+  c.bloom.intensity = static_cast<float>(
+      r.real("bloom.intensity", c.bloom.intensity, BloomSettings::kIntensityRange));
+  c.bloom.sigma =
+      static_cast<float>(r.real("bloom.sigma", c.bloom.sigma, BloomSettings::kSigmaRange));
   c.bloom.method = r.choice("bloom.method", c.bloom.method, kFilterMethods);
-  c.bloom.taps = static_cast<int>(r.integer("bloom.taps", c.bloom.taps, 0, 4096));
+  c.bloom.taps = static_cast<int>(r.integer("bloom.taps", c.bloom.taps, BloomSettings::kTapsRange));
   c.dof.enabled = r.boolean("dof.enabled", c.dof.enabled);
-  c.dof.focusDistance =
-      static_cast<float>(r.real("dof.focus_distance", c.dof.focusDistance, 0.0, 1e5, true));
-  c.dof.aperture = static_cast<float>(r.real("dof.aperture", c.dof.aperture, 0.0, 10.0));
-  c.dof.maxRadius = static_cast<float>(r.real("dof.max_radius", c.dof.maxRadius, 0.0, 128.0, true));
+  c.dof.focusDistance = static_cast<float>(
+      r.real("dof.focus_distance", c.dof.focusDistance, DofSettings::kFocusDistanceRange));
+  c.dof.aperture =
+      static_cast<float>(r.real("dof.aperture", c.dof.aperture, DofSettings::kApertureRange));
+  c.dof.maxRadius =
+      static_cast<float>(r.real("dof.max_radius", c.dof.maxRadius, DofSettings::kMaxRadiusRange));
   // The gather has no linear variant: a subset of the filter methods.
   c.dof.method = kFilterMethods.parse(
       r.string("dof.method", kFilterMethods.name(c.dof.method), {"importance", "full"}));
-  c.dof.taps = static_cast<int>(r.integer("dof.taps", c.dof.taps, 0, 65536));
+  c.dof.taps = static_cast<int>(r.integer("dof.taps", c.dof.taps, DofSettings::kTapsRange));
   c.render.mode = r.choice("render.mode", c.render.mode, kRenderModes);
   c.compositor.strategy =
       r.choice("compositor.strategy", c.compositor.strategy, compositor::kStrategies);
-  for (std::int64_t k : r.integers("compositor.radix_factors", {}, 1, 1 << 20))
+  for (std::int64_t k : r.integers("compositor.radix_factors", {},
+                                   compositor::CompositeSettings::kRadixFactorsRange))
     c.compositor.radixFactors.push_back(static_cast<int>(k));
   c.compositor.compress = r.boolean("compositor.compress", c.compositor.compress);
   c.compositor.sharedMemory = r.boolean("compositor.shared_memory", c.compositor.sharedMemory);
@@ -299,7 +322,7 @@ Config parseConfig(const std::string& text, const std::string& file,
         r.string(p + ".type", std::nullopt,
                  {"box", "plane", "sphere", "cylinder", "arch", "stairs", "mesh"});
     o.shape = readShape(r, p, type, baseDir);
-    o.albedo = r.vec3(p + ".albedo", o.albedo, 0.0f, 1.0f);
+    o.albedo = r.vec3(p + ".albedo", o.albedo, ObjectSettings::kAlbedoRange);
     o.transform = readTransform(r, p);
     c.objects.push_back(std::move(o));
   }

@@ -12,9 +12,11 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/enum_table.hpp"
+#include "core/range.hpp"
 
 namespace cl {
 
@@ -31,12 +33,12 @@ class ConfigReader {
   [[nodiscard]] bool boolean(std::string_view path, std::optional<bool> fallback);
   [[nodiscard]] std::string string(std::string_view path, std::optional<std::string> fallback,
                                    const std::vector<std::string>& choices = {});
-  // An array of three finite numbers, each in [lo, hi].
   // A string naming one of the table's values; the value named.
   template <class E, std::size_t N>
   [[nodiscard]] E choice(std::string_view path, E fallback, const EnumTable<E, N>& table) {
     return table.parse(string(path, table.name(fallback), table.names()));
   }
+  // An array of three finite numbers, each in [lo, hi].
   [[nodiscard]] glm::vec3 vec3(std::string_view path, std::optional<glm::vec3> fallback, float lo,
                                float hi);
   // A number (used for all three components) or an array of three numbers, each in (lo, hi]
@@ -47,6 +49,32 @@ class ConfigReader {
   [[nodiscard]] std::vector<std::int64_t> integers(std::string_view path,
                                                    std::vector<std::int64_t> fallback,
                                                    std::int64_t lo, std::int64_t hi);
+  // The same, against a setting's Range (written beside its default in node/settings/).
+  [[nodiscard]] std::int64_t integer(std::string_view path, std::optional<std::int64_t> fallback,
+                                     const Range& range) {
+    return integer(path, fallback, static_cast<std::int64_t>(range.lo),
+                   static_cast<std::int64_t>(range.hi));
+  }
+  [[nodiscard]] double real(std::string_view path, std::optional<double> fallback,
+                            const Range& range) {
+    return real(path, fallback, range.lo, range.hi, range.openLow);
+  }
+  [[nodiscard]] glm::vec3 vec3(std::string_view path, std::optional<glm::vec3> fallback,
+                               const Range& range) {
+    return vec3(path, fallback, static_cast<float>(range.lo), static_cast<float>(range.hi));
+  }
+  [[nodiscard]] glm::vec3 scalarOrVec3(std::string_view path, glm::vec3 fallback,
+                                       const Range& range) {
+    return scalarOrVec3(path, fallback, static_cast<float>(range.lo), static_cast<float>(range.hi),
+                        range.openLow);
+  }
+  [[nodiscard]] std::vector<std::int64_t> integers(std::string_view path,
+                                                   std::vector<std::int64_t> fallback,
+                                                   const Range& range) {
+    return integers(path, std::move(fallback), static_cast<std::int64_t>(range.lo),
+                    static_cast<std::int64_t>(range.hi));
+  }
+
   // The number of tables in an array of tables ([[object]]); 0 if the key is absent.
   [[nodiscard]] std::size_t tableCount(std::string_view path);
 

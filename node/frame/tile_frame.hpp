@@ -30,8 +30,8 @@ struct FrameResult {
 // one and kMaxChunksPerRank a rank, the same number for every rank. With `deal`, a counter made
 // once for all frames on `comm`, each rank takes chunks as it becomes free, so a slower rank traces
 // less; without, rank r traces chunks r, r + N, …. The output is the same either way, bit for bit.
-// Chunks also keep llvmpipe's batches of samples long (batches last about ¼ s): at 1080p on one
-// rank, 16 chunks traced the medium in 7.1 s against 13.7 s as one.
+// Chunks also keep llvmpipe's batches of samples long (batches last about ¼ s; the figures are in
+// bench/README.md, frame_bench).
 inline constexpr int kMaxChunksPerRank = 16;
 inline constexpr int kMinChunkBlocks = 256;
 [[nodiscard]] int volumeChunkCount(int width, int height, int ranks);

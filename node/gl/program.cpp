@@ -66,11 +66,11 @@ Program Program::compute(std::string_view source, const Defines& defines) {
   return p;
 }
 
-void Program::dispatchOver(const Region& region) const {
+void Program::dispatchOver(const Region& glRegion) const {
   use();
-  glUniform4i(0, region.x, region.y, region.width, region.height);
-  glDispatchCompute(static_cast<GLuint>((region.width + 7) / 8),
-                    static_cast<GLuint>((region.height + 7) / 8), 1);
+  glUniform4i(0, glRegion.x, glRegion.y, glRegion.width, glRegion.height);
+  glDispatchCompute(static_cast<GLuint>((glRegion.width + 7) / 8),
+                    static_cast<GLuint>((glRegion.height + 7) / 8), 1);
   glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT |
                   GL_PIXEL_BUFFER_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
 }

@@ -17,9 +17,10 @@ class Program {
 
   [[nodiscard]] GLuint id() const { return name_.id(); }
   void use() const { glUseProgram(name_.id()); }
-  // Compute programs with 8×8 work groups: use, set `region` (origin, size) at uniform location 0,
-  // dispatch over it, and make its image writes visible to the fetches and copies that follow.
-  void dispatchOver(const Region& region) const;
+  // Compute programs with 8×8 work groups: use, set `glRegion` (origin, size, in GL's texel
+  // coordinates: rows from the bottom) at uniform location 0, dispatch over it, and make its image
+  // writes visible to the fetches and copies that follow.
+  void dispatchOver(const Region& glRegion) const;
 
  private:
   ProgramName name_;

@@ -2,6 +2,7 @@
 // The config's [ao] table: the screen-space ambient pass's settings (thesis 2.1, 2.2, 2.3 and the
 // GTAO peer), with defaults and ranges, documented in configs/README.md.
 #include "core/enum_table.hpp"
+#include "core/range.hpp"
 
 namespace cl {
 
@@ -36,16 +37,23 @@ inline constexpr EnumTable<AoTransfer, 3> kAoTransfers{
 struct AoSettings {
   AoMethod method = AoMethod::kImportance;  // the method values are AO_METHOD in the shader
   AoTransfer transfer = AoTransfer::kInterreflection;
-  float radius = 1.0f;           // R, world units, (0, 1e4]
-  int samples = 16;              // N: containment tests / line samples / horizon fetches, [1, 256]
-  float falloffExponent = 0.5f;  // μ(d) = min(1, (d/R)^p), p in (0, 16]
-  int interleave = 4;            // n×n pattern of per-pixel rotations; 1 = off, [1, 8]
-  int blurRadius = 2;            // depth- and normal-aware (2r+1)² blur; 0 = off, [0, 8]
+  float radius = 1.0f;  // R, world units
+  static constexpr Range kRadiusRange{0, 1e4, true};
+  int samples = 16;  // N: containment tests / line samples / horizon fetches
+  static constexpr Range kSamplesRange{1, 256};
+  float falloffExponent = 0.5f;  // μ(d) = min(1, (d/R)^p)
+  static constexpr Range kFalloffExponentRange{0, 16, true};
+  int interleave = 4;  // n×n pattern of per-pixel rotations; 1 = off
+  static constexpr Range kInterleaveRange{1, 8};
+  int blurRadius = 2;  // depth- and normal-aware (2r+1)² blur; 0 = off
+  static constexpr Range kBlurRadiusRange{0, 8};
   // Reach limit, a fraction of the image height: R is shortened where it would project larger,
   // and samples beyond it read nothing, so every read stays within a bounded halo (tiles and
-  // bricks read across their borders). (0, 1]
+  // bricks read across their borders).
   float maxScreenFraction = 0.2f;
-  float bias = 0.01f;  // containment-test tolerance, a fraction of R, [0, 0.5]
+  static constexpr Range kMaxScreenFractionRange{0, 1, true};
+  float bias = 0.01f;  // containment-test tolerance, a fraction of R
+  static constexpr Range kBiasRange{0, 0.5};
 
   [[nodiscard]] int reachPixels(int imageHeight) const {
     return static_cast<int>(maxScreenFraction * static_cast<float>(imageHeight) + 0.5f);

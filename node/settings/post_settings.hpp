@@ -2,6 +2,7 @@
 // The config's [bloom], [dof] and [tonemap] tables: post-processing on HDR colour before the PNG
 // (thesis 1.1), with defaults and ranges, documented in configs/README.md.
 #include "core/enum_table.hpp"
+#include "core/range.hpp"
 
 namespace cl {
 
@@ -19,11 +20,15 @@ inline constexpr EnumTable<FilterMethod, 3> kFilterMethods{
 
 struct BloomSettings {
   bool enabled = false;
-  float threshold = 1.0f;  // luminance above which a pixel glows, [0, 1e4]
-  float intensity = 0.3f;  // the blurred bright part added back, [0, 100]
-  float sigma = 16.0f;     // Gaussian σ in pixels of the full-resolution image, (0, 256]
+  float threshold = 1.0f;  // luminance above which a pixel glows
+  static constexpr Range kThresholdRange{0, 1e4};
+  float intensity = 0.3f;  // the blurred bright part added back
+  static constexpr Range kIntensityRange{0, 100};
+  float sigma = 16.0f;  // Gaussian σ in pixels of the full-resolution image
+  static constexpr Range kSigmaRange{0, 256, true};
   FilterMethod method = FilterMethod::kImportance;
   int taps = 0;  // importance taps M per direction; 0: a quarter of the full kernel's texels
+  static constexpr Range kTapsRange{0, 4096};
 };
 
 // Depth of field: a thin lens focused at `focusDistance`. A point at view depth z is blurred
@@ -33,19 +38,26 @@ struct BloomSettings {
 // its own disk reaches the pixel.
 struct DofSettings {
   bool enabled = false;
-  float focusDistance = 8.0f;                       // z_f, view depth in metres, (0, 1e5]
-  float aperture = 0.05f;                           // A, lens diameter in metres, [0, 10]
-  float maxRadius = 16.0f;                          // pixels, (0, 128]
+  float focusDistance = 8.0f;  // z_f, view depth in metres
+  static constexpr Range kFocusDistanceRange{0, 1e5, true};
+  float aperture = 0.05f;  // A, lens diameter in metres
+  static constexpr Range kApertureRange{0, 10};
+  float maxRadius = 16.0f;  // pixels
+  static constexpr Range kMaxRadiusRange{0, 128, true};
   FilterMethod method = FilterMethod::kImportance;  // importance or full (linear: as full)
   // Importance taps M; 0: an eighth of the full disk's texels at maxRadius (a tap fetches colour
+  static constexpr Range kTapsRange{0, 65536};
   // and depth).
   int taps = 0;
 };
 
 struct TonemapSettings {
-  float exposure = 1.0f;  // scale before everything, (0, 1e4]
-  float key = 0.18f;      // Reinhard's key a: the log-average maps to a, (0, 100]
-  float white = 4.0f;     // the scaled luminance that maps to 1, (0, 1e6]
+  float exposure = 1.0f;  // scale before everything
+  static constexpr Range kExposureRange{0, 1e4, true};
+  float key = 0.18f;  // Reinhard's key a: the log-average maps to a
+  static constexpr Range kKeyRange{0, 100, true};
+  float white = 4.0f;  // the scaled luminance that maps to 1
+  static constexpr Range kWhiteRange{0, 1e6, true};
 };
 
 }  // namespace cl

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/enum_table.hpp"
+#include "core/range.hpp"
 
 namespace cl {
 
@@ -38,21 +39,36 @@ struct VolumeSettings {
   std::string file;                           // OpenVDB file (type "file"), resolved path
   std::string grid = "density";               // float grid in the file
   glm::vec3 lo{-1.0f}, hi{1.0f};              // world box of a procedural volume
-  float voxelSize = 0.05f;                    // procedural voxel size, world units
-  float density = 1.0f;                       // procedural peak density
-  float extinction = 1.0f;                    // σ_t per unit density, per world unit
-  glm::vec3 albedo{0.9f};                     // single-scattering albedo σ_s/σ_t, [0, 1]
-  float g = 0.3f;                             // Henyey–Greenstein asymmetry, (-1, 1)
-  glm::vec3 emission{0.0f};                   // radiance emitted where the medium absorbs
+  static constexpr Range kBoxRange{-kUnbounded, kUnbounded};
+  // Procedural voxel size, world units: by default the box's longest edge / 64, in
+  // (longest / 8192, longest] — a range of the box, so it is checked where the box is known.
+  float voxelSize = 0.05f;
+  float density = 1.0f;  // procedural peak density
+  static constexpr Range kDensityRange{0, 1e6};
+  float extinction = 1.0f;  // σ_t per unit density, per world unit
+  static constexpr Range kExtinctionRange{0, 1e6};
+  glm::vec3 albedo{0.9f};  // single-scattering albedo σ_s/σ_t
+  static constexpr Range kAlbedoRange{0, 1};
+  float g = 0.3f;  // Henyey–Greenstein asymmetry
+  static constexpr Range kGRange{-0.99, 0.99};
+  glm::vec3 emission{0.0f};  // radiance emitted where the medium absorbs
+  static constexpr Range kEmissionRange{0, 1e4};
   FreePathSampler sampler = FreePathSampler::kMajorantGrid;
-  float step = 0.0f;   // raymarch step, world units; 0: the voxel size
+  float step = 0.0f;  // raymarch step, world units; 0: the voxel size
+  static constexpr Range kStepRange{0, 1e4};
   int cellVoxels = 0;  // majorant cell edge in voxels; 0: chosen by the cost model
+  static constexpr Range kCellVoxelsRange{0, 256};
   MajorantRunMode runs = MajorantRunMode::kAuto;  // volume.majorant_runs
   int samples = 16;                               // paths per pixel
-  int bounces = 16;         // scattering events per path at most (1: single scattering)
-  int seed = 1;             // of the per-pixel random streams
-  int lightMapSize = 128;   // light-space optical-depth map, texels per side
+  static constexpr Range kSamplesRange{1, 65536};
+  int bounces = 16;  // scattering events per path at most (1: single scattering)
+  static constexpr Range kBouncesRange{1, 1024};
+  int seed = 1;  // of the per-pixel random streams
+  static constexpr Range kSeedRange{0, 1073741824};
+  int lightMapSize = 128;  // light-space optical-depth map, texels per side
+  static constexpr Range kLightMapSizeRange{8, 1024};
   int lightMapSlices = 64;  // its slices along the light
+  static constexpr Range kLightMapSlicesRange{2, 512};
 
   [[nodiscard]] bool enabled() const { return source != VolumeSource::kNone; }
 };
