@@ -24,6 +24,35 @@ if(CLUSTERLIGHT_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# Warnings for our own targets only (set per target through this interface library).
+add_library(clusterlight_warnings INTERFACE)
+target_compile_options(clusterlight_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+# GCC 12 reports std::string's operator+ ("text" + str) as an overlapping memcpy at -O2 (GCC bug
+# 105329, a false positive inside libstdc++); it would drown real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(clusterlight_warnings INTERFACE -Wno-restrict)
+endif()
+
+# SimGrid's SMPI (scripts/simulate): the GL-free modules and the compositing benchmark, built by
+# smpicc/smpicxx into a folder of their own and run by smpirun on simulated platforms
+# (bench/platforms/). Nothing else is built: no GL, no tests.
+option(CLUSTERLIGHT_SMPI "Build core, decomp, mpi, compositor and composite_bench for SMPI" OFF)
+if(CLUSTERLIGHT_SMPI)
+  find_package(glm REQUIRED)
+  find_package(Imath REQUIRED)
+  # smpicxx brings SMPI's <mpi.h> and library itself.
+  add_library(MPI::MPI_C INTERFACE IMPORTED)
+  add_compile_definitions(CLUSTERLIGHT_SMPI=1)
+  add_subdirectory(core)
+  add_subdirectory(decomp)
+  add_subdirectory(mpi)
+  add_subdirectory(compositor)
+  add_executable(composite_bench bench/composite_bench.cpp)
+  target_link_libraries(composite_bench PRIVATE clusterlight_compositor clusterlight_warnings)
+  set_target_properties(composite_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+  return()
+endif()
+
 # Dependencies: Debian 12 packages only, found by CMake or pkg-config (scripts/deps installs them).
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
@@ -52,15 +81,6 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(assimp REQUIRED)
 find_package(embree 3 REQUIRED)
-
-# Warnings for our own targets only (set per target through this interface library).
-add_library(clusterlight_warnings INTERFACE)
-target_compile_options(clusterlight_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
-# GCC 12 reports std::string's operator+ ("text" + str) as an overlapping memcpy at -O2 (GCC bug
-# 105329, a false positive inside libstdc++); it would drown real warnings.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(clusterlight_warnings INTERFACE -Wno-restrict)
-endif()
 
 include(cmake/embed_files.cmake)
 
