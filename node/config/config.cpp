@@ -225,7 +225,7 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   const glm::vec3 extent = v.hi - v.lo;
   const float longest = std::max({extent.x, extent.y, extent.z});
   v.voxelSize = static_cast<float>(
-      r.real("volume.voxel_size", longest / 64.0f, longest / 8192.0, longest, true));
+      r.real("volume.voxel_size", longest / 64.0f, Range{longest / 8192.0, longest, true}));
   v.density =
       static_cast<float>(r.real("volume.density", v.density, VolumeSettings::kDensityRange));
   v.extinction = static_cast<float>(

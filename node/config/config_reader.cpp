@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/check.hpp"
 #include "core/errors.hpp"
 
 namespace cl {
@@ -152,7 +153,8 @@ void ConfigReader::record(std::string_view path, nlohmann::json value) {
 }
 
 std::int64_t ConfigReader::integer(std::string_view path, std::optional<std::int64_t> fallback,
-                                   std::int64_t lo, std::int64_t hi) {
+                                   const Range& range) {
+  const auto lo = static_cast<std::int64_t>(range.lo), hi = static_cast<std::int64_t>(range.hi);
   markUsed(path);
   std::int64_t value = 0;
   if (const toml::node* n = find(path)) {
@@ -171,8 +173,10 @@ std::int64_t ConfigReader::integer(std::string_view path, std::optional<std::int
   return value;
 }
 
-double ConfigReader::real(std::string_view path, std::optional<double> fallback, double lo,
-                          double hi, bool loOpen) {
+double ConfigReader::real(std::string_view path, std::optional<double> fallback,
+                          const Range& range) {
+  const double lo = range.lo, hi = range.hi;
+  const bool loOpen = range.openLow;
   markUsed(path);
   double value = 0;
   if (const toml::node* n = find(path)) {
@@ -230,8 +234,10 @@ std::string ConfigReader::string(std::string_view path, std::optional<std::strin
   return value;
 }
 
-glm::vec3 ConfigReader::vec3(std::string_view path, std::optional<glm::vec3> fallback, float lo,
-                             float hi) {
+glm::vec3 ConfigReader::vec3(std::string_view path, std::optional<glm::vec3> fallback,
+                             const Range& range) {
+  CL_CHECK(!range.openLow);  // an open end is scalarOrVec3's
+  const auto lo = static_cast<float>(range.lo), hi = static_cast<float>(range.hi);
   markUsed(path);
   glm::dvec3 value(0.0);
   if (const toml::node* n = find(path)) {
@@ -262,13 +268,15 @@ glm::vec3 ConfigReader::vec3(std::string_view path, std::optional<glm::vec3> fal
   return glm::vec3(value);
 }
 
-glm::vec3 ConfigReader::scalarOrVec3(std::string_view path, glm::vec3 fallback, float lo, float hi,
-                                     bool loOpen) {
+glm::vec3 ConfigReader::scalarOrVec3(std::string_view path, glm::vec3 fallback,
+                                     const Range& range) {
+  const auto lo = static_cast<float>(range.lo);
+  const bool loOpen = range.openLow;
   glm::vec3 value = fallback;
   if (const toml::node* n = find(path); n != nullptr && !n->is_array()) {
-    value = glm::vec3(static_cast<float>(real(path, std::nullopt, lo, hi, loOpen)));
+    value = glm::vec3(static_cast<float>(real(path, std::nullopt, range)));
   } else {
-    value = vec3(path, fallback, lo, hi);
+    value = vec3(path, fallback, {range.lo, range.hi});
     for (int i = 0; i < 3 && loOpen; ++i)
       if (value[i] == lo)
         fail(path, "element " + std::to_string(i) + " must be > " + formatNumber(lo));
@@ -279,7 +287,8 @@ glm::vec3 ConfigReader::scalarOrVec3(std::string_view path, glm::vec3 fallback, 
 
 std::vector<std::int64_t> ConfigReader::integers(std::string_view path,
                                                  std::vector<std::int64_t> fallback,
-                                                 std::int64_t lo, std::int64_t hi) {
+                                                 const Range& range) {
+  const auto lo = static_cast<std::int64_t>(range.lo), hi = static_cast<std::int64_t>(range.hi);
   markUsed(path);
   std::vector<std::int64_t> values = std::move(fallback);
   if (const toml::node* n = find(path)) {

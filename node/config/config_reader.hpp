@@ -25,11 +25,13 @@ class ConfigReader {
   ConfigReader(const toml::table& root, std::string file);
 
   [[nodiscard]] bool has(std::string_view path) const;
+  // Each numeric reader checks the value against a setting's Range (written beside its default in
+  // node/settings/) and names it in its message.
   [[nodiscard]] std::int64_t integer(std::string_view path, std::optional<std::int64_t> fallback,
-                                     std::int64_t lo, std::int64_t hi);
-  // A finite number in [lo, hi] (or (lo, hi] with loOpen); integers are accepted.
-  [[nodiscard]] double real(std::string_view path, std::optional<double> fallback, double lo,
-                            double hi, bool loOpen = false);
+                                     const Range& range);
+  // A finite number in the range; integers are accepted.
+  [[nodiscard]] double real(std::string_view path, std::optional<double> fallback,
+                            const Range& range);
   [[nodiscard]] bool boolean(std::string_view path, std::optional<bool> fallback);
   [[nodiscard]] std::string string(std::string_view path, std::optional<std::string> fallback,
                                    const std::vector<std::string>& choices = {});
@@ -38,42 +40,16 @@ class ConfigReader {
   [[nodiscard]] E choice(std::string_view path, E fallback, const EnumTable<E, N>& table) {
     return table.parse(string(path, table.name(fallback), table.names()));
   }
-  // An array of three finite numbers, each in [lo, hi].
-  [[nodiscard]] glm::vec3 vec3(std::string_view path, std::optional<glm::vec3> fallback, float lo,
-                               float hi);
-  // A number (used for all three components) or an array of three numbers, each in (lo, hi]
-  // ([lo, hi] with loOpen false).
-  [[nodiscard]] glm::vec3 scalarOrVec3(std::string_view path, glm::vec3 fallback, float lo,
-                                       float hi, bool loOpen = true);
-  // An array of integers, each in [lo, hi].
-  [[nodiscard]] std::vector<std::int64_t> integers(std::string_view path,
-                                                   std::vector<std::int64_t> fallback,
-                                                   std::int64_t lo, std::int64_t hi);
-  // The same, against a setting's Range (written beside its default in node/settings/).
-  [[nodiscard]] std::int64_t integer(std::string_view path, std::optional<std::int64_t> fallback,
-                                     const Range& range) {
-    return integer(path, fallback, static_cast<std::int64_t>(range.lo),
-                   static_cast<std::int64_t>(range.hi));
-  }
-  [[nodiscard]] double real(std::string_view path, std::optional<double> fallback,
-                            const Range& range) {
-    return real(path, fallback, range.lo, range.hi, range.openLow);
-  }
+  // An array of three finite numbers, each in the range (closed: [lo, hi]).
   [[nodiscard]] glm::vec3 vec3(std::string_view path, std::optional<glm::vec3> fallback,
-                               const Range& range) {
-    return vec3(path, fallback, static_cast<float>(range.lo), static_cast<float>(range.hi));
-  }
+                               const Range& range);
+  // A number (used for all three components) or an array of three numbers, each in the range.
   [[nodiscard]] glm::vec3 scalarOrVec3(std::string_view path, glm::vec3 fallback,
-                                       const Range& range) {
-    return scalarOrVec3(path, fallback, static_cast<float>(range.lo), static_cast<float>(range.hi),
-                        range.openLow);
-  }
+                                       const Range& range);
+  // An array of integers, each in the range.
   [[nodiscard]] std::vector<std::int64_t> integers(std::string_view path,
                                                    std::vector<std::int64_t> fallback,
-                                                   const Range& range) {
-    return integers(path, std::move(fallback), static_cast<std::int64_t>(range.lo),
-                    static_cast<std::int64_t>(range.hi));
-  }
+                                                   const Range& range);
 
   // The number of tables in an array of tables ([[object]]); 0 if the key is absent.
   [[nodiscard]] std::size_t tableCount(std::string_view path);

@@ -46,10 +46,6 @@ inline constexpr Group kGbufferNormal{1, 3};
 inline constexpr Group kGbufferAlbedo{4, 3};
 inline constexpr int kGbufferCount = 7;
 
-// A volume's contribution as the compositor carries it: premultiplied R, G, B (its radiance L)
-// and A = 1 − T, joined with over in front-to-back brick order.
-inline constexpr int kVolumeFragmentCount = 4;
-
 }  // namespace cl::channels
 
 namespace cl {
@@ -60,7 +56,8 @@ namespace cl {
 // The G-buffer fragment's layout: the frame's Z, normal and albedo channels, in that order.
 [[nodiscard]] const compositor::PixelLayout& gbufferLayout();
 
-// The volume fragment's layout: R, G, B, A floats.
+// The volume fragment's layout, floats: premultiplied R, G, B (the medium's radiance L) and
+// A = 1 − T, joined with over in front-to-back brick order.
 [[nodiscard]] const compositor::PixelLayout& volumeLayout();
 
 }  // namespace cl

@@ -131,23 +131,22 @@ TEST(ConfigSchema, EveryEnumTableRoundTripsItsNames) {
   expectRoundTrip(compositor::kStrategies);
 }
 
+// Parses `key` = each name of `table` and reads the setting back with `get`.
+template <class E, std::size_t N, class Get>
+void expectEveryNameParses(const EnumTable<E, N>& table, const std::string& key, Get get) {
+  for (const auto& e : table.entries())
+    EXPECT_EQ(get(parseConfig("", "s.toml", {key + "=\"" + std::string(e.name) + "\""})), e.value)
+        << key << " = " << e.name;
+}
+
 // The parser's choices are the table's: every name of a table is accepted for its key.
 TEST(ConfigSchema, TheParserAcceptsEveryNameOfItsTables) {
-  for (const auto& e : kAoMethods.entries())
-    EXPECT_EQ(parseConfig("", "s.toml", {"ao.method=\"" + std::string(e.name) + "\""}).ao.method,
-              e.value);
-  for (const auto& e : kFreePathSamplers.entries())
-    EXPECT_EQ(parseConfig("", "s.toml", {"volume.sampler=\"" + std::string(e.name) + "\""})
-                  .volume.sampler,
-              e.value);
-  for (const auto& e : compositor::kStrategies.entries())
-    EXPECT_EQ(parseConfig("", "s.toml", {"compositor.strategy=\"" + std::string(e.name) + "\""})
-                  .compositor.strategy,
-              e.value);
-  for (const auto& e : kRenderModes.entries())
-    EXPECT_EQ(
-        parseConfig("", "s.toml", {"render.mode=\"" + std::string(e.name) + "\""}).render.mode,
-        e.value);
+  expectEveryNameParses(kAoMethods, "ao.method", [](const Config& c) { return c.ao.method; });
+  expectEveryNameParses(kFreePathSamplers, "volume.sampler",
+                        [](const Config& c) { return c.volume.sampler; });
+  expectEveryNameParses(compositor::kStrategies, "compositor.strategy",
+                        [](const Config& c) { return c.compositor.strategy; });
+  expectEveryNameParses(kRenderModes, "render.mode", [](const Config& c) { return c.render.mode; });
 }
 
 }  // namespace
