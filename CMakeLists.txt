@@ -36,7 +36,7 @@ endif()
 # SimGrid's SMPI (scripts/simulate): the GL-free modules and the compositing benchmark, built by
 # smpicc/smpicxx into a folder of their own and run by smpirun on simulated platforms
 # (bench/platforms/). Nothing else is built: no GL, no tests.
-option(CLUSTERLIGHT_SMPI "Build core, decomp, mpi, compositor and composite_bench for SMPI" OFF)
+option(CLUSTERLIGHT_SMPI "Build core, decomp, mpi, compositor and the compositing benchmarks for SMPI" OFF)
 if(CLUSTERLIGHT_SMPI)
   find_package(glm REQUIRED)
   find_package(Imath REQUIRED)
@@ -47,9 +47,11 @@ if(CLUSTERLIGHT_SMPI)
   add_subdirectory(decomp)
   add_subdirectory(mpi)
   add_subdirectory(compositor)
-  add_executable(composite_bench bench/composite_bench.cpp)
-  target_link_libraries(composite_bench PRIVATE clusterlight_compositor clusterlight_warnings)
-  set_target_properties(composite_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+  foreach(bench composite_bench composite_scale)
+    add_executable(${bench} bench/${bench}.cpp)
+    target_link_libraries(${bench} PRIVATE clusterlight_compositor clusterlight_warnings)
+    set_target_properties(${bench} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+  endforeach()
   return()
 endif()
 

@@ -6,6 +6,9 @@ target_link_libraries(frame_bench PRIVATE clusterlight_frame clusterlight_config
 add_executable(composite_bench composite_bench.cpp)
 target_link_libraries(composite_bench PRIVATE clusterlight_compositor clusterlight_warnings)
 
+add_executable(composite_scale composite_scale.cpp)
+target_link_libraries(composite_scale PRIVATE clusterlight_compositor clusterlight_warnings)
+
 add_executable(ao_quality ao_quality.cpp)
 target_link_libraries(ao_quality PRIVATE clusterlight_app OpenImageIO::OpenImageIO
                                          clusterlight_warnings)

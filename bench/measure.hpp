@@ -1,12 +1,12 @@
 #pragma once
 // What the benchmarks measure beside their results: medians, the MPI point-to-point time for a
 // message of a given size between ranks 1 and 0 (the bound for moving image bytes), and the time
-// for the two to swap such messages at once.
+// for the two to swap such messages at once, by MPI_Wtime (under SMPI the simulated clock).
 #include <algorithm>
-#include <chrono>
 #include <cstddef>
 #include <vector>
 
+#include "mpi/clock.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/requests.hpp"
 
@@ -25,11 +25,10 @@ inline double pointToPointSeconds(const mpi::Communicator& world, std::size_t by
   std::vector<double> times;
   for (int i = 0; i < 5; ++i) {
     world.barrier();
-    const auto start = std::chrono::steady_clock::now();
+    const double start = mpi::seconds();
     if (world.rank() == 1) world.send<std::byte>(buffer, 0, 9);
     if (world.rank() == 0) world.recv<std::byte>(buffer, 1, 9);
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s = mpi::seconds() - start;
     times.push_back(world.allreduce(s, mpi::ReduceOp::kMax));
   }
   return median(times);
@@ -43,15 +42,14 @@ inline double exchangeSeconds(const mpi::Communicator& world, std::size_t bytes)
   std::vector<double> times;
   for (int i = 0; i < 5; ++i) {
     world.barrier();
-    const auto start = std::chrono::steady_clock::now();
+    const double start = mpi::seconds();
     if (world.rank() < 2) {
       mpi::RequestSet swap(world);
       swap.recv(in, 1 - world.rank(), 10);
       swap.send(out, 1 - world.rank(), 10);
       swap.waitAll();
     }
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s = mpi::seconds() - start;
     times.push_back(world.allreduce(s, mpi::ReduceOp::kMax));
   }
   return median(times);

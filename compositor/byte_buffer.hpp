@@ -5,10 +5,15 @@
 // A buffer may also be placed in memory other than the heap — a BufferSource, such as the node's
 // shared window (compositor/frame_memory.hpp) — where the allocator was given one; it falls back
 // to the heap when the source has no room. Copies of a buffer are on the heap.
+// The heap is reached through mpi/simulation.hpp: in a simulated run that approximates
+// (scripts/simulate --shared-buffers) large buffers of every simulated rank share one physical
+// block, so thousands of ranks fit in this machine; elsewhere it is operator new.
 #include <cstddef>
 #include <memory>
 #include <type_traits>
 #include <vector>
+
+#include "mpi/simulation.hpp"
 
 namespace cl::compositor {
 
@@ -39,11 +44,11 @@ struct DefaultInitAllocator {
   [[nodiscard]] T* allocate(std::size_t n) {
     if (source != nullptr)
       if (std::byte* p = source->allocate(n * sizeof(T))) return reinterpret_cast<T*>(p);
-    return std::allocator<T>{}.allocate(n);
+    return static_cast<T*>(mpi::allocateBuffer(n * sizeof(T)));
   }
   void deallocate(T* p, std::size_t n) noexcept {
     if (source != nullptr && source->release(reinterpret_cast<std::byte*>(p))) return;
-    std::allocator<T>{}.deallocate(p, n);
+    mpi::releaseBuffer(p, n * sizeof(T));
   }
   [[nodiscard]] DefaultInitAllocator select_on_container_copy_construction() const { return {}; }
 

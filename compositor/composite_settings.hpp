@@ -17,6 +17,16 @@ inline constexpr EnumTable<Strategy, 4> kStrategies{"compositing strategy",
                                                       {Strategy::kBinarySwap, "binary-swap"},
                                                       {Strategy::kRadixK, "radix-k"}}}};
 
+// The α-β-γ cost model by which kAuto picks a plan (compositor/strategy.hpp): a message costs
+// `latency` seconds plus its bytes over `bandwidth` (bytes a second), compositing a received byte
+// `compute` seconds. The defaults are this project's development machine (shared-memory Open MPI,
+// bench/README.md); bench/platforms/ gives them for the simulated clusters (docs/scale.md).
+struct CostModel {
+  double latency = 50e-6;
+  double bandwidth = 5e9;
+  double compute = 0.5e-9;
+};
+
 struct CompositeSettings {
   Strategy strategy = Strategy::kAuto;
   std::vector<int> radixFactors;  // radix-k; empty: factors of N of at most 8 (IceT's k = 8)
@@ -25,6 +35,7 @@ struct CompositeSettings {
   // Brick mode: fragments in the node's shared memory, read in place by partners on the node
   // (compositor/frame_memory.hpp); off: every piece moves by MPI messages.
   bool sharedMemory = true;
+  CostModel model;
 };
 
 }  // namespace cl::compositor

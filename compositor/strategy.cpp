@@ -1,8 +1,9 @@
 #include "compositor/strategy.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <tuple>
@@ -12,6 +13,8 @@
 #include "compositor/tags.hpp"
 #include "compositor/transport.hpp"
 #include "core/check.hpp"
+#include "mpi/clock.hpp"
+#include "mpi/simulation.hpp"
 
 namespace cl::compositor {
 
@@ -62,8 +65,8 @@ Region boundingBox(const Region& a, const Region& b) {
 
 }  // namespace
 
-double modelSeconds(const Plan& plan, std::size_t bytes) {
-  constexpr double alpha = 50e-6, beta = 5e9, gamma = 0.5e-9;
+double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model) {
+  const double alpha = model.latency, beta = model.bandwidth, gamma = model.compute;
   double t = 0.0, b = static_cast<double>(bytes);
   if (plan.fold > 0) t += alpha + b / beta + b * gamma;
   for (int k : plan.factors) {
@@ -110,7 +113,8 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
   }
   Plan best = binarySwap();
   for (const Plan& p : {directSend(), Plan{Strategy::kRadixK, 0, smallFactors(ranks)}})
-    if (modelSeconds(p, bytes) < modelSeconds(best, bytes)) best = p;
+    if (modelSeconds(p, bytes, settings.model) < modelSeconds(best, bytes, settings.model))
+      best = p;
   return best;
 }
 
@@ -141,14 +145,13 @@ Composited composite(const mpi::Communicator& comm, Fragment mine, Operator op,
                      const std::vector<int>& order, const CompositeSettings& settings) {
   if (!accumulatesInFloat(op, mine.layout()))
     return compositeInLayout(comm, std::move(mine), op, order, settings);
-  const auto start = std::chrono::steady_clock::now();
+  const double start = mpi::seconds();
   const PixelLayout given = mine.layout();
   Fragment wide = converted(mine, floatLayout(given));
   mine = Fragment();  // its memory free before compositing (room in the node's shared memory)
   Composited out = compositeInLayout(comm, std::move(wide), op, order, settings);
   out.pixels = converted(out.pixels, given);
-  out.stats.milliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.stats.milliseconds = (mpi::seconds() - start) * 1e3;
   return out;
 }
 
@@ -162,11 +165,40 @@ struct Rounds {
   std::size_t rowBytes;
   Transport& transport;
   std::uint64_t bytesRead = 0;  // composited straight from node partners' memory
+  std::string kernel;           // what a simulation samples the pixel loop by (mpi/simulation.hpp)
 };
 
 bool allWithHeader(const std::vector<ReceivedPiece>& pieces) {
   return std::all_of(pieces.begin(), pieces.end(),
                      [](const ReceivedPiece& p) { return p.withHeader; });
+}
+
+// Composites `count` raw pixels of `src` behind or in front of `acc`. A simulation that
+// approximates charges this from the kernel's measured cost instead (mpi/simulation.hpp): its
+// calibration runs the same kernel on fresh fragments of its own, with random depths.
+void compositeRaw(const Rounds& c, bool inFront, std::byte* acc, const std::byte* src,
+                  std::size_t count) {
+  const Operator op = c.op;
+  const PixelLayout& layout = c.layout;
+  auto kernel = [op, &layout, inFront](std::byte* a, const std::byte* s, std::size_t n) {
+    if (inFront)
+      compositeInFront(op, layout, a, s, n);
+    else
+      compositeBehind(op, layout, a, s, n);
+  };
+  auto prepare = [kernel, &layout](std::size_t n) -> std::function<void()> {
+    auto a = std::make_shared<Fragment>(static_cast<int>(n), 1, layout);
+    auto b = std::make_shared<Fragment>(static_cast<int>(n), 1, layout);
+    if (layout.depth() >= 0)
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto x = static_cast<int>(i);
+        a->set(x, 0, layout.depth(), 1.0f + static_cast<float>((i * 2654435761u) % 1000));
+        b->set(x, 0, layout.depth(), 1.0f + static_cast<float>((i * 40503u + 7) % 1000));
+      }
+    return [kernel, a, b, n] { kernel(a->bytes().data(), b->bytes().data(), n); };
+  };
+  mpi::sampledCompute(
+      c.kernel + (inFront ? "front" : "behind"), count, [&] { kernel(acc, src, count); }, prepare);
 }
 
 // Folds `bytes` (of `piece`), frame rows [r0, r1), behind or in front of `acc` (the same rows).
@@ -187,10 +219,7 @@ void foldPiece(Rounds& c, bool inFront, std::byte* acc, int r0, int r1,
   if (a.empty() || bottom <= top) return;
   auto apply = [&](std::size_t at, std::size_t count) {
     if (piece.inPlace) c.bytesRead += count * c.layout.pixelBytes();
-    if (inFront)
-      compositeInFront(c.op, c.layout, acc + at, bytes.data() + at, count);
-    else
-      compositeBehind(c.op, c.layout, acc + at, bytes.data() + at, count);
+    compositeRaw(c, inFront, acc + at, bytes.data() + at, count);
   };
   if (a.x == 0 && a.width == c.width) {
     apply(static_cast<std::size_t>(top - r0) * c.rowBytes,
@@ -266,13 +295,13 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
     const std::size_t count = static_cast<std::size_t>(b1 - b0) * c.width;
     for (int j = at + 1; j < k; ++j) {
       if (j == digit)
-        compositeBehind(c.op, c.layout, acc + skip, myRows + skip, count);
+        compositeRaw(c, false, acc + skip, myRows + skip, count);
       else
         foldPiece(c, false, acc + skip, b0, b1, got[index(j)].bytes.subspan(skip), got[index(j)]);
     }
     for (int j = at - 1; j >= 0; --j) {
       if (j == digit)
-        compositeInFront(c.op, c.layout, acc + skip, myRows + skip, count);
+        compositeRaw(c, true, acc + skip, myRows + skip, count);
       else
         foldPiece(c, true, acc + skip, b0, b1, got[index(j)].bytes.subspan(skip), got[index(j)]);
     }
@@ -312,7 +341,7 @@ std::vector<int> ranksInOrder(const std::vector<int>& order, int P) {
 Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Operator op,
                              const std::vector<int>& order, const CompositeSettings& settings) {
   const mpi::Communicator& comm = given.isolated();
-  const auto start = std::chrono::steady_clock::now();
+  const double start = mpi::seconds();
   const std::uint64_t sentBefore = comm.bytesSent();
   const PixelLayout layout = mine.layout();  // a copy: mine gives up its storage below
   checkLayoutFor(op, layout);
@@ -329,6 +358,7 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   band.data = band.own.data() + offset;
   Transport transport(comm, layout, W, H, band, settings.compress);
   Rounds rounds{op, layout, W, H, static_cast<std::size_t>(W) * layout.pixelBytes(), transport};
+  rounds.kernel = operatorName(op) + ":" + std::to_string(layout.pixelBytes()) + ":";
 
   int tag = tags::kRoundBase;
   int w = v;  // index among the ranks that take part in the rounds
@@ -367,8 +397,7 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   out.stats.plan = describe(plan);
   out.stats.bytesSent = comm.bytesSent() - sentBefore;
   out.stats.bytesReadInPlace = rounds.bytesRead;
-  out.stats.milliseconds =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  out.stats.milliseconds = (mpi::seconds() - start) * 1e3;
   return out;
 }
 

@@ -29,11 +29,11 @@ struct Plan {
   std::vector<int> factors;
 };
 
-// The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α = 50 µs plus
-// its bytes over β = 5 GB/s (shared-memory MPI measured here), and compositing a received byte
-// γ = 0.5 ns. Round i with factor k on the current b bytes: (k − 1)(α + (b/k)/β + (b/k)γ);
-// a fold adds α + B/β + Bγ.
-[[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes);
+// The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α (the model's
+// latency) plus its bytes over β (its bandwidth), and compositing a received byte γ (its compute).
+// Round i with factor k on the current b bytes: (k − 1)(α + (b/k)/β + (b/k)γ); a fold adds
+// α + B/β + Bγ.
+[[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model);
 
 // The plan for N ranks. kAuto: the cheapest by the model among direct send, binary swap and
 // radix-k with factors ≤ 8. Throws InputError if radix-k factors don't multiply to N.

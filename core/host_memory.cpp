@@ -1,10 +1,14 @@
 #include "core/host_memory.hpp"
 
-// Under SimGrid's SMPI, malloc is SMPI's macro (its shared allocations), which <malloc.h> cannot
-// sit beside; the simulated ranks keep the allocator's defaults.
-#ifndef CLUSTERLIGHT_SMPI
-#include <malloc.h>
+// Under SimGrid's SMPI, smpicxx makes malloc and its kin macros (SMPI's shared allocations), which
+// <malloc.h> cannot be declared under; this file calls none of them, so they go.
+#ifdef CLUSTERLIGHT_SMPI
+#undef malloc
+#undef calloc
+#undef realloc
+#undef free
 #endif
+#include <malloc.h>
 
 #include <algorithm>
 #include <fstream>
@@ -14,13 +18,11 @@
 namespace cl {
 
 void retainFreedMemory() {
-#ifndef CLUSTERLIGHT_SMPI
   // Above 1 GiB a block still gets its own mapping; below, it comes from (and returns to) the heap,
   // and the heap keeps up to 1 GiB of free memory at its top instead of trimming it.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   mallopt(M_TOP_PAD, 64 << 20);
-#endif
 }
 
 namespace {

@@ -1,10 +1,12 @@
 # The only library that includes <mpi.h>: environment, communicator, error policy, request sets,
-# the node's shared-memory window and the shared work counter.
+# the node's shared-memory window, the shared work counter, the clock and what a simulation samples.
 add_library(clusterlight_mpi STATIC
+  clock.cpp
   communicator.cpp
   environment.cpp
   error_policy.cpp
   requests.cpp
+  simulation.cpp
   shared_window.cpp
   work_counter.cpp)
 target_link_libraries(clusterlight_mpi PUBLIC clusterlight_core PRIVATE MPI::MPI_C clusterlight_warnings)

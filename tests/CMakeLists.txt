@@ -16,6 +16,11 @@ target_link_libraries(layers PRIVATE clusterlight_warnings)
 add_test(NAME layers COMMAND layers ${PROJECT_SOURCE_DIR})
 set_tests_properties(layers PROPERTIES TIMEOUT 60 LABELS "quick")
 
+# --- the compositor under SimGrid's SMPI (issue 20): 16 simulated ranks against the serial composite
+add_test(NAME smpi.composite_16
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/simulated_composite.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(smpi.composite_16 PROPERTIES TIMEOUT 600 LABELS "mpi")
+
 # --- unit tests: no GL, no MPI -------------------------------------------------------------------
 add_executable(unit_tests
   unit/background_writer_test.cpp

@@ -1,17 +1,26 @@
 <?xml version='1.0'?>
 <!DOCTYPE platform SYSTEM "https://simgrid.org/simgrid.dtd">
-<!-- The project's development machine as SMPI sees it (issue 20): ranks that exchange through
-     Open MPI's shared-memory transport, modelled as a cluster of hosts, one a rank.
-     speed: equal to scripts/simulate's smpi/host-speed, so that a simulated rank's computation
-     takes the time measured for it on this machine.
-     NOT CALIBRATED YET: bw is composite_bench's measured point-to-point rate between two real
-     ranks here (about 5.5 GB/s one way), lat a guess for shared-memory MPI; the backbone twice
-     that. Under SMPI's default network model the benchmark measures 10-13 GB/s point to point on
-     this platform, so the model's bandwidth factors still have to be understood and fitted
-     before any simulated time is compared with a real run. -->
+<!-- The project's development machine as SMPI sees it (issue 20), calibrated against real runs here
+     (docs/scale.md, calibration): ranks that exchange through Open MPI's shared-memory transport,
+     modelled as hosts of one rank, each with a private link to a crossbar (no shared backbone).
+     - bw 5GBps, SMPI's bandwidth factor 1: bench/measure.hpp's rates between two real ranks here,
+       4.7 GB/s one way and 5.3 GB/s each way while both send (composite_bench, 4 MP, 2026-12-16);
+       SPLITDUPLEX lets the two directions go at once, as measured.
+     - lat 0.25us a link (0.5 us a route): shared-memory Open MPI's small-message latency, order of
+       magnitude; the compositor's messages are megabytes, where it does not show.
+     - speed 1Gf, equal to scripts/simulate's smpi/host-speed: a simulated rank's computation
+       takes the time measured for it on this machine.
+     Several ranks of one real machine also share its memory bandwidth, which this platform does
+     not model: it is calibrated at 2 ranks only. -->
 <platform version="4.1">
+  <config>
+    <prop id="smpi/bw-factor" value="0:1"/>
+    <prop id="smpi/lat-factor" value="0:1"/>
+  </config>
   <zone id="dev-vm" routing="Full">
+    <prop id="model.latency" value="0.5e-6"/>
+    <prop id="model.bandwidth" value="5e9"/>
     <cluster id="dev-vm-cluster" prefix="rank-" suffix="" radical="0-4095" speed="1Gf"
-             bw="5.5GBps" lat="1us" sharing_policy="SPLITDUPLEX" bb_bw="11GBps" bb_lat="0us"/>
+             bw="5GBps" lat="0.25us" sharing_policy="SPLITDUPLEX"/>
   </zone>
 </platform>

@@ -1,0 +1,326 @@
+// bench/composite_scale: the compositor at a rank count, for simulated clusters (scripts/simulate,
+// docs/scale.md) and for real runs alike. Each rank composites one RGBA16F + Z fragment (12 bytes
+// a pixel) with the depth operator — dense, or covering a square of 10 % of the frame at a place
+// of its own — by the strategies asked for, and rank 0 prints one table row per case: the time
+// (the slowest rank's, by MPI_Wtime: under SMPI the simulated clock), the bytes a rank sent (most
+// and mean), the cost model's prediction with the α, β, γ given and its error, and, with --check,
+// whether the gathered composite equals the serial one bit for bit.
+//
+//   composite_scale [--megapixels M,M..] [--coverage dense|sparse|both] [--strategies S,S..]
+//                   [--compress on|off|both] [--repetitions R] [--model ALPHA,BETA[,GAMMA]]
+//                   [--check] [--shared-buffers] [--label TEXT]
+//
+// The model's γ, unless given, is measured at start: rank 0 composites 32 MB behind 32 MB of its
+// own memory (heap, never shared) three times, by the clock above (so under SMPI at the platform's
+// speed). A strategy is direct-send, binary-swap, radix-k (the automatic factors), radix-k:AxBx..
+// or auto.
+// --shared-buffers: the run's buffers are SMPI shared allocations (one physical block for all
+// simulated ranks): only rank 0 fills its fragment, and the compositing loops are sampled
+// (mpi/simulation.hpp). Times hold, pixel values do not: --check is refused with it.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/measure.hpp"
+#include "compositor/strategy.hpp"
+#include "core/errors.hpp"
+#include "core/host_memory.hpp"
+#include "mpi/clock.hpp"
+#include "mpi/communicator.hpp"
+#include "mpi/environment.hpp"
+#include "mpi/simulation.hpp"
+
+namespace {
+
+using namespace cl;
+using compositor::ChannelType;
+
+struct Options {
+  std::vector<double> megapixels{4};
+  std::vector<bool> sparse{false};
+  std::vector<std::string> strategies{"direct-send", "binary-swap", "radix-k"};
+  std::vector<bool> compress{true};
+  int repetitions = 3;
+  compositor::CostModel model;
+  bool measureGamma = true;
+  bool check = false;
+  bool sharedBuffers = false;
+  std::string label = "-";
+};
+
+std::vector<std::string> split(const std::string& s, char by) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string part; std::getline(in, part, by);)
+    if (!part.empty()) out.push_back(part);
+  return out;
+}
+
+double number(const std::string& s, const char* what) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0' || !(v > 0))
+    throw InputError(std::string("composite_scale: ") + what + " wants positive numbers, not '" +
+                     s + "'");
+  return v;
+}
+
+std::vector<bool> choice(const std::string& v, const char* a, const char* b, const char* what) {
+  if (v == a) return {false};
+  if (v == b) return {true};
+  if (v == "both") return {false, true};
+  throw InputError(std::string("composite_scale: ") + what + " is " + a + ", " + b +
+                   " or both, not '" + v + "'");
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw InputError("composite_scale: " + a + " wants a value");
+      return argv[++i];
+    };
+    if (a == "--megapixels") {
+      o.megapixels.clear();
+      for (const std::string& m : split(value(), ',')) o.megapixels.push_back(number(m, a.c_str()));
+    } else if (a == "--coverage") {
+      o.sparse = choice(value(), "dense", "sparse", "--coverage");
+    } else if (a == "--strategies") {
+      o.strategies = split(value(), ',');
+    } else if (a == "--compress") {
+      o.compress = choice(value(), "off", "on", "--compress");
+    } else if (a == "--repetitions") {
+      o.repetitions = static_cast<int>(number(value(), "--repetitions"));
+    } else if (a == "--model") {
+      const std::vector<std::string> p = split(value(), ',');
+      if (p.size() != 2 && p.size() != 3)
+        throw InputError("composite_scale: --model wants ALPHA,BETA[,GAMMA]");
+      o.model.latency = number(p[0], "--model");
+      o.model.bandwidth = number(p[1], "--model");
+      o.measureGamma = p.size() == 2;
+      if (!o.measureGamma) o.model.compute = number(p[2], "--model");
+    } else if (a == "--check") {
+      o.check = true;
+    } else if (a == "--shared-buffers") {
+      o.sharedBuffers = true;
+    } else if (a == "--label") {
+      o.label = value();
+    } else {
+      throw InputError("composite_scale: unknown argument " + a + " (see the file's header)");
+    }
+  }
+  if (o.check && o.sharedBuffers)
+    throw InputError(
+        "composite_scale: --check compares pixels, which --shared-buffers does not keep");
+  return o;
+}
+
+compositor::CompositeSettings settingsFor(const std::string& name, const Options& o,
+                                          bool compress) {
+  compositor::CompositeSettings s;
+  s.compress = compress;
+  s.sharedMemory = false;
+  s.model = o.model;
+  const std::size_t colon = name.find(':');
+  s.strategy = compositor::kStrategies.parse(name.substr(0, colon));
+  if (colon != std::string::npos)
+    for (const std::string& k : split(name.substr(colon + 1), 'x'))
+      s.radixFactors.push_back(static_cast<int>(number(k, "a radix factor")));
+  return s;
+}
+
+const compositor::PixelLayout& layout() {
+  static const compositor::PixelLayout l({{"R", ChannelType::kFloat16},
+                                          {"G", ChannelType::kFloat16},
+                                          {"B", ChannelType::kFloat16},
+                                          {"A", ChannelType::kFloat16},
+                                          {"Z", ChannelType::kFloat32}});
+  return l;
+}
+
+// A well-mixed 32-bit hash of (a, b, c): the fragments are functions of rank and pixel, so rank 0
+// can make every rank's fragment again for the serial composite.
+std::uint32_t hash(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+  std::uint32_t h =
+      a * 0x9E3779B1u ^ (b + 0x7F4A7C15u) * 0x85EBCA77u ^ (c + 0x165667B1u) * 0xC2B2AE3Du;
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  h *= 0x297A2D39u;
+  h ^= h >> 15;
+  return h;
+}
+
+float unit(std::uint32_t h) {
+  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+}
+
+// The square of 10 % of the frame that `rank` covers in a sparse case.
+Region squareOf(int rank, int w, int h) {
+  const int side = static_cast<int>(std::sqrt(0.1 * w * h));
+  return {static_cast<int>(unit(hash(rank, 1, 0)) * (w - side)),
+          static_cast<int>(unit(hash(rank, 2, 0)) * (h - side)), side, side};
+}
+
+// Rank `rank`'s fragment. `fill` false: storage only (shared buffers other ranks filled).
+compositor::Fragment fragmentOf(int rank, int w, int h, bool sparse, bool fill, bool everywhere) {
+  compositor::ByteBuffer storage(static_cast<std::size_t>(w) * h * layout().pixelBytes());
+  compositor::Fragment f(w, h, layout(), std::move(storage));
+  const Region square = sparse ? squareOf(rank, w, h) : Region{0, 0, w, h};
+  if (fill) {
+    compositor::fillIdentity(layout(), f.bytes().data(), f.pixelCount());
+    const Region painted = everywhere ? Region{0, 0, w, h} : square;
+    for (int y = painted.y; y < painted.y + painted.height; ++y)
+      for (int x = painted.x; x < painted.x + painted.width; ++x) {
+        std::byte* p = f.pixel(x, y);
+        const std::uint32_t r = hash(rank, x, y);
+        for (int c = 0; c < 3; ++c) layout().set(p, c, unit(hash(r, c, 7)));
+        layout().set(p, 3, 1.0f);
+        layout().set(p, 4, 1.0f + 100.0f * unit(r));
+      }
+  }
+  if (sparse) f.setActiveBounds(square);
+  return f;
+}
+
+// The serial composite of every rank's fragment (rank order front to back), on rank 0.
+compositor::Fragment serialComposite(int ranks, int w, int h, bool sparse) {
+  compositor::Fragment acc = fragmentOf(0, w, h, sparse, true, false);
+  for (int r = 1; r < ranks; ++r) {
+    const compositor::Fragment back = fragmentOf(r, w, h, sparse, true, false);
+    compositor::compositeBehind(compositor::Operator::kDepthNearest, layout(), acc.bytes().data(),
+                                back.bytes().data(), acc.pixelCount());
+  }
+  return acc;
+}
+
+// Seconds a byte of the depth operator costs on this rank (the fastest of three runs over 32 MB).
+double measureGamma() {
+  const std::size_t pixels = (std::size_t{32} << 20) / layout().pixelBytes();
+  std::vector<std::byte> acc(pixels * layout().pixelBytes()), back(acc.size());
+  compositor::fillIdentity(layout(), acc.data(), pixels);
+  for (std::size_t i = 0; i < pixels; ++i) {
+    layout().set(back.data() + i * layout().pixelBytes(), 4, 1.0f + unit(hash(i, 3, 5)));
+    layout().set(acc.data() + i * layout().pixelBytes(), 4, 1.0f + unit(hash(i, 4, 5)));
+  }
+  double best = 1e30;
+  for (int r = 0; r < 3; ++r) {
+    const double t0 = mpi::seconds();
+    compositor::compositeBehind(compositor::Operator::kDepthNearest, layout(), acc.data(),
+                                back.data(), pixels);
+    best = std::min(best, mpi::seconds() - t0);
+  }
+  return best / static_cast<double>(acc.size());
+}
+
+struct Row {
+  double ms = 0;
+  double sentMax = 0, sentMean = 0;
+  std::string plan;
+  int equal = -1;  // -1 not checked
+};
+
+Row runCase(const mpi::Communicator& world, const Options& o, const std::string& strategy,
+            bool compress, double mp, bool sparse) {
+  const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
+  const int h = static_cast<int>(std::lround(mp * 1e6 / w));
+  const compositor::CompositeSettings settings = settingsFor(strategy, o, compress);
+  const int N = world.size(), me = world.rank();
+  // Shared buffers: one physical block for all, filled once by rank 0 everywhere (so every rank's
+  // square holds pixels), and no copies; else each rank its own fragment, copied afresh each time
+  // (composite() takes its fragment over).
+  const compositor::Fragment mine = !o.sharedBuffers || me == 0
+                                        ? fragmentOf(me, w, h, sparse, true, o.sharedBuffers)
+                                        : fragmentOf(me, w, h, sparse, false, false);
+  Row row;
+  std::vector<double> ms;
+  for (int r = 0; r < o.repetitions; ++r) {
+    compositor::ByteBuffer storage;
+    if (o.sharedBuffers)
+      storage.resize(mine.bytes().size());
+    else
+      storage.assign(mine.bytes().begin(), mine.bytes().end());
+    compositor::Fragment given(w, h, layout(), std::move(storage));
+    given.setActiveBounds(mine.activeBounds());
+    world.barrier();
+    auto result = compositor::composite(world, std::move(given),
+                                        compositor::Operator::kDepthNearest, {}, settings);
+    ms.push_back(world.allreduce(result.stats.milliseconds, mpi::ReduceOp::kMax));
+    const double sent = static_cast<double>(result.stats.bytesSent);
+    row.sentMax = world.allreduce(sent, mpi::ReduceOp::kMax);
+    row.sentMean = world.allreduce(sent, mpi::ReduceOp::kSum) / N;
+    row.plan = result.stats.plan;
+    if (o.check && r == 0) {
+      const compositor::Fragment frame = compositor::gatherComposite(world, result, w, h, 0);
+      int equal = 1;
+      if (me == 0) {
+        const compositor::Fragment serial = serialComposite(N, w, h, sparse);
+        equal =
+            std::memcmp(serial.bytes().data(), frame.bytes().data(), serial.bytes().size()) == 0;
+      }
+      row.equal = world.allreduce(equal, mpi::ReduceOp::kMin);
+    }
+  }
+  row.ms = bench::median(ms);
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  retainFreedMemory();
+  mpi::Environment environment(argc, argv);
+  const mpi::Communicator world = mpi::Communicator::world();
+  Options o;
+  try {
+    o = parse(argc, argv);
+  } catch (const InputError& e) {
+    if (world.rank() == 0) std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  if (o.sharedBuffers) mpi::setApproximation(true);
+  if (o.measureGamma) {
+    const double gamma = world.rank() == 0 ? measureGamma() : 0.0;
+    o.model.compute = world.allreduce(gamma, mpi::ReduceOp::kMax);
+  }
+  const int N = world.size();
+  if (world.rank() == 0) {
+    std::printf(
+        "composite_scale: %d ranks%s, depth operator, RGBA16F + Z (12 B/pixel), median of %d; "
+        "model alpha %.3g s, beta %.3g B/s, gamma %.3g s/B\n\n",
+        N, mpi::simulated() ? " (simulated)" : "", o.repetitions, o.model.latency,
+        o.model.bandwidth, o.model.compute);
+    std::printf(
+        "| platform | ranks | MP | coverage | strategy | compress | ms | MB sent/rank max | "
+        "MB sent/rank mean | model ms | model error | serial check |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  }
+  for (double mp : o.megapixels)
+    for (bool sparse : o.sparse)
+      for (const std::string& strategy : o.strategies)
+        for (bool compress : o.compress) {
+          const Row row = runCase(world, o, strategy, compress, mp, sparse);
+          if (world.rank() != 0) continue;
+          const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
+          const int h = static_cast<int>(std::lround(mp * 1e6 / w));
+          const std::size_t bytes = static_cast<std::size_t>(w) * h * layout().pixelBytes();
+          const compositor::Plan plan =
+              compositor::planComposite(N, settingsFor(strategy, o, compress), bytes);
+          const double model = compositor::modelSeconds(plan, bytes, o.model) * 1e3;
+          std::printf(
+              "| %s | %d | %g | %s | %s | %s | %.3f | %.2f | %.2f | %.3f | %+.0f %% | %s |\n",
+              o.label.c_str(), N, mp, sparse ? "10 %" : "dense", row.plan.c_str(),
+              compress ? "on" : "off", row.ms, row.sentMax / 1e6, row.sentMean / 1e6, model,
+              row.ms > 0 ? (model / row.ms - 1.0) * 100.0 : 0.0,
+              row.equal < 0 ? "-" : (row.equal ? "equal" : "DIFFERS"));
+          std::fflush(stdout);
+        }
+  return 0;
+}

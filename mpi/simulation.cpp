@@ -1,0 +1,151 @@
+#include "mpi/simulation.hpp"
+
+#include <mpi.h>
+#include <sys/mman.h>
+#include <sys/syscall.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
+#include <new>
+#include <string>
+#include <unordered_map>
+
+#include "core/errors.hpp"
+
+namespace cl::mpi {
+
+#ifdef CLUSTERLIGHT_SMPI
+
+namespace {
+// Per simulated rank (SMPI privatizes the program's globals); set once, before any buffer.
+bool approximating = false;
+}  // namespace
+
+bool simulated() {
+  return true;
+}
+
+void setApproximation(bool on) {
+  approximating = on;
+}
+
+// This machine's monotonic clock, in seconds. Not clock_gettime() nor std::chrono: SMPI replaces
+// clock_gettime for the program (it returns simulated time, and ends a benchmarked block).
+double realSeconds() {
+  timespec t{};
+  syscall(SYS_clock_gettime, CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Seconds an item of each kernel takes on this machine, for the whole simulation. The program's
+// globals are per simulated rank (SMPI privatizes them); SimGrid's table of shared calls is not,
+// so it keeps the table.
+using CostTable = std::unordered_map<std::string, double>;
+
+CostTable& costs() {
+  constexpr const char* kName = "clusterlight_kernel_costs";
+  if (smpi_shared_known_call(kName, "table") != 0)
+    return *static_cast<CostTable*>(smpi_shared_get_call(kName, "table"));
+  return *static_cast<CostTable*>(smpi_shared_set_call(kName, "table", new CostTable));
+}
+
+void sampledCompute(std::string_view kernel, std::size_t units, const std::function<void()>& body,
+                    const std::function<std::function<void()>(std::size_t)>& prepare) {
+  if (!approximating || units == 0) {
+    body();
+    return;
+  }
+  smpi_bench_end();  // what ran before is charged; the calibration below is not
+  auto [at, fresh] = costs().try_emplace(std::string(kernel), 0.0);
+  if (fresh) {
+    const std::function<void()> run = prepare(kCalibrationUnits);
+    std::array<double, 3> t{};
+    for (double& s : t) {
+      const double t0 = realSeconds();
+      run();
+      s = realSeconds() - t0;
+    }
+    std::sort(t.begin(), t.end());
+    at->second = t[1] / static_cast<double>(kCalibrationUnits);
+  }
+  // Time measured here, scaled to the simulated host like any computation SMPI measures.
+  smpi_execute(static_cast<double>(units) * at->second);
+  smpi_bench_begin();
+}
+
+// Makes every page of [p, p + bytes) present and writable in this mapping without a fault per page
+// later: MADV_POPULATE_WRITE (Linux 5.14) where the kernel has it, else a write to each page.
+void prefault(void* p, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+  if (madvise(p, bytes, MADV_POPULATE_WRITE) == 0) return;
+#endif
+  auto* b = static_cast<volatile unsigned char*>(p);
+  for (std::size_t i = 0; i < bytes; i += 4096) b[i] = 0;
+}
+
+// Mapping a shared buffer is the simulation's own work, not the rank's, and so is the first write
+// to each of its pages (a page fault for every 4 KiB of every rank's mapping, about 15 us each on
+// the dev VM: more than compositing the page). Both are done here and not charged: a real rank's
+// allocator hands out memory it touched before (core/host_memory.hpp).
+//
+// Every buffer's shared part maps the block from its start, so two buffers alias physically where
+// their offsets from their shared starts agree — and compositing a piece into a band at the same
+// offset then loads and stores one physical line through two addresses, which this machine's
+// cores serve 50 times slower (measured: 150 us for a 4096-pixel chunk against 3 us). The private
+// prefix therefore varies by allocation, kPrivateBytes plus 0-127 pages, so that such alignments
+// are rare.
+void* allocateBuffer(std::size_t bytes) {
+  if (!approximating || bytes < kSharedThreshold) return ::operator new(bytes);
+  static std::uint32_t counter = 0;  // per simulated rank; mixed with the rank's own address
+  const std::uint32_t h =
+      (++counter * 0x9E3779B1u) ^
+      static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&bytes) >> 12);
+  const std::size_t prefix = std::min(bytes, kPrivateBytes + 4096 * ((h ^ (h >> 15)) % 128));
+  const std::array<std::size_t, 2> shared{prefix, bytes};
+  smpi_bench_end();
+  void* p = SMPI_PARTIAL_SHARED_MALLOC(bytes, shared.data(), 1);
+  prefault(p, bytes);
+  smpi_bench_begin();
+  return p;
+}
+
+void releaseBuffer(void* p, std::size_t bytes) noexcept {
+  if (!approximating || bytes < kSharedThreshold) {
+    ::operator delete(p);
+    return;
+  }
+  smpi_bench_end();
+  SMPI_SHARED_FREE(p);
+  smpi_bench_begin();
+}
+
+#else
+
+bool simulated() {
+  return false;
+}
+
+void setApproximation(bool on) {
+  if (on) throw InternalError("mpi::setApproximation: only an SMPI build approximates");
+}
+
+void sampledCompute(std::string_view, std::size_t, const std::function<void()>& body,
+                    const std::function<std::function<void()>(std::size_t)>&) {
+  body();
+}
+
+void* allocateBuffer(std::size_t bytes) {
+  return ::operator new(bytes);
+}
+
+void releaseBuffer(void* p, std::size_t) noexcept {
+  ::operator delete(p);
+}
+
+#endif
+
+}  // namespace cl::mpi

@@ -1,0 +1,43 @@
+#pragma once
+// What a simulated run may skip (scripts/simulate, docs/scale.md). SimGrid's SMPI runs every
+// simulated rank in this one process, one after another, and times each rank's computation by
+// running it: at thousands of ranks compositing 64 Mpx that is terabytes of memory and hours of
+// work. With approximation on (SMPI builds only, `setApproximation(true)` on every rank):
+//  - large buffers (at least kSharedThreshold bytes) are SMPI shared allocations: past their first
+//    kPrivateBytes (kept private, for the run table of an encoded piece), every rank's buffers map
+//    one physical block of the platform's size (smpi/shared-malloc-blocksize), and messages do
+//    not copy those parts;
+//  - a compositing kernel over `units` items does not run: it is charged units × its time per item
+//    on this machine, measured once per kernel for the whole simulation by running the same
+//    kernel on kCalibrationUnits items of private memory (three runs, the median), with SMPI's
+//    accounting suspended. Not measured in place: on shared buffers the kernels ran up to 50 times
+//    slower than on a rank's own memory (docs/scale.md), which a real rank never sees.
+// Times hold, pixel values do not. Elsewhere (real MPI, or approximation off) buffers are the
+// heap's and `body(0, units)` is called once.
+#include <cstddef>
+#include <functional>
+#include <string_view>
+
+namespace cl::mpi {
+
+inline constexpr std::size_t kCalibrationUnits = std::size_t{1} << 22;
+inline constexpr std::size_t kSharedThreshold = std::size_t{1} << 20;
+inline constexpr std::size_t kPrivateBytes = std::size_t{256} << 10;
+
+// Whether this build runs under SMPI.
+[[nodiscard]] bool simulated();
+
+// Turns approximation on or off for this rank (SMPI builds; refused elsewhere: InternalError).
+void setApproximation(bool on);
+
+// Runs `body` (the kernel over `units` items) — or, approximating, charges it (see above).
+// `kernel` names the computation and what its time per item depends on (an operator, a pixel
+// size); `prepare(n)` sets the same kernel up on n items of memory of its own and returns it.
+void sampledCompute(std::string_view kernel, std::size_t units, const std::function<void()>& body,
+                    const std::function<std::function<void()>(std::size_t)>& prepare);
+
+// Large buffers for the compositor's ByteBuffer under SMPI (shared while approximating).
+[[nodiscard]] void* allocateBuffer(std::size_t bytes);
+void releaseBuffer(void* p, std::size_t bytes) noexcept;
+
+}  // namespace cl::mpi
