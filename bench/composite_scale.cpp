@@ -8,7 +8,7 @@
 //
 //   composite_scale [--megapixels M,M..] [--coverage dense|sparse|both] [--strategies S,S..]
 //                   [--compress on|off|both] [--repetitions R] [--model ALPHA,BETA[,GAMMA]]
-//                   [--check] [--shared-buffers] [--label TEXT]
+//                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
 //
 // The model's γ, unless given, is measured at start: rank 0 composites 32 MB behind 32 MB of its
 // own memory (heap, never shared) three times, by the clock above (so under SMPI at the platform's
@@ -31,7 +31,6 @@
 #include "compositor/strategy.hpp"
 #include "core/errors.hpp"
 #include "core/host_memory.hpp"
-#include "mpi/clock.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/environment.hpp"
 #include "mpi/simulation.hpp"
@@ -49,6 +48,7 @@ struct Options {
   int repetitions = 3;
   compositor::CostModel model;
   bool measureGamma = true;
+  double speedRatio = 1.0;
   bool check = false;
   bool sharedBuffers = false;
   std::string label = "-";
@@ -110,6 +110,8 @@ Options parse(int argc, char** argv) {
       o.check = true;
     } else if (a == "--shared-buffers") {
       o.sharedBuffers = true;
+    } else if (a == "--speed-ratio") {
+      o.speedRatio = number(value(), "--speed-ratio");
     } else if (a == "--label") {
       o.label = value();
     } else {
@@ -212,10 +214,10 @@ double measureGamma() {
   }
   double best = 1e30;
   for (int r = 0; r < 3; ++r) {
-    const double t0 = mpi::seconds();
+    const double t0 = mpi::realSeconds();
     compositor::compositeBehind(compositor::Operator::kDepthNearest, layout(), acc.data(),
                                 back.data(), pixels);
-    best = std::min(best, mpi::seconds() - t0);
+    best = std::min(best, mpi::realSeconds() - t0);
   }
   return best / static_cast<double>(acc.size());
 }
@@ -287,7 +289,7 @@ int main(int argc, char** argv) {
   }
   if (o.sharedBuffers) mpi::setApproximation(true);
   if (o.measureGamma) {
-    const double gamma = world.rank() == 0 ? measureGamma() : 0.0;
+    const double gamma = world.rank() == 0 ? measureGamma() / o.speedRatio : 0.0;
     o.model.compute = world.allreduce(gamma, mpi::ReduceOp::kMax);
   }
   const int N = world.size();
@@ -313,14 +315,30 @@ int main(int argc, char** argv) {
           const std::size_t bytes = static_cast<std::size_t>(w) * h * layout().pixelBytes();
           const compositor::Plan plan =
               compositor::planComposite(N, settingsFor(strategy, o, compress), bytes);
-          const double model = compositor::modelSeconds(plan, bytes, o.model) * 1e3;
+          // With charged kernels (a simulation that approximates), γ is what they were charged:
+          // the mean of the depth kernels' measured costs, scaled to the simulated host.
+          compositor::CostModel cost = o.model;
+          if (o.measureGamma) {
+            double sum = 0.0;
+            int n = 0;
+            for (const auto& [kernel, seconds] : mpi::chargedKernels())
+              if (kernel.rfind("depth:", 0) == 0) sum += seconds, ++n;
+            if (n > 0)
+              cost.compute = sum / n / static_cast<double>(layout().pixelBytes()) / o.speedRatio;
+          }
+          const double model = compositor::modelSeconds(plan, bytes, cost) * 1e3;
           std::printf(
               "| %s | %d | %g | %s | %s | %s | %.3f | %.2f | %.2f | %.3f | %+.0f %% | %s |\n",
-              o.label.c_str(), N, mp, sparse ? "10 %" : "dense", row.plan.c_str(),
+              o.label.c_str(), N, mp, sparse ? "10 %" : "dense",
+              (strategy == "auto" ? "auto: " + row.plan : row.plan).c_str(),
               compress ? "on" : "off", row.ms, row.sentMax / 1e6, row.sentMean / 1e6, model,
               row.ms > 0 ? (model / row.ms - 1.0) * 100.0 : 0.0,
               row.equal < 0 ? "-" : (row.equal ? "equal" : "DIFFERS"));
           std::fflush(stdout);
         }
+  if (world.rank() == 0)
+    for (const auto& [kernel, seconds] : mpi::chargedKernels())
+      std::printf("charged kernel %s: %.3g s/pixel, %.3g s/byte\n", kernel.c_str(), seconds,
+                  seconds / static_cast<double>(layout().pixelBytes()));
   return 0;
 }

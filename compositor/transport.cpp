@@ -36,7 +36,11 @@ Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, i
   shareable_ = memory_ != nullptr && memory_->window().comm().congruent(comm) &&
                memory_->offsetOf(band.data, bytes).has_value();
   if (shareable_) nodes_[comm.rank()] = memory_->window().nodeOf(comm.rank());
-  comm.allreduce(std::span<std::int32_t>(nodes_), mpi::ReduceOp::kMax);
+  // Which partners can be read in place: every rank's node, an all-reduce of N ids — needed only
+  // where some rank's band is in shared memory. A one-int all-reduce asks first: at thousands of
+  // ranks by message the N-id one cost more than the compositing (docs/scale.md).
+  if (comm.allreduce(shareable_ ? 1 : 0, mpi::ReduceOp::kMax) != 0)
+    comm.allreduce(std::span<std::int32_t>(nodes_), mpi::ReduceOp::kMax);
 }
 
 bool Transport::inPlaceWith(int rank) const {

@@ -13,10 +13,20 @@
 #include <new>
 #include <string>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "core/errors.hpp"
 
 namespace cl::mpi {
+
+// Not clock_gettime() nor std::chrono: SMPI replaces clock_gettime for the program (it returns
+// simulated time, and ends a benchmarked block); the system call is the machine's.
+double realSeconds() {
+  timespec t{};
+  syscall(SYS_clock_gettime, CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 #ifdef CLUSTERLIGHT_SMPI
 
@@ -31,14 +41,6 @@ bool simulated() {
 
 void setApproximation(bool on) {
   approximating = on;
-}
-
-// This machine's monotonic clock, in seconds. Not clock_gettime() nor std::chrono: SMPI replaces
-// clock_gettime for the program (it returns simulated time, and ends a benchmarked block).
-double realSeconds() {
-  timespec t{};
-  syscall(SYS_clock_gettime, CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // Seconds an item of each kernel takes on this machine, for the whole simulation. The program's
@@ -62,19 +64,30 @@ void sampledCompute(std::string_view kernel, std::size_t units, const std::funct
   smpi_bench_end();  // what ran before is charged; the calibration below is not
   auto [at, fresh] = costs().try_emplace(std::string(kernel), 0.0);
   if (fresh) {
-    const std::function<void()> run = prepare(kCalibrationUnits);
-    std::array<double, 3> t{};
-    for (double& s : t) {
-      const double t0 = realSeconds();
-      run();
-      s = realSeconds() - t0;
+    // On private memory (operator new, not shared buffers), made and freed with approximation off.
+    approximating = false;
+    {
+      const std::function<void()> run = prepare(kCalibrationUnits);
+      std::array<double, 3> t{};
+      for (double& s : t) {
+        const double t0 = realSeconds();
+        run();
+        s = realSeconds() - t0;
+      }
+      std::sort(t.begin(), t.end());
+      at->second = t[1] / static_cast<double>(kCalibrationUnits);
     }
-    std::sort(t.begin(), t.end());
-    at->second = t[1] / static_cast<double>(kCalibrationUnits);
+    approximating = true;
   }
   // Time measured here, scaled to the simulated host like any computation SMPI measures.
   smpi_execute(static_cast<double>(units) * at->second);
   smpi_bench_begin();
+}
+
+std::vector<std::pair<std::string, double>> chargedKernels() {
+  std::vector<std::pair<std::string, double>> out(costs().begin(), costs().end());
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 // Makes every page of [p, p + bytes) present and writable in this mapping without a fault per page
@@ -88,33 +101,26 @@ void prefault(void* p, std::size_t bytes) {
 }
 
 // Mapping a shared buffer is the simulation's own work, not the rank's, and so is the first write
-// to each of its pages (a page fault for every 4 KiB of every rank's mapping, about 15 us each on
-// the dev VM: more than compositing the page). Both are done here and not charged: a real rank's
-// allocator hands out memory it touched before (core/host_memory.hpp).
-//
-// Every buffer's shared part maps the block from its start, so two buffers alias physically where
-// their offsets from their shared starts agree — and compositing a piece into a band at the same
-// offset then loads and stores one physical line through two addresses, which this machine's
-// cores serve 50 times slower (measured: 150 us for a 4096-pixel chunk against 3 us). The private
-// prefix therefore varies by allocation, kPrivateBytes plus 0-127 pages, so that such alignments
-// are rare.
+// to each page of its private prefix (a page fault for every 4 KiB, about 15 us each on the dev
+// VM: more than compositing the page). Both are done here and not charged: a real rank's allocator
+// hands out memory it touched before (core/host_memory.hpp). The shared part is left unfaulted:
+// the compositing kernels do not run on it (they are charged), and page tables for every rank's
+// mappings of the whole image would not fit (4096 ranks × 1 GB at 64 Mpx: 9 GB of them).
 void* allocateBuffer(std::size_t bytes) {
   if (!approximating || bytes < kSharedThreshold) return ::operator new(bytes);
-  static std::uint32_t counter = 0;  // per simulated rank; mixed with the rank's own address
-  const std::uint32_t h =
-      (++counter * 0x9E3779B1u) ^
-      static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&bytes) >> 12);
-  const std::size_t prefix = std::min(bytes, kPrivateBytes + 4096 * ((h ^ (h >> 15)) % 128));
+  const std::size_t prefix = std::min(bytes, kPrivateBytes);
   const std::array<std::size_t, 2> shared{prefix, bytes};
   smpi_bench_end();
   void* p = SMPI_PARTIAL_SHARED_MALLOC(bytes, shared.data(), 1);
-  prefault(p, bytes);
+  prefault(p, prefix);
   smpi_bench_begin();
   return p;
 }
 
-void releaseBuffer(void* p, std::size_t bytes) noexcept {
-  if (!approximating || bytes < kSharedThreshold) {
+void releaseBuffer(void* p, std::size_t) noexcept {
+  std::vector<std::pair<std::size_t, std::size_t>> privateBlocks;
+  std::size_t offset = 0;
+  if (p == nullptr || smpi_is_shared(p, privateBlocks, &offset) == 0) {
     ::operator delete(p);
     return;
   }
@@ -136,6 +142,10 @@ void setApproximation(bool on) {
 void sampledCompute(std::string_view, std::size_t, const std::function<void()>& body,
                     const std::function<std::function<void()>(std::size_t)>&) {
   body();
+}
+
+std::vector<std::pair<std::string, double>> chargedKernels() {
+  return {};
 }
 
 void* allocateBuffer(std::size_t bytes) {

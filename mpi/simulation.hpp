@@ -4,7 +4,8 @@
 // running it: at thousands of ranks compositing 64 Mpx that is terabytes of memory and hours of
 // work. With approximation on (SMPI builds only, `setApproximation(true)` on every rank):
 //  - large buffers (at least kSharedThreshold bytes) are SMPI shared allocations: past their first
-//    kPrivateBytes (kept private, for the run table of an encoded piece), every rank's buffers map
+//    kPrivateBytes (kept private: the run table of an encoded piece, up to 8192 runs), every rank's
+//    buffers map
 //    one physical block of the platform's size (smpi/shared-malloc-blocksize), and messages do
 //    not copy those parts;
 //  - a compositing kernel over `units` items does not run: it is charged units × its time per item
@@ -16,13 +17,20 @@
 // heap's and `body(0, units)` is called once.
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace cl::mpi {
 
 inline constexpr std::size_t kCalibrationUnits = std::size_t{1} << 22;
 inline constexpr std::size_t kSharedThreshold = std::size_t{1} << 20;
-inline constexpr std::size_t kPrivateBytes = std::size_t{256} << 10;
+inline constexpr std::size_t kPrivateBytes = std::size_t{64} << 10;
+
+// This machine's monotonic clock in seconds, also under SMPI (where clock_gettime, std::chrono and
+// MPI_Wtime give the simulated clock).
+[[nodiscard]] double realSeconds();
 
 // Whether this build runs under SMPI.
 [[nodiscard]] bool simulated();
@@ -35,6 +43,10 @@ void setApproximation(bool on);
 // size); `prepare(n)` sets the same kernel up on n items of memory of its own and returns it.
 void sampledCompute(std::string_view kernel, std::size_t units, const std::function<void()>& body,
                     const std::function<std::function<void()>(std::size_t)>& prepare);
+
+// The kernels charged so far in this simulation and their measured seconds an item (empty
+// elsewhere), for a benchmark's report.
+[[nodiscard]] std::vector<std::pair<std::string, double>> chargedKernels();
 
 // Large buffers for the compositor's ByteBuffer under SMPI (shared while approximating).
 [[nodiscard]] void* allocateBuffer(std::size_t bytes);

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The scaling runs of docs/scale.md (issue 20): scripts/simulate on every platform of
+# bench/platforms/, shared buffers and charged kernels, one table a case into
+# bench/results/scale/<platform>.md (the rows as composite_scale prints them, a header a run with
+# its wall time). Hours on two cores at the largest counts; each case can be run alone:
+#   bench/simulate_scale.sh [CASE...]   (fat-tree-4, fat-tree-64, fat-tree-sparse, bgp, sva)
+set -uo pipefail
+cd "$(dirname "$0")/.."
+out=bench/results/scale
+mkdir -p "$out"
+run() {  # platform ranks args...
+  local platform=$1 ranks=$2
+  shift 2
+  local start=$SECONDS
+  {
+    echo "<!-- scripts/simulate --ranks $ranks --platform $platform --shared-buffers $*; $(date -u +%F) -->"
+    scripts/simulate --ranks "$ranks" --platform "$platform" --shared-buffers --repetitions 1 "$@" 2>&1 |
+      grep -F "| $platform |" || echo "<!-- failed -->"
+    echo "<!-- wall $((SECONDS - start)) s -->"
+  } >>"$out/$platform.md"
+}
+cases=("$@")
+((${#cases[@]})) || cases=(fat-tree-4 sva fat-tree-sparse fat-tree-64 bgp)
+
+for c in "${cases[@]}"; do
+  case $c in
+    fat-tree-4)
+      # Direct send only to 128 ranks: N² messages at once, which SimGrid's max-min solver takes
+      # hours over at 512 (256 did not finish in 12 minutes).
+      for n in 2 8 32 128; do
+        run fat-tree-edr $n --megapixels 4 --compress off --strategies binary-swap,radix-k,direct-send,auto
+      done
+      for n in 512 1024 2048 4096; do
+        run fat-tree-edr $n --megapixels 4 --compress off --strategies binary-swap,radix-k,auto
+      done ;;
+    fat-tree-64)
+      for n in 2 8 32 128 512 1024 2048 4096; do
+        run fat-tree-edr $n --megapixels 64 --compress off --strategies binary-swap,radix-k,auto
+      done ;;
+    fat-tree-sparse)
+      for n in 8 128 1024 4096; do
+        run fat-tree-edr $n --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
+      done ;;
+    bgp)
+      for n in 4096 8192 16384 32768; do
+        run bgp-torus $n --megapixels 64 --compress off --strategies binary-swap,radix-k
+      done ;;
+    sva)
+      for n in 2 8 32 128; do
+        run hp-sva $n --megapixels 4 --compress off --strategies binary-swap,radix-k,direct-send,auto
+      done ;;
+    *) echo "bench/simulate_scale.sh: unknown case $c" >&2; exit 2 ;;
+  esac
+done
