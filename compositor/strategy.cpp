@@ -197,8 +197,12 @@ void compositeRaw(const Rounds& c, bool inFront, std::byte* acc, const std::byte
       }
     return [kernel, a, b, n] { kernel(a->bytes().data(), b->bytes().data(), n); };
   };
-  mpi::sampledCompute(
-      c.kernel + (inFront ? "front" : "behind"), count, [&] { kernel(acc, src, count); }, prepare);
+  // The compositing loop is the hot path: no std::function or name built outside a simulation.
+  if (!mpi::approximating()) {
+    kernel(acc, src, count);
+    return;
+  }
+  mpi::chargeCompute(c.kernel + (inFront ? "front" : "behind"), count, prepare);
 }
 
 // Folds `bytes` (of `piece`), frame rows [r0, r1), behind or in front of `acc` (the same rows).

@@ -8,8 +8,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdint>
-#include <cstring>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -32,7 +30,7 @@ double realSeconds() {
 
 namespace {
 // Per simulated rank (SMPI privatizes the program's globals); set once, before any buffer.
-bool approximating = false;
+bool approximatingNow = false;
 }  // namespace
 
 bool simulated() {
@@ -40,7 +38,7 @@ bool simulated() {
 }
 
 void setApproximation(bool on) {
-  approximating = on;
+  approximatingNow = on;
 }
 
 // Seconds an item of each kernel takes on this machine, for the whole simulation. The program's
@@ -55,17 +53,19 @@ CostTable& costs() {
   return *static_cast<CostTable*>(smpi_shared_set_call(kName, "table", new CostTable));
 }
 
-void sampledCompute(std::string_view kernel, std::size_t units, const std::function<void()>& body,
-                    const std::function<std::function<void()>(std::size_t)>& prepare) {
-  if (!approximating || units == 0) {
-    body();
-    return;
-  }
+bool approximating() {
+  return approximatingNow;
+}
+
+void chargeCompute(std::string_view kernel, std::size_t units,
+                   const std::function<std::function<void()>(std::size_t)>& prepare) {
+  if (!approximatingNow) throw InternalError("mpi::chargeCompute: not approximating");
+  if (units == 0) return;
   smpi_bench_end();  // what ran before is charged; the calibration below is not
   auto [at, fresh] = costs().try_emplace(std::string(kernel), 0.0);
   if (fresh) {
     // On private memory (operator new, not shared buffers), made and freed with approximation off.
-    approximating = false;
+    approximatingNow = false;
     {
       const std::function<void()> run = prepare(kCalibrationUnits);
       std::array<double, 3> t{};
@@ -77,7 +77,7 @@ void sampledCompute(std::string_view kernel, std::size_t units, const std::funct
       std::sort(t.begin(), t.end());
       at->second = t[1] / static_cast<double>(kCalibrationUnits);
     }
-    approximating = true;
+    approximatingNow = true;
   }
   // Time measured here, scaled to the simulated host like any computation SMPI measures.
   smpi_execute(static_cast<double>(units) * at->second);
@@ -107,7 +107,7 @@ void prefault(void* p, std::size_t bytes) {
 // the compositing kernels do not run on it (they are charged), and page tables for every rank's
 // mappings of the whole image would not fit (4096 ranks × 1 GB at 64 Mpx: 9 GB of them).
 void* allocateBuffer(std::size_t bytes) {
-  if (!approximating || bytes < kSharedThreshold) return ::operator new(bytes);
+  if (!approximatingNow || bytes < kSharedThreshold) return ::operator new(bytes);
   const std::size_t prefix = std::min(bytes, kPrivateBytes);
   const std::array<std::size_t, 2> shared{prefix, bytes};
   smpi_bench_end();
@@ -139,9 +139,13 @@ void setApproximation(bool on) {
   if (on) throw InternalError("mpi::setApproximation: only an SMPI build approximates");
 }
 
-void sampledCompute(std::string_view, std::size_t, const std::function<void()>& body,
-                    const std::function<std::function<void()>(std::size_t)>&) {
-  body();
+bool approximating() {
+  return false;
+}
+
+void chargeCompute(std::string_view, std::size_t,
+                   const std::function<std::function<void()>(std::size_t)>&) {
+  throw InternalError("mpi::chargeCompute: only an SMPI build approximates");
 }
 
 std::vector<std::pair<std::string, double>> chargedKernels() {

@@ -38,11 +38,16 @@ inline constexpr std::size_t kPrivateBytes = std::size_t{64} << 10;
 // Turns approximation on or off for this rank (SMPI builds; refused elsewhere: InternalError).
 void setApproximation(bool on);
 
-// Runs `body` (the kernel over `units` items) — or, approximating, charges it (see above).
-// `kernel` names the computation and what its time per item depends on (an operator, a pixel
-// size); `prepare(n)` sets the same kernel up on n items of memory of its own and returns it.
-void sampledCompute(std::string_view kernel, std::size_t units, const std::function<void()>& body,
-                    const std::function<std::function<void()>(std::size_t)>& prepare);
+// Whether this rank approximates (always false outside SMPI builds).
+[[nodiscard]] bool approximating();
+
+// Approximating: charges a kernel over `units` items its measured cost instead of running it (see
+// above). `kernel` names the computation and what its time per item depends on (an operator, a
+// pixel size); `prepare(n)` sets the same kernel up on n items of memory of its own and returns
+// it. Callers run the kernel themselves where `approximating()` is false; calling this then is an
+// InternalError.
+void chargeCompute(std::string_view kernel, std::size_t units,
+                   const std::function<std::function<void()>(std::size_t)>& prepare);
 
 // The kernels charged so far in this simulation and their measured seconds an item (empty
 // elsewhere), for a benchmark's report.
