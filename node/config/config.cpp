@@ -238,6 +238,11 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   v.cellVoxels = static_cast<int>(
       r.integer("volume.majorant_cell", v.cellVoxels, VolumeSettings::kCellVoxelsRange));
   v.runs = r.choice("volume.majorant_runs", v.runs, kMajorantRunModes);
+  v.transmittance = r.choice("volume.transmittance", v.transmittance, kTransmittanceEstimators);
+  v.controlCellVoxels = static_cast<int>(
+      r.integer("volume.control_cell", v.controlCellVoxels, VolumeSettings::kCellVoxelsRange));
+  v.residualRate = static_cast<float>(
+      r.real("volume.residual_rate", v.residualRate, VolumeSettings::kResidualRateRange));
   v.samples =
       static_cast<int>(r.integer("volume.samples", v.samples, VolumeSettings::kSamplesRange));
   v.bounces =

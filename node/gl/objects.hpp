@@ -2,6 +2,7 @@
 // RAII owners of GL object names (GL 4.5 direct state access: glCreate*).
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <utility>
 
 namespace cl::gl {
@@ -98,17 +99,19 @@ inline Texture makeTexture2D(GLenum internalFormat, int width, int height) {
   return t;
 }
 
-// A 3D float texture of one level with one (R32F) or two (RG32F) channels, clamped at its edges,
+// A 3D float texture of one level with one to four channels (R32F … RGBA32F), clamped at its edges,
 // `filter` for both minification and magnification; `values` (x fastest, channels interleaved)
 // fill it if given.
 inline Texture makeTexture3D(int width, int height, int depth, GLenum filter,
                              const float* values = nullptr, int channels = 1) {
   Texture t = Texture::create(GL_TEXTURE_3D);
-  glTextureStorage3D(t.id(), 1, channels == 2 ? GL_RG32F : GL_R32F, width, height, depth);
+  constexpr GLenum kInternal[] = {GL_R32F, GL_RG32F, GL_RGB32F, GL_RGBA32F};
+  constexpr GLenum kFormat[] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};
+  const int c = std::clamp(channels, 1, 4) - 1;
+  glTextureStorage3D(t.id(), 1, kInternal[c], width, height, depth);
   if (values) {
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage3D(t.id(), 0, 0, 0, 0, width, height, depth, channels == 2 ? GL_RG : GL_RED,
-                        GL_FLOAT, values);
+    glTextureSubImage3D(t.id(), 0, 0, 0, 0, width, height, depth, kFormat[c], GL_FLOAT, values);
   }
   glTextureParameteri(t.id(), GL_TEXTURE_MIN_FILTER, filter);
   glTextureParameteri(t.id(), GL_TEXTURE_MAG_FILTER, filter);

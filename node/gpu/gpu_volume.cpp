@@ -9,6 +9,7 @@
 #include <string>
 
 #include "node/gl/check.hpp"
+#include "node/scene/control_grid.hpp"
 
 namespace cl {
 
@@ -71,29 +72,50 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 + data.brick : 0);
   b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
   b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, lightDepth_);
+  if (residual()) {
+    const ControlGrid control = chooseControl(v, opticalPerVoxel, settings.controlCellVoxels,
+                                              settings.runs, settings.residualRate);
+    controlCellVoxels_ = control.cellVoxels;
+    controlRuns_ = control.runs;
+    b.controlCells = glm::ivec4(control.cells, 0);
+    b.control = glm::vec4(static_cast<float>(control.cellVoxels), control.rate, 0.0f, 0.0f);
+    std::vector<float> cells(3 * control.control.size());
+    for (std::size_t c = 0; c < control.control.size(); ++c) {
+      cells[3 * c] = control.control[c];
+      cells[3 * c + 1] = control.residual[c];
+      cells[3 * c + 2] = control.reach[c];
+    }
+    control_ = gl::makeTexture3D(control.cells.x, control.cells.y, control.cells.z, GL_NEAREST,
+                                 cells.data(), 3);
+  }
   glNamedBufferStorage(params_.id(), sizeof(VolumeBlock), &block_, GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferStorage(counters_.id(), 10 * sizeof(std::uint32_t), nullptr,
                        GL_DYNAMIC_STORAGE_BIT | GL_MAP_READ_BIT);
   clearCounters();
 
   density_ = gl::makeTexture3D(v.size.x, v.size.y, v.size.z, GL_LINEAR, v.values.data());
-  if (runs_) {
-    // Per cell the majorant of its run and the run's reach, one fetch for both.
-    std::vector<float> cells(2 * grid.max.size());
-    for (std::size_t c = 0; c < grid.max.size(); ++c)
-      cells[2 * c] = choice.walk.majorant[c], cells[2 * c + 1] = choice.walk.reach[c];
-    majorant_ =
-        gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, cells.data(), 2);
-  } else {
-    majorant_ =
-        gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, grid.max.data());
+  // Per cell the majorant and lower bound of its run and the run's reach, one fetch for all.
+  std::vector<float> cells(3 * grid.max.size());
+  for (std::size_t c = 0; c < grid.max.size(); ++c) {
+    cells[3 * c] = choice.walk.majorant[c];
+    cells[3 * c + 1] = choice.walk.reach[c];
+    cells[3 * c + 2] = choice.walk.minimum[c];
   }
+  majorant_ =
+      gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, cells.data(), 3);
   gl::checkGl("uploading the volume");
+}
+
+bool GpuVolume::residual() const {
+  return settings_.sampler != FreePathSampler::kRaymarch &&
+         settings_.transmittance == TransmittanceEstimator::kResidual;
 }
 
 gl::Defines GpuVolume::defines() const {
   return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
-          {"MAJORANT_RUNS", runs_ ? "1" : "0"}};
+          {"MAJORANT_RUNS", runs_ ? "1" : "0"},
+          {"VOLUME_TRANSMITTANCE", residual() ? "2" : "1"},
+          {"CONTROL_RUNS", controlRuns_ ? "1" : "0"}};
 }
 
 void GpuVolume::bind() const {
@@ -101,6 +123,7 @@ void GpuVolume::bind() const {
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, counters_.id());
   glBindTextureUnit(6, density_.id());
   glBindTextureUnit(7, majorant_.id());
+  if (control_.id() != 0) glBindTextureUnit(10, control_.id());
 }
 
 void GpuVolume::setBatch(int first, int count) {

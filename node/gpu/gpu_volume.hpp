@@ -1,6 +1,8 @@
 #pragma once
 // A rank's block of the participating medium on the GPU: the dense density as a trilinear R32F 3D
-// texture, the majorant grid (thesis 3.2) as an R32F 3D texture of cells, the parameter block
+// texture, the majorant grid (thesis 3.2) as a 3D texture of cells (majorant, lower bound and,
+// with runs, the reach of each cell's run), the control grid of residual ratio tracking (control,
+// residual bound, reach) where that estimator is on, the parameter block
 // (shaders/common/volume_params.glsl) and the work counters.
 #include <cstdint>
 
@@ -27,7 +29,7 @@ class GpuVolume {
   // Needs a current GL context. `sunDirection` (unit, towards the sun) orients the light map.
   GpuVolume(const VolumeSettings& settings, const VolumeData& data, const glm::vec3& sunDirection);
 
-  // Binds the parameters, the two textures and the counters (bindings 4, 6, 7, 5).
+  // Binds the parameters, the textures and the counters (bindings 4, 6, 7, 10, 5).
   void bind() const;
   // Sets the samples of the next dispatch (counts.z, counts.w of the block).
   void setBatch(int first, int count);
@@ -38,7 +40,12 @@ class GpuVolume {
   [[nodiscard]] int cellVoxels() const { return cellVoxels_; }
   // Whether the DDA walks runs of cells (MajorantChoice).
   [[nodiscard]] bool runs() const { return runs_; }
-  // The programs' defines for this volume: VOLUME_SAMPLER and MAJORANT_RUNS.
+  // The control grid's choice where residual ratio tracking is on (cellVoxels 0 where it is not).
+  [[nodiscard]] int controlCellVoxels() const { return controlCellVoxels_; }
+  [[nodiscard]] bool controlRuns() const { return controlRuns_; }
+  [[nodiscard]] float residualRate() const { return block_.control.y; }
+  // The programs' defines for this volume: VOLUME_SAMPLER, MAJORANT_RUNS, VOLUME_TRANSMITTANCE
+  // (1 ratio, 2 residual) and CONTROL_RUNS.
   [[nodiscard]] gl::Defines defines() const;
   [[nodiscard]] const glm::mat4& mapToWorld() const { return mapToWorld_; }
   // The light map's extent along the light (world units).
@@ -47,6 +54,8 @@ class GpuVolume {
   [[nodiscard]] const VolumeSettings& settings() const { return settings_; }
 
  private:
+  [[nodiscard]] bool residual() const;  // residual ratio tracking on
+
   VolumeSettings settings_;
   VolumeBlock block_;
   glm::mat4 mapToWorld_{1.0f};
@@ -54,8 +63,10 @@ class GpuVolume {
   float voxelSize_ = 1.0f;
   int cellVoxels_ = 1;
   bool runs_ = false;
+  int controlCellVoxels_ = 0;
+  bool controlRuns_ = false;
   gl::Buffer params_, counters_;
-  gl::Texture density_, majorant_;
+  gl::Texture density_, majorant_, control_;
 };
 
 }  // namespace cl

@@ -18,9 +18,11 @@ struct alignas(16) VolumeBlock {
   glm::vec4 emission{0.0f};      // rgb: emission; w: raymarch step (world)
   glm::ivec4 cells{0};           // xyz: majorant cells; w: 0 tile mode, 1 + brick in brick mode
   glm::ivec4 counts{0};          // x: max bounces, y: seed, z: first sample of the batch, w: batch
+  glm::ivec4 controlCells{0};    // xyz: control cells (residual ratio tracking)
+  glm::vec4 control{0.0f};       // x: control cell edge (texels), y: residual rate k
   glm::mat4 lightMap{1.0f};      // world → light-map texture coordinates [0, 1]³
 };
-static_assert(sizeof(VolumeBlock) == 8 * 16 + 64, "std140 layout of VolumeParams");
+static_assert(sizeof(VolumeBlock) == 10 * 16 + 64, "std140 layout of VolumeParams");
 inline constexpr unsigned kVolumeParamsBinding = 4;
 
 }  // namespace cl

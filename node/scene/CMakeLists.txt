@@ -3,6 +3,7 @@
 add_library(clusterlight_scene STATIC
   camera.cpp
   camera_path.cpp
+  control_grid.cpp
   majorant_grid.cpp
   mesh.cpp
   mesh_import.cpp

@@ -24,17 +24,23 @@ MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels) {
   g.cellVoxels = cellVoxels;
   g.cells = (volume.size + cellVoxels - 1) / cellVoxels;
   g.max.assign(static_cast<std::size_t>(g.cells.x) * g.cells.y * g.cells.z, 0.0f);
+  g.min.assign(g.max.size(), 0.0f);
   for (int k = 0; k < g.cells.z; ++k)
     for (int j = 0; j < g.cells.y; ++j)
       for (int i = 0; i < g.cells.x; ++i) {
         const glm::ivec3 c(i, j, k);
         const glm::ivec3 lo = glm::max(c * cellVoxels - 1, glm::ivec3(0));
         const glm::ivec3 hi = glm::min((c + 1) * cellVoxels, volume.size - 1);
-        float m = 0.0f;
+        float m = 0.0f, n = 1e30f;
         for (int z = lo.z; z <= hi.z; ++z)
           for (int y = lo.y; y <= hi.y; ++y)
-            for (int x = lo.x; x <= hi.x; ++x) m = std::max(m, volume.at(x, y, z));
-        g.max[(static_cast<std::size_t>(k) * g.cells.y + j) * g.cells.x + i] = m;
+            for (int x = lo.x; x <= hi.x; ++x) {
+              const float v = volume.at(x, y, z);
+              m = std::max(m, v), n = std::min(n, v);
+            }
+        const std::size_t at = (static_cast<std::size_t>(k) * g.cells.y + j) * g.cells.x + i;
+        g.max[at] = m;
+        g.min[at] = std::max(0.0f, n * (1.0f - 0x1p-20f));
       }
   return g;
 }
@@ -77,23 +83,29 @@ void dilate(std::vector<float>& v, glm::ivec3 n, Op op) {
 
 }  // namespace
 
-MajorantRuns majorantRuns(const MajorantGrid& grid, int limit, float maxExcess) {
+MajorantRuns majorantRuns(const MajorantGrid& grid, int limit, float maxExcess, RunSpread spread) {
   CL_CHECK_GE(limit, 1);
   CL_CHECK_GE(maxExcess, 0.0f);
   const std::size_t n = grid.max.size();
-  MajorantRuns runs{grid.max, std::vector<float>(n, 1.0f)};
-  std::vector<float> lo = grid.max, hi = grid.max;
+  MajorantRuns runs{grid.max, std::vector<float>(n, 1.0f), grid.min};
+  // The cube's smallest majorant (for the spread of majorants), largest majorant, smallest
+  // lower bound.
+  std::vector<float> lowMax = spread == RunSpread::kMajorants ? grid.max : std::vector<float>(),
+                     hi = grid.max, lowMin = grid.min;
+  const std::vector<float>& lo = spread == RunSpread::kMajorants ? lowMax : lowMin;
   std::vector<char> growing(n, 1);
   auto minOp = [](float a, float b) { return std::min(a, b); };
   auto maxOp = [](float a, float b) { return std::max(a, b); };
   for (int radius = 1; radius < limit; ++radius) {
-    dilate(lo, grid.cells, minOp);
+    if (!lowMax.empty()) dilate(lowMax, grid.cells, minOp);
     dilate(hi, grid.cells, maxOp);
+    dilate(lowMin, grid.cells, minOp);
     bool any = false;
     for (std::size_t c = 0; c < n; ++c) {
       if (!growing[c]) continue;
       if (hi[c] - lo[c] <= maxExcess) {
         runs.majorant[c] = hi[c];
+        runs.minimum[c] = lowMin[c];
         runs.reach[c] = static_cast<float>(radius + 1);
         any = true;
       } else {
@@ -113,22 +125,12 @@ MajorantRuns rendererRuns(const MajorantGrid& grid, double opticalPerVoxel) {
 }
 
 int reachLimit(std::size_t cells) {
-  // Each radius: 6 passes over the grid.
-  const double radii = 4e8 / (6.0 * static_cast<double>(std::max<std::size_t>(cells, 1)));
+  // Each radius: 9 passes over the grid.
+  const double radii = 4e8 / (9.0 * static_cast<double>(std::max<std::size_t>(cells, 1)));
   return static_cast<int>(std::clamp(1.0 + radii, 1.0, 16.0));
 }
 
-namespace {
-
-struct Chord {
-  glm::vec3 origin, direction;  // stored (continuous index) coordinates, direction unit
-  float length;
-};
-
-// Fixed random chords through the block: lines through two uniform points, clipped to the box of
-// voxel centres. None where that box is a point (a single voxel: a brick that holds no part of
-// the volume gets such a block) — two points in it never span a line.
-std::vector<Chord> chords(const DenseVolume& volume, int count) {
+std::vector<ModelChord> modelChords(const DenseVolume& volume, int count) {
   if (glm::all(glm::lessThanEqual(volume.size, glm::ivec3(1)))) return {};
   std::uint64_t state = 0x9e3779b97f4a7c15ull;
   auto uniform = [&] {
@@ -136,7 +138,7 @@ std::vector<Chord> chords(const DenseVolume& volume, int count) {
     return static_cast<float>(state >> 40) / 16777216.0f;
   };
   const glm::vec3 hi = glm::vec3(volume.size - 1);
-  std::vector<Chord> out;
+  std::vector<ModelChord> out;
   while (static_cast<int>(out.size()) < count) {
     const glm::vec3 a(uniform() * hi.x, uniform() * hi.y, uniform() * hi.z);
     const glm::vec3 b(uniform() * hi.x, uniform() * hi.y, uniform() * hi.z);
@@ -156,8 +158,6 @@ std::vector<Chord> chords(const DenseVolume& volume, int count) {
   return out;
 }
 
-}  // namespace
-
 double MajorantCost::cost() const {
   return cost(runs ? kRunStepCost : kDdaStepCost);
 }
@@ -166,17 +166,17 @@ namespace {
 
 // The walk over plain cells: each cell a run of its own.
 MajorantRuns plainWalk(const MajorantGrid& grid) {
-  return {grid.max, std::vector<float>(grid.max.size(), 1.0f)};
+  return {grid.max, std::vector<float>(grid.max.size(), 1.0f), grid.min};
 }
 
 // The model's figures for walking `grid` by `walk` (majorantCost).
 MajorantCost walkCost(const DenseVolume& volume, const MajorantGrid& grid, const MajorantRuns& walk,
                       double opticalPerVoxel) {
   MajorantCost c;
-  const std::vector<Chord> set = chords(volume, 256);
+  const std::vector<ModelChord> set = modelChords(volume, 256);
   if (set.empty()) return c;      // nothing to cross: every choice costs nothing
   constexpr float kStep = 0.25f;  // voxels
-  for (const Chord& ch : set) {
+  for (const ModelChord& ch : set) {
     double tau = 0.0, lookups = 0.0;
     // The run the walk is in: the cube [lo, hi] of cells and its majorant.
     glm::ivec3 lo(1), hi(0);

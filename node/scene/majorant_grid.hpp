@@ -2,7 +2,8 @@
 // Thesis 3.2's majorant grid: a coarse grid of upper bounds of the
 // density, each cell the maximum over the voxels its trilinear footprint can reach — for cell
 // [c·s, (c + 1)·s) in stored voxels that is voxels c·s − 1 … (c + 1)·s, since a point in the cell
-// interpolates the two voxel centres around it along each axis.
+// interpolates the two voxel centres around it along each axis — and of lower bounds, the minimum
+// over the same voxels (decomposition tracking's control, residual ratio tracking's range).
 #include <glm/vec3.hpp>
 
 #include <vector>
@@ -16,6 +17,9 @@ struct MajorantGrid {
   int cellVoxels = 1;      // s: voxels per cell along each axis
   glm::ivec3 cells{0};     // cells along x, y, z
   std::vector<float> max;  // x fastest
+  // Lower bounds, x fastest: the footprint's minimum less a relative 2⁻²⁰, so that a filtered
+  // fetch's rounding cannot fall below it.
+  std::vector<float> min;
 
   [[nodiscard]] float at(int i, int j, int k) const {
     return max[(static_cast<std::size_t>(k) * cells.y + j) * cells.x + i];
@@ -29,15 +33,20 @@ struct MajorantGrid {
 // Runs of cells crossed in one DDA step (an extension of 3.2: empty space, haze and other nearly
 // uniform regions cost one step, not one per cell). For cell c, reach[c] = r ≥ 1 is the largest
 // radius ≤ `limit` such that over the cube of cells within L∞ distance r − 1 of c (clipped to the
-// grid) the largest majorant exceeds the smallest by at most `maxExcess` (density units);
-// majorant[c] is that largest one, which bounds the density over the whole cube (the cell's own
-// where r = 1). A ray crossing the cube with it meets at most maxExcess × (its σ_t per density) ×
-// length more tentative collisions than with the cells' own majorants. x fastest, as `max`.
-// Work: a min and a max dilation (3 separable passes each) per radius, at most limit − 1 radii.
+// grid) the spread of the bounds is at most `maxExcess` (density units); majorant[c] is the
+// cube's largest majorant, which bounds the density over the whole cube (the cell's own where
+// r = 1), minimum[c] its smallest lower bound. The spread, by `spread`: of the majorants (for
+// distances: a ray crossing the cube with it meets at most maxExcess × (its σ_t per density) ×
+// length more tentative collisions than with the cells' own majorants), or of the density itself,
+// largest majorant less smallest lower bound (for residual ratio tracking, whose look-ups grow with
+// that range). x fastest, as `max`. Work: three dilations (3 separable passes each) per radius, at
+// most limit − 1 radii.
 struct MajorantRuns {
-  std::vector<float> majorant, reach;
+  std::vector<float> majorant, reach, minimum;
 };
-[[nodiscard]] MajorantRuns majorantRuns(const MajorantGrid& grid, int limit, float maxExcess);
+enum class RunSpread { kMajorants, kDensity };
+[[nodiscard]] MajorantRuns majorantRuns(const MajorantGrid& grid, int limit, float maxExcess,
+                                        RunSpread spread = RunSpread::kMajorants);
 // The runs the renderer uses: reach up to reachLimit(), each run at most kRunExcess tentative
 // collisions per cell crossed above its cells' own majorants (`opticalPerVoxel` as below).
 [[nodiscard]] MajorantRuns rendererRuns(const MajorantGrid& grid, double opticalPerVoxel);
@@ -45,6 +54,15 @@ struct MajorantRuns {
 // The reach limit for a grid of `cells` cells: 16, less where the dilations would exceed about
 // 4·10⁸ cell visits (1 on the largest grids: no runs).
 [[nodiscard]] int reachLimit(std::size_t cells);
+
+// The cost models' fixed random chords through a block: lines through two uniform points, clipped
+// to the box of voxel centres, in stored (continuous index) coordinates, direction unit. None where
+// that box is a point (a single voxel: a brick that holds no part of the volume gets such a block).
+struct ModelChord {
+  glm::vec3 origin, direction;
+  float length;
+};
+[[nodiscard]] std::vector<ModelChord> modelChords(const DenseVolume& volume, int count);
 
 // The cost model for the cell size (configs/README.md, "Volumes"): over a fixed set of random
 // chords through the block, each cut where the medium's optical depth reaches 1 (a path's mean

@@ -15,6 +15,10 @@ enum class FreePathSampler { kRaymarch = 1, kWoodcock = 2, kMajorantGrid = 3 };
 // Runs of equal majorants crossed in one DDA step (node/scene/majorant_grid.hpp): chosen by the
 // cost model, or forced.
 enum class MajorantRunMode { kAuto, kOn, kOff };
+// The transmittance estimator of the woodcock and majorant-grid samplers (raymarch sums its
+// quadrature): ratio tracking against the sampler's majorant(s), or residual ratio tracking
+// against a control grid (node/scene/control_grid.hpp).
+enum class TransmittanceEstimator { kRatio = 1, kResidual = 2 };
 
 inline constexpr EnumTable<VolumeSource, 6> kVolumeSources{"volume type",
                                                            {{{VolumeSource::kNone, "none"},
@@ -33,6 +37,10 @@ inline constexpr EnumTable<MajorantRunMode, 3> kMajorantRunModes{
     {{{MajorantRunMode::kAuto, "auto"},
       {MajorantRunMode::kOn, "on"},
       {MajorantRunMode::kOff, "off"}}}};
+
+inline constexpr EnumTable<TransmittanceEstimator, 2> kTransmittanceEstimators{
+    "transmittance estimator",
+    {{{TransmittanceEstimator::kRatio, "ratio"}, {TransmittanceEstimator::kResidual, "residual"}}}};
 
 struct VolumeSettings {
   VolumeSource source = VolumeSource::kNone;  // volume.type
@@ -58,7 +66,11 @@ struct VolumeSettings {
   static constexpr Range kStepRange{0, 1e4};
   int cellVoxels = 0;  // majorant cell edge in voxels; 0: chosen by the cost model
   static constexpr Range kCellVoxelsRange{0, 256};
-  MajorantRunMode runs = MajorantRunMode::kAuto;  // volume.majorant_runs
+  MajorantRunMode runs = MajorantRunMode::kAuto;  // volume.majorant_runs (both grids)
+  TransmittanceEstimator transmittance = TransmittanceEstimator::kResidual;
+  int controlCellVoxels = 0;  // control cell edge in voxels (volume.control_cell); 0: cost model
+  float residualRate = 0.0f;  // residual samples per unit bound (volume.residual_rate); 0: model
+  static constexpr Range kResidualRateRange{0, 256};
   int samples = 16;                               // paths per pixel
   static constexpr Range kSamplesRange{1, 65536};
   int bounces = 16;  // scattering events per path at most (1: single scattering)

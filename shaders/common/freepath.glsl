@@ -9,24 +9,32 @@
 //    depth from there (the exponential is memoryless). With MAJORANT_RUNS, a cell whose
 //    neighbours up to reach − 1 cells away have nearly its majorant (empty space, uniform haze)
 //    is crossed with that whole cube in one step, under the cube's largest majorant, the DDA
-//    restarting where the ray leaves it.
-// Transmittance by ratio tracking against the same majorants (raymarch: exp of the sum).
+//    restarting where the ray leaves it. A tentative collision whose uniform u·σ̄_cell falls below
+//    the cell's lower bound of σ is real without a look-up (decomposition tracking, Kutz et al.
+//    2017, with the bound as the control: the same outcome as the look-up would give).
+// Transmittance by VOLUME_TRANSMITTANCE: 1 ratio tracking against the sampler's majorants
+// (raymarch: exp of the sum); 2 residual ratio tracking on the control grid
+// (node/scene/control_grid.hpp): exp(−∫σ_c) exactly along a DDA over the control cells, times
+// ratio tracking of σ − σ_c at the rate k·r of each cell's residual bound r.
 const float kNoCollision = 1e30;
 
-#if VOLUME_SAMPLER == 3
+#if VOLUME_SAMPLER == 3 || VOLUME_TRANSMITTANCE == 2
 struct Dda {
   ivec3 cell;
   ivec3 stepDir;
   vec3 tMax;    // ray parameter where the ray leaves the cell across each axis
   vec3 tDelta;  // parameter across one cell along each axis
+  ivec3 cells;  // the grid's cells along each axis
+  float size;   // its cell edge (texels)
 };
 
-Dda ddaStart(vec3 o, vec3 d, float t) {
-  float s = vol.texels.w;
+Dda ddaStart(vec3 o, vec3 d, float t, float s, ivec3 cells) {
   vec3 qd = d * vol.worldToTexel.w;
   vec3 q = toTexel(o + t * d);
   Dda g;
-  g.cell = clamp(ivec3(floor(q / s)), ivec3(0), vol.cells.xyz - 1);
+  g.cells = cells;
+  g.size = s;
+  g.cell = clamp(ivec3(floor(q / s)), ivec3(0), cells - 1);
   g.stepDir = ivec3(sign(qd));
   for (int k = 0; k < 3; ++k) {
     if (abs(qd[k]) < 1e-12) {
@@ -49,22 +57,22 @@ bool ddaAdvance(inout Dda g) {
   g.cell += ivec3(axis) * g.stepDir;
   g.tMax += vec3(axis) * g.tDelta;
   ++nDda;
-  return all(greaterThanEqual(g.cell, ivec3(0))) && all(lessThan(g.cell, vol.cells.xyz));
+  return all(greaterThanEqual(g.cell, ivec3(0))) && all(lessThan(g.cell, g.cells));
 }
 
-// The span the DDA's cell starts at t: σ_t majorant m over [t, tEnd) — the cell's exit, or the
-// exit of the cube of its run (reach − 1 cells each way, every one with the same majorant) where
-// that lies beyond t (not so only if the cells are below float resolution at t).
+// The span the DDA's cell starts at t: over [t, tEnd) — the cell's exit, or the exit of the cube
+// of its run (reach − 1 cells each way) where that lies beyond t (not so only if the cells are
+// below float resolution at t) — an upper value m and a lower value lo: the σ_t majorant and lower
+// bound (majorant grid), or the residual bound and the control (control grid).
 struct Span {
-  float m, tEnd;
+  float m, lo, tEnd;
   bool jumps;  // the span ends beyond the cell: restart the DDA there
 };
 
-Span ddaSpan(Dda g, float t) {
-  vec2 c = cellMajorant(g.cell);
-  Span s = Span(c.x, min(min(g.tMax.x, g.tMax.y), g.tMax.z), false);
-  if (MAJORANT_RUNS != 0 && c.y > 1.0) {
-    vec3 exits = g.tMax + (c.y - 1.0) * g.tDelta;
+Span spanOf(Dda g, float t, float m, float lo, float reach) {
+  Span s = Span(m, lo, min(min(g.tMax.x, g.tMax.y), g.tMax.z), false);
+  if (reach > 1.0) {
+    vec3 exits = g.tMax + (reach - 1.0) * g.tDelta;
     float cube = min(min(exits.x, exits.y), exits.z);
     s.jumps = cube > t;
     if (s.jumps) s.tEnd = cube;
@@ -74,10 +82,30 @@ Span ddaSpan(Dda g, float t) {
 
 // Past the span ending at t: false once the ray leaves the grid.
 bool ddaNext(inout Dda g, Span span, vec3 o, vec3 d, float t) {
-  if (MAJORANT_RUNS == 0 || !span.jumps) return ddaAdvance(g);
+  if (!span.jumps) return ddaAdvance(g);
   ++nDda;
-  g = ddaStart(o, d, t);
+  g = ddaStart(o, d, t, g.size, g.cells);
   return true;  // t < t1 lies inside the traced box, so inside the grid
+}
+#endif
+
+#if VOLUME_SAMPLER == 3
+Dda majorantDda(vec3 o, vec3 d, float t) {
+  return ddaStart(o, d, t, vol.texels.w, vol.cells.xyz);
+}
+Span majorantSpan(Dda g, float t) {
+  vec3 c = cellMajorant(g.cell);
+  return spanOf(g, t, c.x, c.z, c.y);
+}
+#endif
+
+#if VOLUME_TRANSMITTANCE == 2
+Dda controlDda(vec3 o, vec3 d, float t) {
+  return ddaStart(o, d, t, vol.control.x, vol.controlCells.xyz);
+}
+Span controlSpan(Dda g, float t) {
+  vec3 c = cellControl(g.cell);
+  return spanOf(g, t, c.y, c.x, c.z);
 }
 #endif
 
@@ -112,9 +140,9 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     }
   }
 #else
-  Dda g = ddaStart(o, d, t0);
+  Dda g = majorantDda(o, d, t0);
   ++nDda;
-  Span span = ddaSpan(g, t0);
+  Span span = majorantSpan(g, t0);
   float t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
     float tExit = min(span.tEnd, t1);
@@ -122,7 +150,8 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     if (tau < segment) {
       t += tau / span.m;
       ++nTentative;
-      if (next(rng) * span.m < extinctionAt(o + t * d)) {
+      float u = next(rng) * span.m;
+      if (u < span.lo || u < extinctionAt(o + t * d)) {
         ++nReal;
         return t;
       }
@@ -132,7 +161,7 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     tau -= segment;
     t = max(t, tExit);
     if (t >= t1 || !ddaNext(g, span, o, d, t)) return kNoCollision;
-    span = ddaSpan(g, t);
+    span = majorantSpan(g, t);
   }
 #endif
 }
@@ -158,6 +187,27 @@ float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     tau += extinctionAt(o + (t + jitter * len) * d) * len;
   }
   return exp(-tau);
+#elif VOLUME_TRANSMITTANCE == 2
+  Dda g = controlDda(o, d, t0);
+  ++nDda;
+  Span span = controlSpan(g, t0);
+  float T = 1.0, t = t0, k = vol.control.y;
+  for (;;) {
+    float tExit = min(span.tEnd, t1);
+    T *= exp(-span.lo * max(tExit - t, 0.0));
+    float rate = k * span.m;
+    if (rate > 0.0) {
+      for (float s = t;;) {
+        s -= log(1.0 - next(rng)) / rate;
+        if (s >= tExit) break;
+        T *= 1.0 - (extinctionAt(o + s * d) - span.lo) / rate;
+      }
+    }
+    if (!rouletteTransmittance(T, rng)) return 0.0;
+    t = max(t, tExit);
+    if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
+    span = controlSpan(g, t);
+  }
 #elif VOLUME_SAMPLER == 2
   float mbar = vol.boxHi.w;
   if (mbar <= 0.0) return 1.0;
@@ -169,9 +219,9 @@ float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     if (!rouletteTransmittance(T, rng)) return 0.0;
   }
 #else
-  Dda g = ddaStart(o, d, t0);
+  Dda g = majorantDda(o, d, t0);
   ++nDda;
-  Span span = ddaSpan(g, t0);
+  Span span = majorantSpan(g, t0);
   float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
     float tExit = min(span.tEnd, t1);
@@ -186,7 +236,7 @@ float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     tau -= segment;
     t = max(t, tExit);
     if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
-    span = ddaSpan(g, t);
+    span = majorantSpan(g, t);
   }
 #endif
 }

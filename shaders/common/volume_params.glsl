@@ -5,6 +5,12 @@
 #ifndef MAJORANT_RUNS
 #define MAJORANT_RUNS 0
 #endif
+#ifndef VOLUME_TRANSMITTANCE
+#define VOLUME_TRANSMITTANCE 1
+#endif
+#ifndef CONTROL_RUNS
+#define CONTROL_RUNS 0
+#endif
 
 layout(std140, binding = 4) uniform VolumeParams {
   vec4 worldToTexel;  // xyz: texel coordinate of the world origin, w: 1 / voxel size
@@ -15,12 +21,17 @@ layout(std140, binding = 4) uniform VolumeParams {
   vec4 emission;      // rgb: emission, w: raymarch step (world)
   ivec4 cells;        // xyz: majorant cells, w: 0 in tile mode, 1 + brick in brick mode
   ivec4 counts;       // x: max bounces, y: seed, z: first sample of this batch, w: batch size
+  ivec4 controlCells; // xyz: control cells (residual ratio tracking)
+  vec4 control;       // x: control cell edge (texels), y: residual rate k
   mat4 lightMap;      // world → light-map texture coordinates [0, 1]³
 }
 vol;
 
 layout(binding = 6) uniform sampler3D densityTex;   // trilinear
-layout(binding = 7) uniform sampler3D majorantTex;  // texelFetch per cell: majorant (and reach)
+layout(binding = 7) uniform sampler3D majorantTex;  // per cell: majorant, reach, lower bound
+#if VOLUME_TRANSMITTANCE == 2
+layout(binding = 10) uniform sampler3D controlTex;  // per cell: control, residual bound, reach
+#endif
 
 // Work counters, as 64-bit pairs (low, high): look-ups, tentative collisions, DDA steps, paths,
 // real collisions.
@@ -49,16 +60,20 @@ float extinctionAt(vec3 world) {
   return vol.boxLo.w * texture(densityTex, toTexel(world) / vol.texels.xyz).r;
 }
 
-// A cell's σ_t majorant and the reach of its run of equal majorants (node/scene/majorant_grid.hpp).
-// MAJORANT_RUNS 0: the texture holds the majorant alone, every reach is 1.
-vec2 cellMajorant(ivec3 cell) {
-#if MAJORANT_RUNS
-  vec2 m = texelFetch(majorantTex, cell, 0).rg;
-  return vec2(vol.boxLo.w * m.r, m.g);
-#else
-  return vec2(vol.boxLo.w * texelFetch(majorantTex, cell, 0).r, 1.0);
-#endif
+// A cell's σ_t majorant, the reach of its run of equal majorants (node/scene/majorant_grid.hpp)
+// and its σ_t lower bound (of the run's cells). MAJORANT_RUNS 0: every reach is 1.
+vec3 cellMajorant(ivec3 cell) {
+  vec3 m = texelFetch(majorantTex, cell, 0).rgb;
+  return vec3(vol.boxLo.w * m.r, MAJORANT_RUNS != 0 ? m.g : 1.0, vol.boxLo.w * m.b);
 }
+
+#if VOLUME_TRANSMITTANCE == 2
+// A control cell's σ_t control, σ_t residual bound and run reach (node/scene/control_grid.hpp).
+vec3 cellControl(ivec3 cell) {
+  vec3 c = texelFetch(controlTex, cell, 0).rgb;
+  return vec3(vol.boxLo.w * c.r, vol.boxLo.w * c.g, CONTROL_RUNS != 0 ? c.b : 1.0);
+}
+#endif
 
 // The parameter interval of ray o + t·d (d unit) inside the traced box, within [lo, hi].
 vec2 clipToBox(vec3 o, vec3 d, float lo, float hi) {

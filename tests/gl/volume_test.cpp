@@ -25,9 +25,36 @@ struct Medium {
   VolumeData data;
 };
 
+// The unbiased estimators of transmittance: ratio tracking against each sampler's majorants, and
+// residual ratio tracking on a control grid of `cell`-voxel cells, plain or with runs (the rate
+// and, where the cell is 0, the cell from the cost model).
+struct Estimator {
+  FreePathSampler sampler;
+  TransmittanceEstimator transmittance;
+  int controlCell = 0;
+  MajorantRunMode runs = MajorantRunMode::kOff;
+
+  [[nodiscard]] std::string name() const {
+    std::string n = kFreePathSamplers.name(sampler) + ", " +
+                    kTransmittanceEstimators.name(transmittance);
+    if (transmittance == TransmittanceEstimator::kResidual)
+      n += " (control cell " + std::to_string(controlCell) +
+           (runs == MajorantRunMode::kOn ? ", runs)" : ")");
+    return n;
+  }
+};
+const std::vector<Estimator> kEstimators = {
+    {FreePathSampler::kWoodcock, TransmittanceEstimator::kRatio},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kRatio},
+    {FreePathSampler::kWoodcock, TransmittanceEstimator::kResidual, 1},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 4},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 2, MajorantRunMode::kOn},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 0, MajorantRunMode::kAuto}};
+
 // A procedural medium over [0, 2]³ (voxel 1/8: the box's faces on voxel centres, so the density
 // is exactly the closed form's inside it).
-Medium medium(VolumeSource source, FreePathSampler sampler, float extinction, int cell = 4) {
+Medium medium(VolumeSource source, FreePathSampler sampler, float extinction, int cell = 4,
+              TransmittanceEstimator transmittance = TransmittanceEstimator::kRatio) {
   Medium m;
   VolumeSettings& s = m.settings;
   s.source = source;
@@ -38,8 +65,16 @@ Medium medium(VolumeSource source, FreePathSampler sampler, float extinction, in
   s.extinction = extinction;
   s.sampler = sampler;
   s.cellVoxels = cell;
+  s.transmittance = transmittance;
   s.step = 0.0f;
   m.data = volumeData(s, volumeExtent(s), nullptr);
+  return m;
+}
+
+Medium medium(VolumeSource source, const Estimator& e, float extinction) {
+  Medium m = medium(source, e.sampler, extinction, 4, e.transmittance);
+  m.settings.controlCellVoxels = e.controlCell;
+  m.settings.runs = e.runs;
   return m;
 }
 
@@ -114,16 +149,15 @@ void expectTransmittance(const char* what, const ProbeResult& r, double expected
 constexpr int kSamples = 1 << 18;
 
 TEST(FreePath, HomogeneousTransmittanceIsTheClosedForm) {
-  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid}) {
-    Medium m = medium(VolumeSource::kBox, sampler, 0.9f);
+  for (const Estimator& e : kEstimators) {
+    Medium m = medium(VolumeSource::kBox, e, 0.9f);
     FreePathProbe probe(m.settings, m.data);
     // An axis ray and a diagonal one (the DDA crosses cells on all three axes).
     const glm::vec3 diagonal = glm::normalize(glm::vec3(1.0f, 0.8f, 0.6f));
     for (const ProbeRay& ray : {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
                                 ProbeRay{{0.05f, 0.1f, 0.2f}, diagonal, 0.0f, 1.7f / diagonal.x}}) {
       const ProbeResult r = probe.run({ray}, kSamples);
-      const std::string what = kFreePathSamplers.name(sampler) + ", homogeneous, length " +
-                               std::to_string(ray.t1 - ray.t0);
+      const std::string what = e.name() + ", homogeneous, length " + std::to_string(ray.t1 - ray.t0);
       expectTransmittance(what.c_str(), r, std::exp(-0.9 * (ray.t1 - ray.t0)));
     }
   }
@@ -131,18 +165,74 @@ TEST(FreePath, HomogeneousTransmittanceIsTheClosedForm) {
 
 TEST(FreePath, LinearRampTransmittanceIsTheClosedForm) {
   // σ(x) = 1.5·x/2 on [0, 2]: τ from a to b is 0.375·(b² − a²).
-  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid}) {
-    Medium m = medium(VolumeSource::kRamp, sampler, 1.5f);
+  for (const Estimator& e : kEstimators) {
+    Medium m = medium(VolumeSource::kRamp, e, 1.5f);
     FreePathProbe probe(m.settings, m.data);
     for (const ProbeRay& ray : {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
                                 ProbeRay{{2.0f, 0.7f, 1.3f}, {-1.0f, 0.0f, 0.0f}, 0.0f, 1.5f}}) {
       const ProbeResult r = probe.run({ray}, kSamples);
       const double a = std::min(ray.origin.x, ray.origin.x + ray.direction.x * ray.t1);
       const double b = std::max(ray.origin.x, ray.origin.x + ray.direction.x * ray.t1);
-      const std::string what = kFreePathSamplers.name(sampler) + ", ramp, x from " +
-                               std::to_string(ray.origin.x) + " towards " +
-                               std::to_string(ray.direction.x);
+      const std::string what = e.name() + ", ramp, x from " + std::to_string(ray.origin.x) +
+                               " towards " + std::to_string(ray.direction.x);
       expectTransmittance(what.c_str(), r, std::exp(-0.375 * (b * b - a * a)));
+    }
+  }
+}
+
+// The optical depth of the stored (trilinear) field along a ray from t0 to t (midpoint rule, steps
+// of at most 1/64 voxel: the field is piecewise polynomial between voxel planes, the rule's error
+// is far below the estimates' standard errors).
+double opticalDepth(const Medium& m, const ProbeRay& ray, double t0, double t) {
+  const int n = static_cast<int>(std::ceil((t - t0) / (m.data.block.voxelSize / 64.0)));
+  if (n <= 0) return 0.0;
+  const double h = (t - t0) / n;
+  double tau = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const glm::vec3 p = ray.origin + static_cast<float>(t0 + (i + 0.5) * h) * ray.direction;
+    tau += m.data.block.trilinear(p);
+  }
+  return tau * h * m.settings.extinction;
+}
+
+TEST(FreePath, SharpEdgedMediumIsItsOpticalDepthInTileAndBrickMode) {
+  // The thin shell: density 1 where 0.85 < r < 0.95 of the half-box, 0 elsewhere — edges one
+  // voxel wide — at σ_t 6, on rays that cross it twice. Tile mode over [0, 2]³, and brick mode
+  // split at x = 1, each brick's block read with its ghost voxels and its own control and
+  // majorant grids, each brick's segment against the optical depth of the tile block.
+  const glm::vec3 diagonal = glm::normalize(glm::vec3(1.0f, 0.35f, 0.2f));
+  const std::vector<ProbeRay> rays = {{{0.0f, 1.0f, 1.1f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
+                                      {{0.0f, 0.7f, 0.8f}, diagonal, 0.0f, 2.0f / diagonal.x}};
+  const Bounds bricks[2] = {{glm::vec3(0.0f), glm::vec3(1.0f, 2.0f, 2.0f)},
+                            {glm::vec3(1.0f, 0.0f, 0.0f), glm::vec3(2.0f)}};
+  for (const Estimator& e : kEstimators) {
+    const Medium tile = medium(VolumeSource::kShell, e, 6.0f);
+    FreePathProbe tileProbe(tile.settings, tile.data);
+    for (const ProbeRay& ray : rays) {
+      const double tau = opticalDepth(tile, ray, ray.t0, ray.t1);
+      const ProbeResult r = tileProbe.run({ray}, kSamples);
+      expectTransmittance((e.name() + ", shell, tile mode").c_str(), r, std::exp(-tau));
+      if (e.transmittance == TransmittanceEstimator::kRatio) {
+        const double p = freePathChiSquare(r.distance, ray.t1 - ray.t0, [&](double t) {
+          return opticalDepth(tile, ray, ray.t0, ray.t0 + t);
+        });
+        std::printf("χ² of free paths, %s, shell: p = %.4f\n", e.name().c_str(), p);
+        EXPECT_GT(p, 1e-3) << e.name();
+      }
+      for (int b = 0; b < 2; ++b) {
+        Medium brick = tile;
+        brick.data = volumeData(tile.settings, volumeExtent(tile.settings), &bricks[b], b);
+        ASSERT_TRUE(brick.data.brickMode);
+        // The ray's segment in the brick (the rays run towards +x).
+        const float enter = (bricks[b].lo.x - ray.origin.x) / ray.direction.x;
+        const float exit = (bricks[b].hi.x - ray.origin.x) / ray.direction.x;
+        const ProbeRay part{ray.origin, ray.direction, std::max(ray.t0, enter),
+                            std::min(ray.t1, exit)};
+        FreePathProbe probe(brick.settings, brick.data);
+        const ProbeResult rb = probe.run({part}, kSamples);
+        const std::string what = e.name() + ", shell, brick " + std::to_string(b);
+        expectTransmittance(what.c_str(), rb, std::exp(-opticalDepth(tile, part, part.t0, part.t1)));
+      }
     }
   }
 }
