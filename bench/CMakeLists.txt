@@ -19,4 +19,5 @@ target_link_libraries(post PRIVATE clusterlight_render clusterlight_reference cl
                                    clusterlight_warnings)
 
 add_executable(freepath freepath.cpp)
-target_link_libraries(freepath PRIVATE clusterlight_passes clusterlight_mpi clusterlight_warnings)
+target_link_libraries(freepath PRIVATE clusterlight_render clusterlight_config clusterlight_mpi
+                                       clusterlight_warnings)

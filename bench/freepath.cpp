@@ -1,27 +1,40 @@
-// bench/freepath: the work of free-path sampling per path (thesis 3.1 against 3.2) on the GPU's own
-// sampler code (shaders/common/freepath.glsl, through the probe): density look-ups, tentative
-// collisions and DDA steps per path, and the dispatch's time, for Woodcock tracking against one
-// global majorant and for the majorant grid at cell sizes 1–32 voxels, with plain cells and with
-// runs of cells (one DDA step a run), and the cost model's choice.
-// Beside them the ideal: over the same chords, the optical depth of the majorant over that of the
-// medium (tentative collisions per real one, were every path to cross its whole chord).
-// Two media: an fBm cloud, squared (max/mean ≥ 20 over its box), and dense small blobs in a thin
-// haze.
-//   build/bench/freepath [OUT folder]     writes OUT/freepath.csv and prints a Markdown table
+// bench/freepath: the free-path estimators judged by efficiency — 1 / (mean squared error × time)
+// and 1 / (mean squared error × work), work = density look-ups + DDA steps — on the GPU's own
+// sampler code (shaders/common/freepath.glsl, through the probe and through the path tracer):
+//  (a) transmittance along chords through the medium (the camera's T and next-event estimation
+//      use it on every path): ratio tracking against the global majorant (Woodcock) and against
+//      the majorant grid, residual ratio tracking on control grids of every cell size and rate,
+//      and the jittered one-voxel raymarch (biased), each estimate against exp(−τ) of the stored
+//      field integrated on the CPU;
+//  (b) distance sampling: delta tracking against the global majorant and the majorant grid at
+//      every cell size (the same distribution: the estimand is the escape indicator, its variance
+//      T(1 − T) for every sampler, so only the cost differs), decomposition tracking's free real
+//      collisions counted as look-ups saved;
+//  (c) the multiple-scattering image of each medium, lit by the sun, by the renderer (tile mode,
+//      one rank): per-pixel variance across independent seeds, the volume pass's time and work.
+// Four media: a smooth fBm cloud (squared), dense hard blobs in a thin haze, smooth Gaussian blobs
+// (max/mean ≥ 100) and a thin shell with sharp edges read from an OpenVDB file.
+//   build/bench/freepath [OUT folder]     writes OUT/freepath_{transmittance,distance,image}.csv
+//                                         and prints Markdown tables
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "mpi/environment.hpp"
+#include "node/config/config.hpp"
 #include "node/gl/egl_context.hpp"
 #include "node/passes/freepath_probe.hpp"
+#include "node/render/renderer.hpp"
+#include "node/scene/control_grid.hpp"
 #include "node/scene/majorant_grid.hpp"
+#include "node/scene/scene.hpp"
 #include "node/scene/volume_data.hpp"
 
 namespace {
@@ -29,7 +42,7 @@ namespace {
 using namespace cl;
 
 struct Medium {
-  std::string name;
+  std::string name, file;  // file: the medium as an OpenVDB file (for the renderer)
   VolumeSettings settings;
   VolumeData data;
 };
@@ -43,6 +56,30 @@ struct Lcg {
     return static_cast<float>(state >> 40) / 16777216.0f;
   }
 };
+
+// 130³ voxels over [−2, 2]³ (128 voxels across, one ghost voxel each side) filled by `density`.
+template <class F>
+Medium denseMedium(const std::string& name, F density) {
+  Medium m;
+  m.name = name;
+  m.settings.source = VolumeSource::kBox;
+  m.settings.extinction = 1.0f;
+  DenseVolume& v = m.data.block;
+  v.size = glm::ivec3(130);
+  v.voxelSize = 4.0f / 128.0f;
+  v.origin = glm::vec3(-2.0f);
+  v.first = glm::ivec3(-1);
+  v.values.assign(static_cast<std::size_t>(130) * 130 * 130, 0.0f);
+  for (int k = 0; k < 130; ++k)
+    for (int j = 0; j < 130; ++j)
+      for (int i = 0; i < 130; ++i)
+        v.values[(static_cast<std::size_t>(k) * 130 + j) * 130 + i] = density(glm::vec3(i, j, k));
+  // The box of the voxel centres (beyond them the texture clamps, the CPU's field falls to 0).
+  m.data.whole.extend(v.origin + glm::vec3(v.first) * v.voxelSize);
+  m.data.whole.extend(v.origin + glm::vec3(v.first + v.size - 1) * v.voxelSize);
+  m.data.traced = m.data.whole;
+  return m;
+}
 
 Medium cloud() {
   Medium m;
@@ -62,33 +99,56 @@ Medium cloud() {
   return m;
 }
 
-// 24 dense blobs (radius 3 voxels, density 40) in a haze of density 0.05, 128³ voxels over 4³.
+// 24 dense blobs (radius 3 voxels, density 40, hard-edged) in a haze of density 0.05.
 Medium blobs() {
-  Medium m;
-  m.name = "blobs";
-  VolumeSettings& s = m.settings;
-  s.source = VolumeSource::kBox;
-  s.extinction = 1.0f;
-  DenseVolume& v = m.data.block;
-  v.size = glm::ivec3(130);
-  v.voxelSize = 4.0f / 128.0f;
-  v.origin = glm::vec3(-2.0f);
-  v.first = glm::ivec3(-1);
-  v.values.assign(static_cast<std::size_t>(130) * 130 * 130, 0.05f);
   Lcg uniform{12345};
-  for (int b = 0; b < 24; ++b) {
-    const glm::vec3 c(8 + uniform() * 112, 8 + uniform() * 112, 8 + uniform() * 112);
-    for (int k = 0; k < 130; ++k)
-      for (int j = 0; j < 130; ++j)
-        for (int i = 0; i < 130; ++i) {
-          const glm::vec3 d = glm::vec3(i, j, k) - c;
-          if (d.x * d.x + d.y * d.y + d.z * d.z <= 9.0f)
-            v.values[(static_cast<std::size_t>(k) * 130 + j) * 130 + i] = 40.0f;
-        }
-  }
-  m.data.whole.extend(v.origin - v.voxelSize);
-  m.data.whole.extend(v.origin + 129.0f * v.voxelSize);
-  m.data.traced = m.data.whole;
+  std::vector<glm::vec3> centres;
+  for (int b = 0; b < 24; ++b)
+    centres.emplace_back(8 + uniform() * 112, 8 + uniform() * 112, 8 + uniform() * 112);
+  return denseMedium("blobs", [&](glm::vec3 p) {
+    for (const glm::vec3& c : centres) {
+      const glm::vec3 d = p - c;
+      if (d.x * d.x + d.y * d.y + d.z * d.z <= 9.0f) return 40.0f;
+    }
+    return 0.05f;
+  });
+}
+
+// 40 smooth Gaussian blobs (σ 2–6 voxels, peaks 10–60) over nothing: max/mean above 100.
+Medium gaussians() {
+  Lcg uniform{4242};
+  struct Blob {
+    glm::vec3 c;
+    float sigma, peak;
+  };
+  std::vector<Blob> set;
+  for (int b = 0; b < 40; ++b)
+    set.push_back({glm::vec3(16 + uniform() * 96, 16 + uniform() * 96, 16 + uniform() * 96),
+                   2.0f + 4.0f * uniform(), 10.0f + 50.0f * uniform()});
+  return denseMedium("gaussians", [&](glm::vec3 p) {
+    float v = 0.0f;
+    for (const Blob& b : set) {
+      const glm::vec3 d = p - b.c;
+      const float r2 = d.x * d.x + d.y * d.y + d.z * d.z;
+      if (r2 < 16.0f * b.sigma * b.sigma) v += b.peak * std::exp(-0.5f * r2 / (b.sigma * b.sigma));
+    }
+    return v;
+  });
+}
+
+// The thin shell (0.85 < r < 0.95 of the half-box, density 12, 0 elsewhere: edges one voxel wide),
+// written as an OpenVDB file and read back as the renderer reads a file.
+Medium shell(const std::filesystem::path& folder) {
+  Medium m;
+  m.name = "shell (VDB)";
+  m.file = (folder / "freepath_shell.vdb").string();
+  const Bounds box{glm::vec3(-2.0f), glm::vec3(2.0f)};
+  writeProceduralVdb(ProceduralVolume::kThinShell, box, 4.0f / 128.0f, 12.0f, m.file, "density");
+  VolumeSettings& s = m.settings;
+  s.source = VolumeSource::kFile;
+  s.file = m.file;
+  s.extinction = 1.0f;
+  m.data = volumeData(s, volumeExtent(s), nullptr);
   return m;
 }
 
@@ -117,30 +177,246 @@ std::vector<ProbeRay> chords(const Bounds& box, int count) {
   return out;
 }
 
-// ∫σ and ∫m along the chords (midpoint rule, a quarter voxel), in optical depth.
-struct Depths {
-  double medium = 0.0, majorant = 0.0;
-};
-Depths chordDepths(const Medium& m, const std::vector<ProbeRay>& rays, int cellVoxels) {
+// exp(−τ) of the stored trilinear field along each chord (midpoint rule, steps of at most 1/16
+// voxel).
+std::vector<double> exactTransmittance(const Medium& m, const std::vector<ProbeRay>& rays) {
+  std::vector<double> out;
   const DenseVolume& v = m.data.block;
-  const float globalMax = *std::max_element(v.values.begin(), v.values.end());
-  MajorantGrid grid;
-  if (cellVoxels > 0) grid = buildMajorantGrid(v, cellVoxels);
-  Depths d;
-  const float h = 0.25f * v.voxelSize;
-  for (const ProbeRay& r : rays)
-    for (float t = r.t0 + 0.5f * h; t < r.t1; t += h) {
-      const glm::vec3 p = r.origin + t * r.direction;
-      d.medium += v.trilinear(p) * h;
-      if (cellVoxels > 0) {
-        const glm::ivec3 c = grid.cellOf(v.toStored(p));
-        d.majorant += grid.at(c.x, c.y, c.z) * h;
-      } else {
-        d.majorant += globalMax * h;
-      }
+  for (const ProbeRay& r : rays) {
+    const int n = std::max(1, static_cast<int>(std::ceil((r.t1 - r.t0) / (v.voxelSize / 16.0f))));
+    const double h = (r.t1 - r.t0) / n;
+    double tau = 0.0;
+    for (int i = 0; i < n; ++i)
+      tau += v.trilinear(r.origin + static_cast<float>(r.t0 + (i + 0.5) * h) * r.direction);
+    out.push_back(std::exp(-tau * h * m.settings.extinction));
+  }
+  return out;
+}
+
+struct Row {
+  std::string estimator, cell;
+  double bias = 0.0, biasError = 0.0, mse = 0.0;
+  double lookups = 0.0, dda = 0.0, tentative = 0.0, nsPerPath = 0.0;
+  [[nodiscard]] double perTime() const { return 1.0 / (mse * nsPerPath * 1e-9); }
+  [[nodiscard]] double perWork() const { return 1.0 / (mse * std::max(lookups + dda, 1e-9)); }
+};
+
+constexpr int kChords = 1024;
+constexpr int kSamples = 1 << 18;
+
+// One estimator's row: the best of two dispatches' time, the errors of both.
+Row measure(const Medium& m, const std::vector<ProbeRay>& rays, const std::vector<double>& exact,
+            ProbeTrace trace) {
+  FreePathProbe probe(m.settings, m.data);
+  (void)probe.run(rays, 1 << 15, 99, trace);  // warm-up (shader compilation, first touch)
+  Row row;
+  double sum = 0.0, sum2 = 0.0, ms = 1e300;
+  VolumeCounters work;
+  for (int rep = 0; rep < 2; ++rep) {
+    const ProbeResult r = probe.run(rays, kSamples, 1 + rep, trace);
+    ms = std::min(ms, r.milliseconds);
+    work += r.counters;
+    for (int i = 0; i < kSamples; ++i) {
+      const double ref = exact[static_cast<std::size_t>(i) % rays.size()];
+      const double estimate = trace == ProbeTrace::kDistance ? (r.distance[i] < 0.0f ? 1.0 : 0.0)
+                                                             : r.transmittance[i];
+      const double e = estimate - ref;
+      sum += e, sum2 += e * e;
     }
-  d.medium *= m.settings.extinction, d.majorant *= m.settings.extinction;
-  return d;
+  }
+  const double n = 2.0 * kSamples, paths = n;
+  row.bias = sum / n;
+  row.mse = sum2 / n;
+  row.biasError = std::sqrt(std::max(row.mse - row.bias * row.bias, 0.0) / n);
+  row.lookups = static_cast<double>(work.lookups) / paths;
+  row.tentative = static_cast<double>(work.tentative) / paths;
+  row.dda = static_cast<double>(work.ddaSteps) / paths;
+  row.nsPerPath = ms * 1e6 / kSamples;
+  return row;
+}
+
+void printRow(const std::string& medium, const Row& r, const Row& base, std::ofstream& csv,
+              const char* part) {
+  std::printf("| %s | %s | %s | %+.5f ± %.5f | %.5f | %.1f | %.1f | %.1f | %.0f | %.2f× | %.2f× |\n",
+              medium.c_str(), r.estimator.c_str(), r.cell.c_str(), r.bias, r.biasError,
+              std::sqrt(r.mse), r.lookups, r.tentative, r.dda, r.nsPerPath,
+              r.perTime() / base.perTime(), r.perWork() / base.perWork());
+  csv << part << ",\"" << medium << "\",\"" << r.estimator << "\",\"" << r.cell << "\"," << r.bias
+      << "," << r.biasError << "," << r.mse << "," << r.lookups << "," << r.tentative << ","
+      << r.dda << "," << r.nsPerPath << "," << r.perTime() << "," << r.perWork() << "\n";
+}
+
+const char* kHeader =
+    "| medium | estimator | cell | bias ± SE | RMSE | look-ups/path | tentative/path | DDA/path | "
+    "ns/path | efficiency ÷ woodcock (time) | (work) |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+void transmittance(const Medium& base, std::ofstream& csv) {
+  const std::vector<ProbeRay> rays = chords(base.data.traced, kChords);
+  const std::vector<double> exact = exactTransmittance(base, rays);
+  const DenseVolume& v = base.data.block;
+  const double opv = base.settings.extinction * v.voxelSize;
+  const ControlGrid model = chooseControl(v, opv);
+  auto run = [&](const std::string& name, const std::string& cell, auto configure) {
+    Medium m = base;
+    configure(m.settings);
+    Row r = measure(m, rays, exact, ProbeTrace::kTransmittance);
+    r.estimator = name, r.cell = cell;
+    return r;
+  };
+  const Row woodcock = run("woodcock, ratio", "—", [](VolumeSettings& s) {
+    s.sampler = FreePathSampler::kWoodcock;
+    s.transmittance = TransmittanceEstimator::kRatio;
+  });
+  printRow(base.name, woodcock, woodcock, csv, "transmittance");
+  const MajorantChoice grid = chooseMajorant(v, opv);
+  printRow(base.name,
+           run("majorant-grid, ratio", std::to_string(grid.cellVoxels) + (grid.runs ? " runs" : ""),
+               [](VolumeSettings& s) {
+                 s.sampler = FreePathSampler::kMajorantGrid;
+                 s.transmittance = TransmittanceEstimator::kRatio;
+               }),
+           woodcock, csv, "transmittance");
+  for (int cell : {1, 2, 4, 8, 16}) {
+    const ControlGrid c = chooseControl(v, opv, cell);
+    const std::string label = std::to_string(cell) + (c.runs ? " runs" : "") + ", k " +
+                              std::to_string(static_cast<int>(c.rate)) +
+                              (cell == model.cellVoxels ? " (model)" : "");
+    printRow(base.name, run("residual", label, [&](VolumeSettings& s) {
+               s.transmittance = TransmittanceEstimator::kResidual;
+               s.controlCellVoxels = cell;
+             }),
+             woodcock, csv, "transmittance");
+  }
+  for (float k : {1.0f, 4.0f, 16.0f}) {
+    if (k == model.rate) continue;  // the model's row is above
+    const std::string label = std::to_string(model.cellVoxels) + (model.runs ? " runs" : "") +
+                              ", k " + std::to_string(static_cast<int>(k));
+    printRow(base.name, run("residual", label, [&](VolumeSettings& s) {
+               s.transmittance = TransmittanceEstimator::kResidual;
+               s.controlCellVoxels = model.cellVoxels;
+               s.runs = model.runs ? MajorantRunMode::kOn : MajorantRunMode::kOff;
+               s.residualRate = k;
+             }),
+             woodcock, csv, "transmittance");
+  }
+  const ControlGrid marchModel = chooseRaymarchControl(v, 1.0);
+  for (int cell : {1, 2, 4, 8, 16})
+    for (float step : {1.0f, 2.0f}) {
+      if (step == 2.0f && cell != marchModel.cellVoxels) continue;
+      const std::string label = std::to_string(cell) + ", step " +
+                                std::to_string(static_cast<int>(step)) +
+                                (cell == marchModel.cellVoxels && step == 1.0f ? " (model)" : "");
+      printRow(base.name, run("unbiased raymarch", label, [&](VolumeSettings& s) {
+                 s.transmittance = TransmittanceEstimator::kUnbiasedRaymarch;
+                 s.controlCellVoxels = cell;
+                 s.step = step * v.voxelSize;
+               }),
+               woodcock, csv, "transmittance");
+    }
+  printRow(base.name,
+           run("raymarch (1 voxel, jittered)", "—",
+               [](VolumeSettings& s) { s.sampler = FreePathSampler::kRaymarch; }),
+           woodcock, csv, "transmittance");
+}
+
+void distances(const Medium& base, std::ofstream& csv) {
+  const std::vector<ProbeRay> rays = chords(base.data.traced, kChords);
+  const std::vector<double> exact = exactTransmittance(base, rays);
+  const DenseVolume& v = base.data.block;
+  const MajorantChoice model = chooseMajorant(v, base.settings.extinction * v.voxelSize);
+  auto run = [&](const std::string& name, const std::string& cell, auto configure) {
+    Medium m = base;
+    configure(m.settings);
+    Row r = measure(m, rays, exact, ProbeTrace::kDistance);
+    r.estimator = name, r.cell = cell;
+    return r;
+  };
+  const Row woodcock = run("woodcock", "—", [](VolumeSettings& s) {
+    s.sampler = FreePathSampler::kWoodcock;
+  });
+  printRow(base.name, woodcock, woodcock, csv, "distance");
+  for (int cell : {1, 2, 4, 8, 16, 32})
+    for (bool runs : {false, true}) {
+      const bool chosen = cell == model.cellVoxels && runs == model.runs;
+      printRow(base.name,
+               run("majorant-grid", std::to_string(cell) + (runs ? " runs" : "") +
+                                        (chosen ? " (model)" : ""),
+                   [&](VolumeSettings& s) {
+                     s.sampler = FreePathSampler::kMajorantGrid;
+                     s.cellVoxels = cell;
+                     s.runs = runs ? MajorantRunMode::kOn : MajorantRunMode::kOff;
+                   }),
+               woodcock, csv, "distance");
+    }
+}
+
+// The medium's multiple-scattering image (sun from above and behind, sky, 16 bounces), 64×48,
+// at 16 paths per pixel, four seeds: per pixel the variance of one image's luminance across the
+// seeds, its mean over the pixels; the volume pass's time and look-ups + DDA steps per pixel.
+struct ImageRow {
+  std::string sampler;
+  double variance = 0.0, ms = 0.0, work = 0.0;
+};
+
+ImageRow image(const Medium& base, const std::string& sampler, const std::string& estimator) {
+  const std::string text = R"(
+    [image]
+    width = 64
+    height = 48
+    [camera]
+    position = [0.0, 0.5, 7.5]
+    look_at = [0.0, 0.0, 0.0]
+    fov_y = 38.0
+    [sun]
+    direction = [0.3, 1.0, -0.4]
+    [fog]
+    enabled = false
+    [bloom]
+    enabled = false
+    [ao]
+    method = "off"
+    [volume]
+    type = "file"
+    file = ")" + base.file + R"("
+    albedo = 0.95
+    samples = 16
+    bounces = 16
+  )";
+  constexpr int kSeeds = 4;
+  std::vector<std::vector<double>> lum(kSeeds);
+  ImageRow row;
+  row.sampler = sampler + ", " + estimator;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const Config config =
+        parseConfig(text, "freepath.toml",
+                    {"volume.sampler=\"" + sampler + "\"", "volume.transmittance=\"" + estimator +
+                                                               "\"",
+                     "volume.seed=" + std::to_string(seed + 1)});
+    Scene scene = buildScene(config);
+    const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
+    Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
+    (void)renderer.render({0, 0, 8, 8});  // warm-up: programs compiled, textures touched
+    const RegionResult r = renderer.render({0, 0, config.image.width, config.image.height});
+    for (const PassTime& p : r.passes)
+      if (p.name == "volume") row.ms += p.milliseconds / kSeeds;
+    const double pixels = static_cast<double>(config.image.width) * config.image.height;
+    row.work += static_cast<double>(r.volume.lookups + r.volume.ddaSteps) / pixels / kSeeds;
+    const int cr = r.image.channelIndex("volume.R"), cg = r.image.channelIndex("volume.G"),
+              cb = r.image.channelIndex("volume.B");
+    for (int y = 0; y < r.image.height(); ++y)
+      for (int x = 0; x < r.image.width(); ++x)
+        lum[seed].push_back(0.2126 * r.image.at(x, y, cr) + 0.7152 * r.image.at(x, y, cg) +
+                            0.0722 * r.image.at(x, y, cb));
+  }
+  const std::size_t n = lum[0].size();
+  for (std::size_t i = 0; i < n; ++i) {
+    double mean = 0.0, ss = 0.0;
+    for (int s = 0; s < kSeeds; ++s) mean += lum[s][i] / kSeeds;
+    for (int s = 0; s < kSeeds; ++s) ss += (lum[s][i] - mean) * (lum[s][i] - mean);
+    row.variance += ss / (kSeeds - 1) / static_cast<double>(n);
+  }
+  return row;
 }
 
 }  // namespace
@@ -151,71 +427,60 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out);
   gl::EglContext context({0, false});
   std::printf("GL: %s\n", context.info().renderer.c_str());
-  std::ofstream csv(out / "freepath.csv");
-  csv << "medium,sampler,cell_voxels,lookups_per_path,tentative_per_path,dda_per_path,"
-         "tentative_per_real,ideal_tentative_per_real,ms,mean_transmittance\n";
-  std::printf(
-      "\n| medium | sampler | cell | look-ups/path | tentative/path | DDA steps/path | "
-      "tentative/real | ideal ∫m/∫σ | ms | look-ups ÷ | time ÷ |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n");
-  constexpr int kSamples = 1 << 19;
-  for (const Medium& base : {cloud(), blobs()}) {
-    const DenseVolume& v = base.data.block;
+  // The media's files in a folder of this run, removed at the end.
+  const std::filesystem::path files =
+      std::filesystem::temp_directory_path() / ("clusterlight-freepath-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(files);
+  std::vector<Medium> media = {cloud(), blobs(), gaussians(), shell(files)};
+  for (Medium& m : media) {
+    if (!m.file.empty()) continue;
+    m.file = (files / ("freepath_" + m.name + ".vdb")).string();
+    writeDenseVdb(m.data.block, m.file, "density");
+  }
+  const std::string columns =
+      "part,medium,estimator,cell,bias,bias_se,mse,lookups_per_path,tentative_per_path,"
+      "dda_per_path,ns_per_path,efficiency_time,efficiency_work\n";
+  std::ofstream tcsv(out / "freepath_transmittance.csv"), dcsv(out / "freepath_distance.csv");
+  tcsv << columns, dcsv << columns;
+  for (const Medium& m : media) {
+    const DenseVolume& v = m.data.block;
     double sum = 0.0;
     for (float x : v.values) sum += x;
-    const double mean = sum / static_cast<double>(v.values.size());
     const float peak = *std::max_element(v.values.begin(), v.values.end());
-    const MajorantChoice chosen = chooseMajorant(v, base.settings.extinction * v.voxelSize);
-    std::printf(
-        "\n%s: %d×%d×%d voxels, max/mean density %.1f, cost model's choice %d-voxel cells%s\n",
-        base.name.c_str(), v.size.x, v.size.y, v.size.z, peak / mean, chosen.cellVoxels,
-        chosen.runs ? " with runs" : "");
-    const std::vector<ProbeRay> rays = chords(base.data.traced, 4096);
-    double woodcockLookups = 0.0, woodcockMs = 0.0;
-    // Woodcock, then every cell size with plain cells and with runs.
-    std::vector<std::pair<int, bool>> rows = {{0, false}};
-    for (int cell : {1, 2, 4, 8, 16, 32})
-      rows.push_back({cell, false}), rows.push_back({cell, true});
-    for (auto [cell, runs] : rows) {
-      Medium m = base;
-      m.settings.sampler = cell == 0 ? FreePathSampler::kWoodcock : FreePathSampler::kMajorantGrid;
-      m.settings.cellVoxels = std::max(cell, 1);
-      m.settings.runs = runs ? MajorantRunMode::kOn : MajorantRunMode::kOff;
-      FreePathProbe probe(m.settings, m.data);
-      (void)probe.run(rays, 1 << 16);  // warm-up (shader compilation, first touch)
-      ProbeResult best;
-      for (int rep = 0; rep < 2; ++rep) {
-        ProbeResult r = probe.run(rays, kSamples, 1 + rep);
-        if (rep == 0 || r.milliseconds < best.milliseconds) best = std::move(r);
-      }
-      const VolumeCounters& c = best.counters;
-      const double paths = static_cast<double>(c.paths);
-      // The probe traces each path's free path and its transmittance: look-ups per path are
-      // the free-path sampler's (tentative collisions) plus ratio tracking's.
-      const double lookups = static_cast<double>(c.lookups) / paths;
-      const double tentative = static_cast<double>(c.tentative) / paths;
-      const double dda = static_cast<double>(c.ddaSteps) / paths;
-      const double perReal =
-          static_cast<double>(c.tentative) / std::max<double>(c.realCollisions, 1);
-      const Depths depth = chordDepths(m, rays, cell);
-      const double meanT =
-          std::accumulate(best.transmittance.begin(), best.transmittance.end(), 0.0) / kSamples;
-      if (cell == 0) woodcockLookups = lookups, woodcockMs = best.milliseconds;
-      const std::string sampler =
-          cell == 0 ? "woodcock" : (runs ? "majorant-grid, runs" : "majorant-grid");
-      const bool isChoice = cell == chosen.cellVoxels && runs == chosen.runs;
-      const std::string cellText =
-          cell == 0 ? "—" : std::to_string(cell) + (isChoice ? " (model)" : "");
-      std::printf("| %s | %s | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f | %.1f× | %.1f× |\n",
-                  base.name.c_str(), sampler.c_str(), cellText.c_str(), lookups, tentative, dda,
-                  perReal, depth.majorant / depth.medium, best.milliseconds,
-                  woodcockLookups / lookups, woodcockMs / best.milliseconds);
-      csv << base.name << "," << (runs ? "majorant-grid-runs" : sampler) << "," << cell << ","
-          << lookups << "," << tentative << "," << dda << "," << perReal << ","
-          << depth.majorant / depth.medium << "," << best.milliseconds << "," << meanT << "\n";
+    std::printf("\n%s: %d×%d×%d voxels, max/mean density %.0f\n", m.name.c_str(), v.size.x,
+                v.size.y, v.size.z, peak / (sum / static_cast<double>(v.values.size())));
+  }
+  std::printf("\n### (a) Transmittance (%d chords, %d estimates per row)\n\n%s", kChords,
+              2 * kSamples, kHeader);
+  for (const Medium& m : media) transmittance(m, tcsv);
+  std::printf("\n### (b) Distance sampling (escape indicator against exp(−τ))\n\n%s", kHeader);
+  for (const Medium& m : media) distances(m, dcsv);
+
+  std::printf(
+      "\n### (c) Multiple-scattering image (64×48, 16 paths per pixel, 4 seeds)\n\n"
+      "| medium | sampler, transmittance | pixel variance | volume pass ms | look-ups + DDA / "
+      "pixel | efficiency ÷ woodcock, ratio (time) | (work) |\n|---|---|---|---|---|---|---|\n");
+  std::ofstream icsv(out / "freepath_image.csv");
+  icsv << "medium,sampler,variance,ms,work_per_pixel,efficiency_time,efficiency_work\n";
+  for (const Medium& m : media) {
+    ImageRow base;
+    for (const auto& [sampler, estimator] :
+         std::vector<std::pair<std::string, std::string>>{{"woodcock", "ratio"},
+                                                          {"woodcock", "residual"},
+                                                          {"majorant-grid", "ratio"},
+                                                          {"majorant-grid", "residual"},
+                                                          {"majorant-grid", "unbiased-raymarch"}}) {
+      const ImageRow r = image(m, sampler, estimator);
+      if (sampler == "woodcock" && estimator == "ratio") base = r;
+      const double et = 1.0 / (r.variance * r.ms), ew = 1.0 / (r.variance * r.work);
+      std::printf("| %s | %s | %.3g | %.1f | %.0f | %.2f× | %.2f× |\n", m.name.c_str(),
+                  r.sampler.c_str(), r.variance, r.ms, r.work,
+                  et * base.variance * base.ms, ew * base.variance * base.work);
+      icsv << "\"" << m.name << "\",\"" << r.sampler << "\"," << r.variance << "," << r.ms << ","
+           << r.work << "," << et << "," << ew << "\n";
     }
   }
-  std::printf("\n%d paths per row (%d chords), best of 2 dispatches; csv: %s\n", kSamples, 4096,
-              (out / "freepath.csv").c_str());
+  std::filesystem::remove_all(files);
+  std::printf("\ncsv: %s/freepath_{transmittance,distance,image}.csv\n", out.c_str());
   return 0;
 }

@@ -73,8 +73,11 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
   b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, lightDepth_);
   if (residual()) {
-    const ControlGrid control = chooseControl(v, opticalPerVoxel, settings.controlCellVoxels,
-                                              settings.runs, settings.residualRate);
+    const ControlGrid control =
+        settings.transmittance == TransmittanceEstimator::kUnbiasedRaymarch
+            ? chooseRaymarchControl(v, b.emission.w / v.voxelSize, settings.controlCellVoxels)
+            : chooseControl(v, opticalPerVoxel, settings.controlCellVoxels, settings.runs,
+                            settings.residualRate);
     controlCellVoxels_ = control.cellVoxels;
     controlRuns_ = control.runs;
     b.controlCells = glm::ivec4(control.cells, 0);
@@ -99,7 +102,9 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   for (std::size_t c = 0; c < grid.max.size(); ++c) {
     cells[3 * c] = choice.walk.majorant[c];
     cells[3 * c + 1] = choice.walk.reach[c];
-    cells[3 * c + 2] = choice.walk.minimum[c];
+    // Less a relative 2⁻²⁰: a filtered fetch's rounding cannot fall below the bound, so a
+    // tentative collision taken as real under it is one the look-up would take.
+    cells[3 * c + 2] = choice.walk.minimum[c] * (1.0f - 0x1p-20f);
   }
   majorant_ =
       gl::makeTexture3D(grid.cells.x, grid.cells.y, grid.cells.z, GL_NEAREST, cells.data(), 3);
@@ -108,13 +113,14 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
 
 bool GpuVolume::residual() const {
   return settings_.sampler != FreePathSampler::kRaymarch &&
-         settings_.transmittance == TransmittanceEstimator::kResidual;
+         settings_.transmittance != TransmittanceEstimator::kRatio;
 }
 
 gl::Defines GpuVolume::defines() const {
   return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
           {"MAJORANT_RUNS", runs_ ? "1" : "0"},
-          {"VOLUME_TRANSMITTANCE", residual() ? "2" : "1"},
+          {"VOLUME_TRANSMITTANCE",
+           std::to_string(residual() ? static_cast<int>(settings_.transmittance) : 1)},
           {"CONTROL_RUNS", controlRuns_ ? "1" : "0"}};
 }
 

@@ -45,7 +45,7 @@ class GpuVolume {
   [[nodiscard]] bool controlRuns() const { return controlRuns_; }
   [[nodiscard]] float residualRate() const { return block_.control.y; }
   // The programs' defines for this volume: VOLUME_SAMPLER, MAJORANT_RUNS, VOLUME_TRANSMITTANCE
-  // (1 ratio, 2 residual) and CONTROL_RUNS.
+  // (1 ratio, 2 residual, 3 unbiased raymarch) and CONTROL_RUNS.
   [[nodiscard]] gl::Defines defines() const;
   [[nodiscard]] const glm::mat4& mapToWorld() const { return mapToWorld_; }
   // The light map's extent along the light (world units).
@@ -54,7 +54,7 @@ class GpuVolume {
   [[nodiscard]] const VolumeSettings& settings() const { return settings_; }
 
  private:
-  [[nodiscard]] bool residual() const;  // residual ratio tracking on
+  [[nodiscard]] bool residual() const;  // a control grid's estimator on
 
   VolumeSettings settings_;
   VolumeBlock block_;

@@ -13,7 +13,8 @@ FreePathProbe::FreePathProbe(const VolumeSettings& settings, const VolumeData& d
     : volume_(settings, data, glm::vec3(0.0f, 1.0f, 0.0f)),
       program_(gl::Program::compute("volume/probe.comp", volume_.defines())) {}
 
-ProbeResult FreePathProbe::run(const std::vector<ProbeRay>& rays, int samples, int seed) {
+ProbeResult FreePathProbe::run(const std::vector<ProbeRay>& rays, int samples, int seed,
+                               ProbeTrace trace) {
   std::vector<glm::vec4> packed;
   for (const ProbeRay& r : rays) {
     packed.emplace_back(r.origin, r.t0);
@@ -32,6 +33,7 @@ ProbeResult FreePathProbe::run(const std::vector<ProbeRay>& rays, int samples, i
   glUniform1i(0, samples);
   glUniform1i(1, static_cast<int>(rays.size()));
   glUniform1i(2, seed);
+  glUniform1i(3, static_cast<int>(trace));
   glFinish();
   const auto start = std::chrono::steady_clock::now();
   glDispatchCompute(static_cast<GLuint>((samples + 63) / 64), 1, 1);

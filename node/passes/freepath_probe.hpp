@@ -16,6 +16,9 @@ struct ProbeRay {
   float t0 = 0.0f, t1 = 0.0f;             // the segment traced
 };
 
+// What each sample traces.
+enum class ProbeTrace { kDistance = 1, kTransmittance = 2, kBoth = 3 };
+
 struct ProbeResult {
   std::vector<float> distance;       // per sample: first real collision, −1 where none
   std::vector<float> transmittance;  // per sample: the ratio-tracking estimate
@@ -27,8 +30,11 @@ class FreePathProbe {
  public:
   // Needs a current GL context.
   FreePathProbe(const VolumeSettings& settings, const VolumeData& data);
-  // `samples` samples; sample i traces rays[i mod rays.size()] with its own random stream.
-  [[nodiscard]] ProbeResult run(const std::vector<ProbeRay>& rays, int samples, int seed = 1);
+  // `samples` samples; sample i traces rays[i mod rays.size()] with its own random stream (what
+  // `trace` leaves out reads 0).
+  [[nodiscard]] ProbeResult run(const std::vector<ProbeRay>& rays, int samples, int seed = 1,
+                                ProbeTrace trace = ProbeTrace::kBoth);
+  [[nodiscard]] const GpuVolume& volume() const { return volume_; }
 
  private:
   GpuVolume volume_;

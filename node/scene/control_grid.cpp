@@ -176,4 +176,43 @@ ControlGrid chooseControl(const DenseVolume& volume, double opticalPerVoxel, int
   return best;
 }
 
+double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid,
+                           double stepVoxels) {
+  const std::vector<ModelChord> set = modelChords(volume, 256);
+  if (set.empty()) return 0.0;
+  MajorantGrid cellsOnly;  // for cellOf
+  cellsOnly.cellVoxels = grid.cellVoxels;
+  cellsOnly.cells = grid.cells;
+  double cost = 0.0;
+  for (const ModelChord& ch : set) {
+    glm::ivec3 last(-1);
+    for (float t = 0.5f * kStep; t < ch.length; t += kStep) {
+      const glm::ivec3 cell = cellsOnly.cellOf(ch.origin + t * ch.direction);
+      const std::size_t at =
+          (static_cast<std::size_t>(cell.z) * grid.cells.y + cell.y) * grid.cells.x + cell.x;
+      if (cell != last) cost += kDdaStepCost, last = cell;
+      if (grid.residual[at] > 0.0f) cost += 2.0 * kStep / stepVoxels;
+    }
+  }
+  return cost / static_cast<double>(set.size());
+}
+
+ControlGrid chooseRaymarchControl(const DenseVolume& volume, double stepVoxels, int cellVoxels) {
+  std::vector<int> cells;
+  if (cellVoxels > 0) {
+    cells.push_back(cellVoxels);
+  } else {
+    const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
+    for (int s = 1; s <= 64 && s <= largest; s *= 2) cells.push_back(s);
+  }
+  ControlGrid best;
+  double bestCost = 1e300;
+  for (int cell : cells) {
+    ControlGrid g = fromMajorants(buildMajorantGrid(volume, cell), false, 1.0f, 0.0);
+    const double cost = cells.size() > 1 ? raymarchControlCost(volume, g, stepVoxels) : 0.0;
+    if (cost <= bestCost * (1.0 + 1e-9)) bestCost = std::min(cost, bestCost), best = std::move(g);
+  }
+  return best;
+}
+
 }  // namespace cl

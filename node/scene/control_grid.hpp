@@ -59,4 +59,15 @@ struct TransmittanceCost {
                                         MajorantRunMode mode = MajorantRunMode::kAuto,
                                         float rate = 0.0f);
 
+// Unbiased raymarching's control grid (shaders/common/freepath.glsl, VOLUME_TRANSMITTANCE 3): it
+// reads σ on a jittered lattice of `stepVoxels` only in cells where σ is not constant (residual
+// bound > 0), twice (two independent estimates of τ). The estimate's variance is the lattice
+// quadrature's, the same at every cell size, so the cell (1 … 64 voxels, or `cellVoxels` if > 0)
+// is the one of lowest modelled cost along the model's whole chords: 2 × the lattice points in
+// non-constant cells + DDA steps at kDdaStepCost; ties go to the larger cell. Plain cells only.
+[[nodiscard]] ControlGrid chooseRaymarchControl(const DenseVolume& volume, double stepVoxels,
+                                                int cellVoxels = 0);
+[[nodiscard]] double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid,
+                                         double stepVoxels);
+
 }  // namespace cl

@@ -40,7 +40,7 @@ MajorantGrid buildMajorantGrid(const DenseVolume& volume, int cellVoxels) {
             }
         const std::size_t at = (static_cast<std::size_t>(k) * g.cells.y + j) * g.cells.x + i;
         g.max[at] = m;
-        g.min[at] = std::max(0.0f, n * (1.0f - 0x1p-20f));
+        g.min[at] = n;
       }
   return g;
 }

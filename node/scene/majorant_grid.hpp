@@ -17,8 +17,8 @@ struct MajorantGrid {
   int cellVoxels = 1;      // s: voxels per cell along each axis
   glm::ivec3 cells{0};     // cells along x, y, z
   std::vector<float> max;  // x fastest
-  // Lower bounds, x fastest: the footprint's minimum less a relative 2⁻²⁰, so that a filtered
-  // fetch's rounding cannot fall below it.
+  // Lower bounds, x fastest: the footprint's minimum (equal to `max` where the density is
+  // constant over the footprint).
   std::vector<float> min;
 
   [[nodiscard]] float at(int i, int j, int k) const {

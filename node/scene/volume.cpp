@@ -250,6 +250,28 @@ void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxel
   file.close();
 }
 
+void writeDenseVdb(const DenseVolume& volume, const std::string& path, const std::string& gridName) {
+  initialiseOpenVdb();
+  openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
+  grid->setName(gridName);
+  grid->setGridClass(openvdb::GRID_FOG_VOLUME);
+  // Index (0, 0, 0) at the world origin, as the procedurals: the block's origin must lie on a
+  // multiple of the voxel size from it.
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(volume.voxelSize));
+  const glm::ivec3 shift(glm::round(volume.origin / volume.voxelSize));
+  auto accessor = grid->getAccessor();
+  for (int k = 0; k < volume.size.z; ++k)
+    for (int j = 0; j < volume.size.y; ++j)
+      for (int i = 0; i < volume.size.x; ++i) {
+        const float v = volume.at(i, j, k);
+        const glm::ivec3 c = shift + volume.first + glm::ivec3(i, j, k);
+        if (v != 0.0f) accessor.setValue(openvdb::Coord(c.x, c.y, c.z), v);
+      }
+  openvdb::io::File file(path);
+  file.write({grid});
+  file.close();
+}
+
 DenseVolume readVdbBlock(const std::string& path, const std::string& gridName, const Bounds& clip,
                          int ghost) {
   initialiseOpenVdb();

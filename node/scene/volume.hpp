@@ -51,6 +51,10 @@ enum class ProceduralVolume { kHomogeneousBox, kLinearRamp, kThinShell, kCloud }
 void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxelSize, float density,
                         const std::string& path, const std::string& gridName);
 
+// Writes a dense block as an OpenVDB file with one float grid `gridName` (zeros left inactive),
+// voxel (i, j, k) of the block at index first + (i, j, k) (bench/freepath's media).
+void writeDenseVdb(const DenseVolume& volume, const std::string& path, const std::string& gridName);
+
 // Reads the dense block covering `clip` (world space) plus `ghost` voxels each side from the
 // float grid `gridName` of an OpenVDB file, without reading the grid's other voxels into a
 // dense array. InputError for a missing or unreadable file, a missing grid, a grid that is not

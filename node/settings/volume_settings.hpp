@@ -16,9 +16,10 @@ enum class FreePathSampler { kRaymarch = 1, kWoodcock = 2, kMajorantGrid = 3 };
 // cost model, or forced.
 enum class MajorantRunMode { kAuto, kOn, kOff };
 // The transmittance estimator of the woodcock and majorant-grid samplers (raymarch sums its
-// quadrature): ratio tracking against the sampler's majorant(s), or residual ratio tracking
-// against a control grid (node/scene/control_grid.hpp).
-enum class TransmittanceEstimator { kRatio = 1, kResidual = 2 };
+// quadrature): ratio tracking against the sampler's majorant(s), residual ratio tracking against
+// a control grid (node/scene/control_grid.hpp), or unbiased raymarching on the control grid
+// (shaders/common/freepath.glsl).
+enum class TransmittanceEstimator { kRatio = 1, kResidual = 2, kUnbiasedRaymarch = 3 };
 
 inline constexpr EnumTable<VolumeSource, 6> kVolumeSources{"volume type",
                                                            {{{VolumeSource::kNone, "none"},
@@ -38,9 +39,11 @@ inline constexpr EnumTable<MajorantRunMode, 3> kMajorantRunModes{
       {MajorantRunMode::kOn, "on"},
       {MajorantRunMode::kOff, "off"}}}};
 
-inline constexpr EnumTable<TransmittanceEstimator, 2> kTransmittanceEstimators{
+inline constexpr EnumTable<TransmittanceEstimator, 3> kTransmittanceEstimators{
     "transmittance estimator",
-    {{{TransmittanceEstimator::kRatio, "ratio"}, {TransmittanceEstimator::kResidual, "residual"}}}};
+    {{{TransmittanceEstimator::kRatio, "ratio"},
+      {TransmittanceEstimator::kResidual, "residual"},
+      {TransmittanceEstimator::kUnbiasedRaymarch, "unbiased-raymarch"}}}};
 
 struct VolumeSettings {
   VolumeSource source = VolumeSource::kNone;  // volume.type

@@ -15,10 +15,15 @@
 // Transmittance by VOLUME_TRANSMITTANCE: 1 ratio tracking against the sampler's majorants
 // (raymarch: exp of the sum); 2 residual ratio tracking on the control grid
 // (node/scene/control_grid.hpp): exp(−∫σ_c) exactly along a DDA over the control cells, times
-// ratio tracking of σ − σ_c at the rate k·r of each cell's residual bound r.
+// ratio tracking of σ − σ_c at the rate k·r of each cell's residual bound r; 3 unbiased
+// raymarching on the control grid (after Kettunen et al. 2021): X = a jittered lattice quadrature
+// of σ (step vol.emission.w), looked up only in control cells where σ is not constant — an
+// unbiased estimate of τ — and exp(−τ) by the power series about a pivot X₀:
+// exp(−X₀)·Σ_k Π_{j≤k} (X₀ − X_j)/j over independent estimates X_j, the first term always taken
+// and later ones by Russian roulette.
 const float kNoCollision = 1e30;
 
-#if VOLUME_SAMPLER == 3 || VOLUME_TRANSMITTANCE == 2
+#if VOLUME_SAMPLER == 3 || VOLUME_TRANSMITTANCE >= 2
 struct Dda {
   ivec3 cell;
   ivec3 stepDir;
@@ -99,7 +104,7 @@ Span majorantSpan(Dda g, float t) {
 }
 #endif
 
-#if VOLUME_TRANSMITTANCE == 2
+#if VOLUME_TRANSMITTANCE >= 2
 Dda controlDda(vec3 o, vec3 d, float t) {
   return ddaStart(o, d, t, vol.control.x, vol.controlCells.xyz);
 }
@@ -177,6 +182,43 @@ bool rouletteTransmittance(inout float T, inout Rng rng) {
   return true;
 }
 
+#if VOLUME_TRANSMITTANCE == 3
+// Two independent unbiased estimates of the optical depth of (t0, t1), one DDA walk over the
+// control cells: on the lattice t0 + (i + u)·h of each jitter u, σ times h (a sum over a lattice
+// with a uniform jitter is an unbiased estimate of an integral), σ read only in cells where it is
+// not constant — in the others it is the cell's control, exactly.
+vec2 opticalDepths(vec3 o, vec3 d, float t0, float t1, vec2 u) {
+  float h = vol.emission.w;
+  Dda g = controlDda(o, d, t0);
+  ++nDda;
+  Span span = controlSpan(g, t0);
+  vec2 X = vec2(0.0);
+  vec2 k = vec2(0.0);  // the next lattice point of each estimate
+  for (;;) {
+    float tExit = min(span.tEnd, t1);
+    if (span.m > 0.0) {
+      // Both lattices' points in the span in order, one look-up each.
+      vec2 s = t0 + (k + u) * h;
+      for (float next = min(s.x, s.y); next < tExit; next = min(s.x, s.y)) {
+        float sigma = extinctionAt(o + next * d);
+        bvec2 first = bvec2(s.x <= s.y, s.x > s.y);
+        X += vec2(first) * sigma;
+        k += vec2(first);
+        s = t0 + (k + u) * h;
+      }
+    } else {
+      // σ is the control all over the span: its points counted, not looked up (a point on the
+      // span's end reads the same value on either side of it).
+      vec2 end = max(k, ceil((tExit - t0) / h - u));
+      X += (end - k) * span.lo;
+      k = end;
+    }
+    if (tExit >= t1 || !ddaNext(g, span, o, d, tExit)) return X * h;
+    span = controlSpan(g, tExit);
+  }
+}
+#endif
+
 // An unbiased estimate of the transmittance of (t0, t1) along o + t·d.
 float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   if (t1 <= t0) return 1.0;
@@ -187,6 +229,19 @@ float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     tau += extinctionAt(o + (t + jitter * len) * d) * len;
   }
   return exp(-tau);
+#elif VOLUME_TRANSMITTANCE == 3
+  vec2 X = opticalDepths(o, d, t0, t1, vec2(next(rng), next(rng)));
+  float term = X.x - X.y, sum = 1.0 + term;  // order 1, always taken
+  for (int j = 2; j < 64; ++j) {
+    // Order j with probability q = min(1, |term|), its term divided by q: unbiased, and the
+    // expected number of further orders is below Σ |term| (small where the estimates agree).
+    float q = min(1.0, abs(term));
+    if (q <= 0.0 || next(rng) >= q) break;
+    float Xj = opticalDepths(o, d, t0, t1, vec2(next(rng), 0.5)).x;
+    term *= (X.x - Xj) / (float(j) * q);
+    sum += term;
+  }
+  return exp(-X.x) * sum;
 #elif VOLUME_TRANSMITTANCE == 2
   Dda g = controlDda(o, d, t0);
   ++nDda;

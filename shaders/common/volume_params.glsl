@@ -29,7 +29,7 @@ vol;
 
 layout(binding = 6) uniform sampler3D densityTex;   // trilinear
 layout(binding = 7) uniform sampler3D majorantTex;  // per cell: majorant, reach, lower bound
-#if VOLUME_TRANSMITTANCE == 2
+#if VOLUME_TRANSMITTANCE >= 2
 layout(binding = 10) uniform sampler3D controlTex;  // per cell: control, residual bound, reach
 #endif
 
@@ -67,7 +67,7 @@ vec3 cellMajorant(ivec3 cell) {
   return vec3(vol.boxLo.w * m.r, MAJORANT_RUNS != 0 ? m.g : 1.0, vol.boxLo.w * m.b);
 }
 
-#if VOLUME_TRANSMITTANCE == 2
+#if VOLUME_TRANSMITTANCE >= 2
 // A control cell's σ_t control, σ_t residual bound and run reach (node/scene/control_grid.hpp).
 vec3 cellControl(ivec3 cell) {
   vec3 c = texelFetch(controlTex, cell, 0).rgb;

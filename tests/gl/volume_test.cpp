@@ -25,9 +25,10 @@ struct Medium {
   VolumeData data;
 };
 
-// The unbiased estimators of transmittance: ratio tracking against each sampler's majorants, and
+// The unbiased estimators of transmittance: ratio tracking against each sampler's majorants,
 // residual ratio tracking on a control grid of `cell`-voxel cells, plain or with runs (the rate
-// and, where the cell is 0, the cell from the cost model).
+// and, where the cell is 0, the cell from the cost model), and unbiased raymarching on a control
+// grid.
 struct Estimator {
   FreePathSampler sampler;
   TransmittanceEstimator transmittance;
@@ -37,7 +38,7 @@ struct Estimator {
   [[nodiscard]] std::string name() const {
     std::string n = kFreePathSamplers.name(sampler) + ", " +
                     kTransmittanceEstimators.name(transmittance);
-    if (transmittance == TransmittanceEstimator::kResidual)
+    if (transmittance != TransmittanceEstimator::kRatio)
       n += " (control cell " + std::to_string(controlCell) +
            (runs == MajorantRunMode::kOn ? ", runs)" : ")");
     return n;
@@ -49,7 +50,10 @@ const std::vector<Estimator> kEstimators = {
     {FreePathSampler::kWoodcock, TransmittanceEstimator::kResidual, 1},
     {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 4},
     {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 2, MajorantRunMode::kOn},
-    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 0, MajorantRunMode::kAuto}};
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 0, MajorantRunMode::kAuto},
+    {FreePathSampler::kWoodcock, TransmittanceEstimator::kUnbiasedRaymarch, 1},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kUnbiasedRaymarch, 4},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kUnbiasedRaymarch, 0}};
 
 // A procedural medium over [0, 2]³ (voxel 1/8: the box's faces on voxel centres, so the density
 // is exactly the closed form's inside it).
@@ -130,8 +134,12 @@ double freePathChiSquare(const std::vector<float>& distances, double L,
   return chiSquareTail(chi2, cells - 1);
 }
 
-// The delta-tracking estimate of transmittance (the fraction that escapes) and the ratio-tracking
-// one, each against the closed form within 3 standard errors.
+// The delta-tracking estimate of transmittance (the fraction that escapes) and the transmittance
+// estimator's, each against the closed form within 3 standard errors — and a floor for float
+// arithmetic: where the estimator is nearly deterministic (unbiased raymarching of a field that
+// its lattice integrates almost exactly: standard errors of 10⁻⁹), its float32 sums of a few
+// hundred terms (2⁻²⁴ relative each) and exp set the error: measured 4·10⁻⁷ relative at most, the
+// floor 10⁻⁶.
 void expectTransmittance(const char* what, const ProbeResult& r, double expected) {
   std::vector<double> escaped, ratio;
   for (std::size_t i = 0; i < r.distance.size(); ++i) {
@@ -139,11 +147,12 @@ void expectTransmittance(const char* what, const ProbeResult& r, double expected
     ratio.push_back(r.transmittance[i]);
   }
   const Estimate a = meanOf(escaped), b = meanOf(ratio);
-  std::printf("%s: T = %.6f; escaped %.6f ± %.6f (%+.2f σ), ratio tracking %.6f ± %.6f (%+.2f σ)\n",
+  const double floor = 1e-6 * expected;
+  std::printf("%s: T = %.6f; escaped %.6f ± %.6f (%+.2f σ), estimator %.7f ± %.7f (%+.2f σ, %+.1e)\n",
               what, expected, a.mean, a.standardError, (a.mean - expected) / a.standardError,
-              b.mean, b.standardError, (b.mean - expected) / b.standardError);
+              b.mean, b.standardError, (b.mean - expected) / b.standardError, b.mean - expected);
   EXPECT_LT(std::abs(a.mean - expected), 3.0 * a.standardError) << what;
-  EXPECT_LT(std::abs(b.mean - expected), 3.0 * b.standardError) << what;
+  EXPECT_LT(std::abs(b.mean - expected), 3.0 * b.standardError + floor) << what;
 }
 
 constexpr int kSamples = 1 << 18;

@@ -248,6 +248,21 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
   EXPECT_EQ(
       parseConfig("[volume]\ntype = \"box\"\nmajorant_runs = \"off\"\n", "v.toml").volume.runs,
       MajorantRunMode::kOff);
+  EXPECT_EQ(c.volume.transmittance, TransmittanceEstimator::kUnbiasedRaymarch);  // the default
+  const Config t = parseConfig(
+      "[volume]\ntype = \"box\"\ntransmittance = \"residual\"\ncontrol_cell = 2\n"
+      "residual_rate = 4\n",
+      "v.toml");
+  EXPECT_EQ(t.volume.transmittance, TransmittanceEstimator::kResidual);
+  EXPECT_EQ(t.volume.controlCellVoxels, 2);
+  EXPECT_FLOAT_EQ(t.volume.residualRate, 4.0f);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ntransmittance = \"exact\"\n")
+                .find("volume.transmittance: 'exact' is not one of"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ncontrol_cell = 300\n").find("volume.control_cell"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nresidual_rate = -1\n").find("volume.residual_rate"),
+            std::string::npos);
   const Config f =
       parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n", "/data/scenes/v.toml");
   EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config
