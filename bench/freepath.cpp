@@ -351,15 +351,18 @@ void distances(const Medium& base, std::ofstream& csv) {
     }
 }
 
-// The medium's multiple-scattering image (sun from above and behind, sky, 16 bounces), 64×48,
-// at 16 paths per pixel, four seeds: per pixel the variance of one image's luminance across the
-// seeds, its mean over the pixels; the volume pass's time and look-ups + DDA steps per pixel.
+// The medium's multiple-scattering image (sun from above and behind, the sky behind, 16
+// bounces), 64×48, at 16 paths per pixel, four seeds: per pixel the variance across the seeds of
+// one image's composed luminance (L + T·sky: the camera's transmittance shows in it) and of its
+// transmittance alone, their means over the pixels; the volume pass's time and look-ups + DDA
+// steps per pixel.
 struct ImageRow {
   std::string sampler;
-  double variance = 0.0, ms = 0.0, work = 0.0;
+  double variance = 0.0, varianceT = 0.0, ms = 0.0, work = 0.0;
 };
 
-ImageRow image(const Medium& base, const std::string& sampler, const std::string& estimator) {
+ImageRow image(const Medium& base, const std::string& sampler, const std::string& camera,
+               const std::string& shadow) {
   const std::string text = R"(
     [image]
     width = 64
@@ -384,15 +387,15 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
     bounces = 16
   )";
   constexpr int kSeeds = 4;
-  std::vector<std::vector<double>> lum(kSeeds);
+  std::vector<std::vector<double>> lum(kSeeds), trans(kSeeds);
   ImageRow row;
-  row.sampler = sampler + ", " + estimator;
+  row.sampler = sampler + ", " + camera + " / " + shadow;
   for (int seed = 0; seed < kSeeds; ++seed) {
-    const Config config =
-        parseConfig(text, "freepath.toml",
-                    {"volume.sampler=\"" + sampler + "\"", "volume.transmittance=\"" + estimator +
-                                                               "\"",
-                     "volume.seed=" + std::to_string(seed + 1)});
+    const Config config = parseConfig(text, "freepath.toml",
+                                      {"volume.sampler=\"" + sampler + "\"",
+                                       "volume.transmittance=\"" + camera + "\"",
+                                       "volume.shadow_transmittance=\"" + shadow + "\"",
+                                       "volume.seed=" + std::to_string(seed + 1)});
     Scene scene = buildScene(config);
     const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
     Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
@@ -402,20 +405,28 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
       if (p.name == "volume") row.ms += p.milliseconds / kSeeds;
     const double pixels = static_cast<double>(config.image.width) * config.image.height;
     row.work += static_cast<double>(r.volume.lookups + r.volume.ddaSteps) / pixels / kSeeds;
-    const int cr = r.image.channelIndex("volume.R"), cg = r.image.channelIndex("volume.G"),
-              cb = r.image.channelIndex("volume.B");
+    const int cr = r.image.channelIndex("R"), cg = r.image.channelIndex("G"),
+              cb = r.image.channelIndex("B"), ct = r.image.channelIndex("volume.T");
     for (int y = 0; y < r.image.height(); ++y)
-      for (int x = 0; x < r.image.width(); ++x)
+      for (int x = 0; x < r.image.width(); ++x) {
         lum[seed].push_back(0.2126 * r.image.at(x, y, cr) + 0.7152 * r.image.at(x, y, cg) +
                             0.0722 * r.image.at(x, y, cb));
+        trans[seed].push_back(r.image.at(x, y, ct));
+      }
   }
-  const std::size_t n = lum[0].size();
-  for (std::size_t i = 0; i < n; ++i) {
-    double mean = 0.0, ss = 0.0;
-    for (int s = 0; s < kSeeds; ++s) mean += lum[s][i] / kSeeds;
-    for (int s = 0; s < kSeeds; ++s) ss += (lum[s][i] - mean) * (lum[s][i] - mean);
-    row.variance += ss / (kSeeds - 1) / static_cast<double>(n);
-  }
+  auto meanVariance = [&](const std::vector<std::vector<double>>& v) {
+    double total = 0.0;
+    const std::size_t n = v[0].size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double mean = 0.0, ss = 0.0;
+      for (int s = 0; s < kSeeds; ++s) mean += v[s][i] / kSeeds;
+      for (int s = 0; s < kSeeds; ++s) ss += (v[s][i] - mean) * (v[s][i] - mean);
+      total += ss / (kSeeds - 1) / static_cast<double>(n);
+    }
+    return total;
+  };
+  row.variance = meanVariance(lum);
+  row.varianceT = meanVariance(trans);
   return row;
 }
 
@@ -458,26 +469,29 @@ int main(int argc, char** argv) {
 
   std::printf(
       "\n### (c) Multiple-scattering image (64×48, 16 paths per pixel, 4 seeds)\n\n"
-      "| medium | sampler, transmittance | pixel variance | volume pass ms | look-ups + DDA / "
-      "pixel | efficiency ÷ woodcock, ratio (time) | (work) |\n|---|---|---|---|---|---|---|\n");
+      "| medium | sampler, camera / shadow transmittance | pixel variance | of T | volume pass ms | "
+      "look-ups + DDA / pixel | efficiency ÷ woodcock, ratio / ratio (time) | (work) |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   std::ofstream icsv(out / "freepath_image.csv");
-  icsv << "medium,sampler,variance,ms,work_per_pixel,efficiency_time,efficiency_work\n";
+  icsv << "medium,sampler,variance,variance_t,ms,work_per_pixel,efficiency_time,efficiency_work\n";
+  struct Case {
+    const char *sampler, *camera, *shadow;
+  };
   for (const Medium& m : media) {
     ImageRow base;
-    for (const auto& [sampler, estimator] :
-         std::vector<std::pair<std::string, std::string>>{{"woodcock", "ratio"},
-                                                          {"woodcock", "residual"},
-                                                          {"majorant-grid", "ratio"},
-                                                          {"majorant-grid", "residual"},
-                                                          {"majorant-grid", "unbiased-raymarch"}}) {
-      const ImageRow r = image(m, sampler, estimator);
-      if (sampler == "woodcock" && estimator == "ratio") base = r;
+    for (const Case& c : {Case{"woodcock", "ratio", "ratio"},
+                          Case{"majorant-grid", "ratio", "ratio"},
+                          Case{"majorant-grid", "unbiased-raymarch", "ratio"},
+                          Case{"majorant-grid", "unbiased-raymarch", "unbiased-raymarch"},
+                          Case{"majorant-grid", "residual", "residual"}}) {
+      const ImageRow r = image(m, c.sampler, c.camera, c.shadow);
+      if (base.ms == 0.0) base = r;
       const double et = 1.0 / (r.variance * r.ms), ew = 1.0 / (r.variance * r.work);
-      std::printf("| %s | %s | %.3g | %.1f | %.0f | %.2f× | %.2f× |\n", m.name.c_str(),
-                  r.sampler.c_str(), r.variance, r.ms, r.work,
+      std::printf("| %s | %s | %.3g | %.3g | %.1f | %.0f | %.2f× | %.2f× |\n", m.name.c_str(),
+                  r.sampler.c_str(), r.variance, r.varianceT, r.ms, r.work,
                   et * base.variance * base.ms, ew * base.variance * base.work);
-      icsv << "\"" << m.name << "\",\"" << r.sampler << "\"," << r.variance << "," << r.ms << ","
-           << r.work << "," << et << "," << ew << "\n";
+      icsv << "\"" << m.name << "\",\"" << r.sampler << "\"," << r.variance << "," << r.varianceT
+           << "," << r.ms << "," << r.work << "," << et << "," << ew << "\n";
     }
   }
   std::filesystem::remove_all(files);

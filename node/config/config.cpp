@@ -239,6 +239,8 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
       r.integer("volume.majorant_cell", v.cellVoxels, VolumeSettings::kCellVoxelsRange));
   v.runs = r.choice("volume.majorant_runs", v.runs, kMajorantRunModes);
   v.transmittance = r.choice("volume.transmittance", v.transmittance, kTransmittanceEstimators);
+  v.shadowTransmittance =
+      r.choice("volume.shadow_transmittance", v.shadowTransmittance, kTransmittanceEstimators);
   v.controlCellVoxels = static_cast<int>(
       r.integer("volume.control_cell", v.controlCellVoxels, VolumeSettings::kCellVoxelsRange));
   v.residualRate = static_cast<float>(

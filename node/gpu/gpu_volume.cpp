@@ -72,12 +72,24 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 + data.brick : 0);
   b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
   b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, lightDepth_);
-  if (residual()) {
-    const ControlGrid control =
-        settings.transmittance == TransmittanceEstimator::kUnbiasedRaymarch
-            ? chooseRaymarchControl(v, b.emission.w / v.voxelSize, settings.controlCellVoxels)
-            : chooseControl(v, opticalPerVoxel, settings.controlCellVoxels, settings.runs,
-                            settings.residualRate);
+  if (controlGrid()) {
+    // One control grid for both estimators: unbiased raymarching's where either uses it (plain
+    // cells; residual ratio tracking then gets the model's rate at that cell), else residual
+    // ratio tracking's.
+    const auto uses = [&](TransmittanceEstimator e) {
+      return settings.transmittance == e || settings.shadowTransmittance == e;
+    };
+    ControlGrid control;
+    if (uses(TransmittanceEstimator::kUnbiasedRaymarch)) {
+      control = chooseRaymarchControl(v, b.emission.w / v.voxelSize, settings.controlCellVoxels);
+      if (uses(TransmittanceEstimator::kResidual))
+        control.rate = chooseControl(v, opticalPerVoxel, control.cellVoxels, MajorantRunMode::kOff,
+                                     settings.residualRate)
+                           .rate;
+    } else {
+      control = chooseControl(v, opticalPerVoxel, settings.controlCellVoxels, settings.runs,
+                              settings.residualRate);
+    }
     controlCellVoxels_ = control.cellVoxels;
     controlRuns_ = control.runs;
     b.controlCells = glm::ivec4(control.cells, 0);
@@ -111,16 +123,18 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   gl::checkGl("uploading the volume");
 }
 
-bool GpuVolume::residual() const {
+bool GpuVolume::controlGrid() const {
   return settings_.sampler != FreePathSampler::kRaymarch &&
-         settings_.transmittance != TransmittanceEstimator::kRatio;
+         (settings_.transmittance != TransmittanceEstimator::kRatio ||
+          settings_.shadowTransmittance != TransmittanceEstimator::kRatio);
 }
 
 gl::Defines GpuVolume::defines() const {
   return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
           {"MAJORANT_RUNS", runs_ ? "1" : "0"},
-          {"VOLUME_TRANSMITTANCE",
-           std::to_string(residual() ? static_cast<int>(settings_.transmittance) : 1)},
+          {"CAMERA_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.transmittance))},
+          {"SHADOW_TRANSMITTANCE",
+           std::to_string(static_cast<int>(settings_.shadowTransmittance))},
           {"CONTROL_RUNS", controlRuns_ ? "1" : "0"}};
 }
 

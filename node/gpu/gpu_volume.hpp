@@ -40,12 +40,12 @@ class GpuVolume {
   [[nodiscard]] int cellVoxels() const { return cellVoxels_; }
   // Whether the DDA walks runs of cells (MajorantChoice).
   [[nodiscard]] bool runs() const { return runs_; }
-  // The control grid's choice where residual ratio tracking is on (cellVoxels 0 where it is not).
+  // The control grid's choice where an estimator on it is on (cellVoxels 0 where none is).
   [[nodiscard]] int controlCellVoxels() const { return controlCellVoxels_; }
   [[nodiscard]] bool controlRuns() const { return controlRuns_; }
   [[nodiscard]] float residualRate() const { return block_.control.y; }
-  // The programs' defines for this volume: VOLUME_SAMPLER, MAJORANT_RUNS, VOLUME_TRANSMITTANCE
-  // (1 ratio, 2 residual, 3 unbiased raymarch) and CONTROL_RUNS.
+  // The programs' defines for this volume: VOLUME_SAMPLER, MAJORANT_RUNS, CAMERA_TRANSMITTANCE
+  // and SHADOW_TRANSMITTANCE (1 ratio, 2 residual, 3 unbiased raymarch) and CONTROL_RUNS.
   [[nodiscard]] gl::Defines defines() const;
   [[nodiscard]] const glm::mat4& mapToWorld() const { return mapToWorld_; }
   // The light map's extent along the light (world units).
@@ -54,7 +54,7 @@ class GpuVolume {
   [[nodiscard]] const VolumeSettings& settings() const { return settings_; }
 
  private:
-  [[nodiscard]] bool residual() const;  // a control grid's estimator on
+  [[nodiscard]] bool controlGrid() const;  // an estimator on the control grid is on
 
   VolumeSettings settings_;
   VolumeBlock block_;

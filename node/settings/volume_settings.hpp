@@ -70,7 +70,9 @@ struct VolumeSettings {
   int cellVoxels = 0;  // majorant cell edge in voxels; 0: chosen by the cost model
   static constexpr Range kCellVoxelsRange{0, 256};
   MajorantRunMode runs = MajorantRunMode::kAuto;  // volume.majorant_runs (both grids)
-  TransmittanceEstimator transmittance = TransmittanceEstimator::kResidual;
+  // volume.transmittance (camera rays), volume.shadow_transmittance (next-event estimation)
+  TransmittanceEstimator transmittance = TransmittanceEstimator::kUnbiasedRaymarch;
+  TransmittanceEstimator shadowTransmittance = TransmittanceEstimator::kRatio;
   int controlCellVoxels = 0;  // control cell edge in voxels (volume.control_cell); 0: cost model
   float residualRate = 0.0f;  // residual samples per unit bound (volume.residual_rate); 0: model
   static constexpr Range kResidualRateRange{0, 256};

@@ -12,18 +12,18 @@
 //    restarting where the ray leaves it. A tentative collision whose uniform u·σ̄_cell falls below
 //    the cell's lower bound of σ is real without a look-up (decomposition tracking, Kutz et al.
 //    2017, with the bound as the control: the same outcome as the look-up would give).
-// Transmittance by VOLUME_TRANSMITTANCE: 1 ratio tracking against the sampler's majorants
-// (raymarch: exp of the sum); 2 residual ratio tracking on the control grid
+// Transmittance by CAMERA_TRANSMITTANCE (camera rays) and SHADOW_TRANSMITTANCE (next-event
+// estimation), each: 1 ratio tracking against the sampler's majorants; 2 residual ratio tracking on the control grid
 // (node/scene/control_grid.hpp): exp(−∫σ_c) exactly along a DDA over the control cells, times
 // ratio tracking of σ − σ_c at the rate k·r of each cell's residual bound r; 3 unbiased
 // raymarching on the control grid (after Kettunen et al. 2021): X = a jittered lattice quadrature
 // of σ (step vol.emission.w), looked up only in control cells where σ is not constant — an
 // unbiased estimate of τ — and exp(−τ) by the power series about a pivot X₀:
 // exp(−X₀)·Σ_k Π_{j≤k} (X₀ − X_j)/j over independent estimates X_j, the first term always taken
-// and later ones by Russian roulette.
+// and later ones by Russian roulette. The raymarch sampler sums its quadrature for both.
 const float kNoCollision = 1e30;
 
-#if VOLUME_SAMPLER == 3 || VOLUME_TRANSMITTANCE >= 2
+#if VOLUME_SAMPLER == 3 || CONTROL_GRID
 struct Dda {
   ivec3 cell;
   ivec3 stepDir;
@@ -104,7 +104,7 @@ Span majorantSpan(Dda g, float t) {
 }
 #endif
 
-#if VOLUME_TRANSMITTANCE >= 2
+#if CONTROL_GRID
 Dda controlDda(vec3 o, vec3 d, float t) {
   return ddaStart(o, d, t, vol.control.x, vol.controlCells.xyz);
 }
@@ -182,7 +182,7 @@ bool rouletteTransmittance(inout float T, inout Rng rng) {
   return true;
 }
 
-#if VOLUME_TRANSMITTANCE == 3
+#if CONTROL_GRID && (CAMERA_TRANSMITTANCE == 3 || SHADOW_TRANSMITTANCE == 3)
 // Two independent unbiased estimates of the optical depth of (t0, t1), one DDA walk over the
 // control cells: on the lattice t0 + (i + u)·h of each jitter u, σ times h (a sum over a lattice
 // with a uniform jitter is an unbiased estimate of an integral), σ read only in cells where it is
@@ -219,30 +219,58 @@ vec2 opticalDepths(vec3 o, vec3 d, float t0, float t1, vec2 u) {
 }
 #endif
 
-// An unbiased estimate of the transmittance of (t0, t1) along o + t·d.
-float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
-  if (t1 <= t0) return 1.0;
 #if VOLUME_SAMPLER == 1
+// The raymarch's transmittance: exp of the jittered sum (biased).
+float transmittanceRaymarch(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   float h = vol.emission.w, jitter = next(rng), tau = 0.0;
   for (float t = t0; t < t1; t += h) {
     float len = min(h, t1 - t);
     tau += extinctionAt(o + (t + jitter * len) * d) * len;
   }
   return exp(-tau);
-#elif VOLUME_TRANSMITTANCE == 3
-  vec2 X = opticalDepths(o, d, t0, t1, vec2(next(rng), next(rng)));
-  float term = X.x - X.y, sum = 1.0 + term;  // order 1, always taken
-  for (int j = 2; j < 64; ++j) {
-    // Order j with probability q = min(1, |term|), its term divided by q: unbiased, and the
-    // expected number of further orders is below Σ |term| (small where the estimates agree).
-    float q = min(1.0, abs(term));
-    if (q <= 0.0 || next(rng) >= q) break;
-    float Xj = opticalDepths(o, d, t0, t1, vec2(next(rng), 0.5)).x;
-    term *= (X.x - Xj) / (float(j) * q);
-    sum += term;
+}
+#endif
+
+#if VOLUME_SAMPLER != 1 && (CAMERA_TRANSMITTANCE == 1 || SHADOW_TRANSMITTANCE == 1)
+// Ratio tracking against the sampler's majorants.
+float transmittanceRatio(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+#if VOLUME_SAMPLER == 2
+  float mbar = vol.boxHi.w;
+  if (mbar <= 0.0) return 1.0;
+  float T = 1.0, t = t0;
+  for (;;) {
+    t -= log(1.0 - next(rng)) / mbar;
+    if (t >= t1) return T;
+    T *= 1.0 - extinctionAt(o + t * d) / mbar;
+    if (!rouletteTransmittance(T, rng)) return 0.0;
   }
-  return exp(-X.x) * sum;
-#elif VOLUME_TRANSMITTANCE == 2
+#elif VOLUME_SAMPLER == 3
+  Dda g = majorantDda(o, d, t0);
+  ++nDda;
+  Span span = majorantSpan(g, t0);
+  float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
+  for (;;) {
+    float tExit = min(span.tEnd, t1);
+    float segment = span.m * max(tExit - t, 0.0);
+    if (tau < segment) {
+      t += tau / span.m;
+      T *= 1.0 - extinctionAt(o + t * d) / span.m;
+      if (!rouletteTransmittance(T, rng)) return 0.0;
+      tau = -log(1.0 - next(rng));
+      continue;
+    }
+    tau -= segment;
+    t = max(t, tExit);
+    if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
+    span = majorantSpan(g, t);
+  }
+#endif
+}
+#endif
+
+#if CONTROL_GRID && (CAMERA_TRANSMITTANCE == 2 || SHADOW_TRANSMITTANCE == 2)
+// Residual ratio tracking on the control grid.
+float transmittanceResidual(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   Dda g = controlDda(o, d, t0);
   ++nDda;
   Span span = controlSpan(g, t0);
@@ -263,35 +291,51 @@ float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
     span = controlSpan(g, t);
   }
-#elif VOLUME_SAMPLER == 2
-  float mbar = vol.boxHi.w;
-  if (mbar <= 0.0) return 1.0;
-  float T = 1.0, t = t0;
-  for (;;) {
-    t -= log(1.0 - next(rng)) / mbar;
-    if (t >= t1) return T;
-    T *= 1.0 - extinctionAt(o + t * d) / mbar;
-    if (!rouletteTransmittance(T, rng)) return 0.0;
+}
+#endif
+
+#if CONTROL_GRID && (CAMERA_TRANSMITTANCE == 3 || SHADOW_TRANSMITTANCE == 3)
+// Unbiased raymarching on the control grid.
+float transmittanceUnbiased(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  vec2 X = opticalDepths(o, d, t0, t1, vec2(next(rng), next(rng)));
+  float term = X.x - X.y, sum = 1.0 + term;  // order 1, always taken
+  for (int j = 2; j < 64; ++j) {
+    // Order j with probability q = min(1, |term|), its term divided by q: unbiased, and the
+    // expected number of further orders is below Σ |term| (small where the estimates agree).
+    float q = min(1.0, abs(term));
+    if (q <= 0.0 || next(rng) >= q) break;
+    float Xj = opticalDepths(o, d, t0, t1, vec2(next(rng), 0.5)).x;
+    term *= (X.x - Xj) / (float(j) * q);
+    sum += term;
   }
+  return exp(-X.x) * sum;
+}
+#endif
+
+// Along a camera ray (CAMERA_TRANSMITTANCE).
+float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  if (t1 <= t0) return 1.0;
+#if VOLUME_SAMPLER == 1
+  return transmittanceRaymarch(o, d, t0, t1, rng);
+#elif CAMERA_TRANSMITTANCE == 1
+  return transmittanceRatio(o, d, t0, t1, rng);
+#elif CAMERA_TRANSMITTANCE == 2
+  return transmittanceResidual(o, d, t0, t1, rng);
 #else
-  Dda g = majorantDda(o, d, t0);
-  ++nDda;
-  Span span = majorantSpan(g, t0);
-  float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
-  for (;;) {
-    float tExit = min(span.tEnd, t1);
-    float segment = span.m * max(tExit - t, 0.0);
-    if (tau < segment) {
-      t += tau / span.m;
-      T *= 1.0 - extinctionAt(o + t * d) / span.m;
-      if (!rouletteTransmittance(T, rng)) return 0.0;
-      tau = -log(1.0 - next(rng));
-      continue;
-    }
-    tau -= segment;
-    t = max(t, tExit);
-    if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
-    span = majorantSpan(g, t);
-  }
+  return transmittanceUnbiased(o, d, t0, t1, rng);
+#endif
+}
+
+// Along a shadow ray of next-event estimation (SHADOW_TRANSMITTANCE).
+float shadowTransmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  if (t1 <= t0) return 1.0;
+#if VOLUME_SAMPLER == 1
+  return transmittanceRaymarch(o, d, t0, t1, rng);
+#elif SHADOW_TRANSMITTANCE == 1
+  return transmittanceRatio(o, d, t0, t1, rng);
+#elif SHADOW_TRANSMITTANCE == 2
+  return transmittanceResidual(o, d, t0, t1, rng);
+#else
+  return transmittanceUnbiased(o, d, t0, t1, rng);
 #endif
 }

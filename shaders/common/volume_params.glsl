@@ -5,9 +5,14 @@
 #ifndef MAJORANT_RUNS
 #define MAJORANT_RUNS 0
 #endif
-#ifndef VOLUME_TRANSMITTANCE
-#define VOLUME_TRANSMITTANCE 1
+#ifndef CAMERA_TRANSMITTANCE
+#define CAMERA_TRANSMITTANCE 1
 #endif
+#ifndef SHADOW_TRANSMITTANCE
+#define SHADOW_TRANSMITTANCE 1
+#endif
+// A control grid is bound where an estimator on it is on (and the sampler is not the raymarch).
+#define CONTROL_GRID (VOLUME_SAMPLER != 1 && (CAMERA_TRANSMITTANCE >= 2 || SHADOW_TRANSMITTANCE >= 2))
 #ifndef CONTROL_RUNS
 #define CONTROL_RUNS 0
 #endif
@@ -29,7 +34,7 @@ vol;
 
 layout(binding = 6) uniform sampler3D densityTex;   // trilinear
 layout(binding = 7) uniform sampler3D majorantTex;  // per cell: majorant, reach, lower bound
-#if VOLUME_TRANSMITTANCE >= 2
+#if CONTROL_GRID
 layout(binding = 10) uniform sampler3D controlTex;  // per cell: control, residual bound, reach
 #endif
 
@@ -67,7 +72,7 @@ vec3 cellMajorant(ivec3 cell) {
   return vec3(vol.boxLo.w * m.r, MAJORANT_RUNS != 0 ? m.g : 1.0, vol.boxLo.w * m.b);
 }
 
-#if VOLUME_TRANSMITTANCE >= 2
+#if CONTROL_GRID
 // A control cell's σ_t control, σ_t residual bound and run reach (node/scene/control_grid.hpp).
 vec3 cellControl(ivec3 cell) {
   vec3 c = texelFetch(controlTex, cell, 0).rgb;

@@ -2,11 +2,11 @@
 // Path tracing of the participating medium over a region or a rank's blocks: per pixel and
 // sample, a camera ray from the eye through the pixel centre, clipped to the traced box and to the
 // surface the G-buffer holds there; free paths by VOLUME_SAMPLER (common/freepath.glsl);
-// Henyey–Greenstein scattering; the sun by next-event estimation, its transmittance by ratio
-// tracking (and, in brick mode, the light map for the bricks nearer the sun) times the surfaces'
-// shadow map; the sky where a scattered path leaves the box; Russian roulette from the third
+// Henyey–Greenstein scattering; the sun by next-event estimation, its transmittance by
+// SHADOW_TRANSMITTANCE (and, in brick mode, the light map for the bricks nearer the sun) times the
+// surfaces' shadow map; the sky where a scattered path leaves the box; Russian roulette from the third
 // bounce. Brick mode stops after the first scattering event (single scattering, README).
-// Accumulates Σ L.rgb and Σ T (ratio-tracked transmittance of the camera segment) per pixel.
+// Accumulates Σ L.rgb and Σ T (the camera segment's transmittance, CAMERA_TRANSMITTANCE) per pixel.
 #include "common/frame.glsl"
 #include "common/volume_params.glsl"
 #include "common/random.glsl"
@@ -52,7 +52,7 @@ float surfaceShadow(vec3 x) {
 float sunTransmittance(vec3 x, inout Rng rng) {
   vec3 s = frame.sunDirection.xyz;
   vec2 seg = clipToBox(x, s, 0.0, kNoCollision);
-  float T = transmittance(x, s, seg.x, seg.y, rng);
+  float T = shadowTransmittance(x, s, seg.x, seg.y, rng);
   if (vol.cells.w > 0) {
     // The bricks between x and the sun: all bricks' optical depth up to x's depth along the
     // light, less this brick's own share (which ratio tracking has just covered exactly).

@@ -25,13 +25,23 @@ TEST(Shaders, AllProgramsBuild) {
       EXPECT_NO_THROW((void)gl::Program::compute(
           "lighting.comp", {{"AO_ENABLED", enabled}, {"AO_TRANSFER", std::to_string(transfer)}}))
           << "AO_TRANSFER " << transfer;
-  // The medium's programs for every sampler, with and without runs of majorant cells.
+  // The medium's programs for every sampler, with and without runs of majorant cells and of
+  // control cells, every camera and shadow transmittance estimator.
   for (const char* program : {"volume/volume.comp", "volume/light_map.comp", "volume/probe.comp"})
     for (int sampler = 1; sampler <= 3; ++sampler)
       for (const char* runs : {"0", "1"})
-        EXPECT_NO_THROW((void)gl::Program::compute(
-            program, {{"VOLUME_SAMPLER", std::to_string(sampler)}, {"MAJORANT_RUNS", runs}}))
-            << program << ", VOLUME_SAMPLER " << sampler << ", MAJORANT_RUNS " << runs;
+        for (int camera = 1; camera <= 3; ++camera)
+          for (int shadow = 1; shadow <= 3; ++shadow) {
+            const std::string c = std::to_string(camera), s = std::to_string(shadow);
+            EXPECT_NO_THROW((void)gl::Program::compute(
+                program, {{"VOLUME_SAMPLER", std::to_string(sampler)},
+                          {"MAJORANT_RUNS", runs},
+                          {"CONTROL_RUNS", runs},
+                          {"CAMERA_TRANSMITTANCE", c},
+                          {"SHADOW_TRANSMITTANCE", s}}))
+                << program << ", VOLUME_SAMPLER " << sampler << ", runs " << runs
+                << ", CAMERA_TRANSMITTANCE " << c << ", SHADOW_TRANSMITTANCE " << s;
+          }
 }
 
 TEST(Shaders, ErrorInIncludedFileNamesItsLine) {

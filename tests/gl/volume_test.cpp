@@ -356,6 +356,31 @@ TEST(VolumeImage, WoodcockAndMajorantGridGiveTheSameImage) {
   EXPECT_LT(b.volume.lookups, a.volume.lookups);
 }
 
+TEST(VolumeImage, EveryTransmittanceEstimatorGivesTheSameImage) {
+  // Against Woodcock with ratio tracking on both kinds of ray (thesis 3.1): the majorant grid
+  // with each estimator on camera rays and on shadow rays, each with its own seed.
+  const Config base = parseConfig(
+      kCloudScene, "cloud.toml",
+      {"volume.sampler=\"woodcock\"", "volume.transmittance=\"ratio\"",
+       "volume.shadow_transmittance=\"ratio\""});
+  const RegionResult a = testing::renderConfigResult(base);
+  int seed = 3;
+  for (const auto& [camera, shadow] : std::vector<std::pair<std::string, std::string>>{
+           {"unbiased-raymarch", "ratio"},
+           {"residual", "residual"},
+           {"unbiased-raymarch", "unbiased-raymarch"}}) {
+    const Config c = parseConfig(kCloudScene, "cloud.toml",
+                                 {"volume.sampler=\"majorant-grid\"",
+                                  "volume.transmittance=\"" + camera + "\"",
+                                  "volume.shadow_transmittance=\"" + shadow + "\"",
+                                  "volume.seed=" + std::to_string(seed++)});
+    const RegionResult b = testing::renderConfigResult(c);
+    const std::string what = "woodcock, ratio − majorant-grid, " + camera + " / " + shadow;
+    for (const char* channel : {"volume.R", "volume.T", "R"})
+      expectSameImage(a.image, b.image, channel, what.c_str());
+  }
+}
+
 TEST(VolumeImage, WhiteFurnaceConservesEnergy) {
   // Albedo 1, no sun, a sky of radiance 1 all round and the same behind: every camera ray sees 1,
   // scattered or not, with any number of bounces.
