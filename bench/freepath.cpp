@@ -114,7 +114,7 @@ Medium blobs() {
   });
 }
 
-// 40 smooth Gaussian blobs (σ 2–6 voxels, peaks 10–60) over nothing: max/mean above 100.
+// 24 smooth Gaussian blobs (σ 1.5–4.5 voxels, peaks 10–60) over nothing: max/mean above 100.
 Medium gaussians() {
   Lcg uniform{4242};
   struct Blob {
@@ -122,9 +122,9 @@ Medium gaussians() {
     float sigma, peak;
   };
   std::vector<Blob> set;
-  for (int b = 0; b < 40; ++b)
+  for (int b = 0; b < 24; ++b)
     set.push_back({glm::vec3(16 + uniform() * 96, 16 + uniform() * 96, 16 + uniform() * 96),
-                   2.0f + 4.0f * uniform(), 10.0f + 50.0f * uniform()});
+                   1.5f + 3.0f * uniform(), 10.0f + 50.0f * uniform()});
   return denseMedium("gaussians", [&](glm::vec3 p) {
     float v = 0.0f;
     for (const Blob& b : set) {
