@@ -218,8 +218,8 @@ Row measure(const Medium& m, const std::vector<ProbeRay>& rays, const std::vecto
     work += r.counters;
     for (int i = 0; i < kSamples; ++i) {
       const double ref = exact[static_cast<std::size_t>(i) % rays.size()];
-      const double estimate = trace == ProbeTrace::kDistance ? (r.distance[i] < 0.0f ? 1.0 : 0.0)
-                                                             : r.transmittance[i];
+      const double estimate =
+          trace == ProbeTrace::kDistance ? (r.distance[i] < 0.0f ? 1.0 : 0.0) : r.transmittance[i];
       const double e = estimate - ref;
       sum += e, sum2 += e * e;
     }
@@ -237,10 +237,11 @@ Row measure(const Medium& m, const std::vector<ProbeRay>& rays, const std::vecto
 
 void printRow(const std::string& medium, const Row& r, const Row& base, std::ofstream& csv,
               const char* part) {
-  std::printf("| %s | %s | %s | %+.5f ± %.5f | %.5f | %.1f | %.1f | %.1f | %.0f | %.2f× | %.2f× |\n",
-              medium.c_str(), r.estimator.c_str(), r.cell.c_str(), r.bias, r.biasError,
-              std::sqrt(r.mse), r.lookups, r.tentative, r.dda, r.nsPerPath,
-              r.perTime() / base.perTime(), r.perWork() / base.perWork());
+  std::printf(
+      "| %s | %s | %s | %+.5f ± %.5f | %.5f | %.1f | %.1f | %.1f | %.0f | %.2f× | %.2f× |\n",
+      medium.c_str(), r.estimator.c_str(), r.cell.c_str(), r.bias, r.biasError, std::sqrt(r.mse),
+      r.lookups, r.tentative, r.dda, r.nsPerPath, r.perTime() / base.perTime(),
+      r.perWork() / base.perWork());
   csv << part << ",\"" << medium << "\",\"" << r.estimator << "\",\"" << r.cell << "\"," << r.bias
       << "," << r.biasError << "," << r.mse << "," << r.lookups << "," << r.tentative << ","
       << r.dda << "," << r.nsPerPath << "," << r.perTime() << "," << r.perWork() << "\n";
@@ -282,22 +283,26 @@ void transmittance(const Medium& base, std::ofstream& csv) {
     const std::string label = std::to_string(cell) + (c.runs ? " runs" : "") + ", k " +
                               std::to_string(static_cast<int>(c.rate)) +
                               (cell == model.cellVoxels ? " (model)" : "");
-    printRow(base.name, run("residual", label, [&](VolumeSettings& s) {
-               s.transmittance = TransmittanceEstimator::kResidual;
-               s.controlCellVoxels = cell;
-             }),
+    printRow(base.name,
+             run("residual", label,
+                 [&](VolumeSettings& s) {
+                   s.transmittance = TransmittanceEstimator::kResidual;
+                   s.controlCellVoxels = cell;
+                 }),
              woodcock, csv, "transmittance");
   }
   for (float k : {1.0f, 4.0f, 16.0f}) {
     if (k == model.rate) continue;  // the model's row is above
     const std::string label = std::to_string(model.cellVoxels) + (model.runs ? " runs" : "") +
                               ", k " + std::to_string(static_cast<int>(k));
-    printRow(base.name, run("residual", label, [&](VolumeSettings& s) {
-               s.transmittance = TransmittanceEstimator::kResidual;
-               s.controlCellVoxels = model.cellVoxels;
-               s.runs = model.runs ? MajorantRunMode::kOn : MajorantRunMode::kOff;
-               s.residualRate = k;
-             }),
+    printRow(base.name,
+             run("residual", label,
+                 [&](VolumeSettings& s) {
+                   s.transmittance = TransmittanceEstimator::kResidual;
+                   s.controlCellVoxels = model.cellVoxels;
+                   s.runs = model.runs ? MajorantRunMode::kOn : MajorantRunMode::kOff;
+                   s.residualRate = k;
+                 }),
              woodcock, csv, "transmittance");
   }
   const ControlGrid marchModel = chooseRaymarchControl(v, 1.0);
@@ -307,11 +312,13 @@ void transmittance(const Medium& base, std::ofstream& csv) {
       const std::string label = std::to_string(cell) + ", step " +
                                 std::to_string(static_cast<int>(step)) +
                                 (cell == marchModel.cellVoxels && step == 1.0f ? " (model)" : "");
-      printRow(base.name, run("unbiased raymarch", label, [&](VolumeSettings& s) {
-                 s.transmittance = TransmittanceEstimator::kUnbiasedRaymarch;
-                 s.controlCellVoxels = cell;
-                 s.step = step * v.voxelSize;
-               }),
+      printRow(base.name,
+               run("unbiased raymarch", label,
+                   [&](VolumeSettings& s) {
+                     s.transmittance = TransmittanceEstimator::kUnbiasedRaymarch;
+                     s.controlCellVoxels = cell;
+                     s.step = step * v.voxelSize;
+                   }),
                woodcock, csv, "transmittance");
     }
   printRow(base.name,
@@ -332,16 +339,15 @@ void distances(const Medium& base, std::ofstream& csv) {
     r.estimator = name, r.cell = cell;
     return r;
   };
-  const Row woodcock = run("woodcock", "—", [](VolumeSettings& s) {
-    s.sampler = FreePathSampler::kWoodcock;
-  });
+  const Row woodcock =
+      run("woodcock", "—", [](VolumeSettings& s) { s.sampler = FreePathSampler::kWoodcock; });
   printRow(base.name, woodcock, woodcock, csv, "distance");
   for (int cell : {1, 2, 4, 8, 16, 32})
     for (bool runs : {false, true}) {
       const bool chosen = cell == model.cellVoxels && runs == model.runs;
       printRow(base.name,
-               run("majorant-grid", std::to_string(cell) + (runs ? " runs" : "") +
-                                        (chosen ? " (model)" : ""),
+               run("majorant-grid",
+                   std::to_string(cell) + (runs ? " runs" : "") + (chosen ? " (model)" : ""),
                    [&](VolumeSettings& s) {
                      s.sampler = FreePathSampler::kMajorantGrid;
                      s.cellVoxels = cell;
@@ -381,7 +387,8 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
     method = "off"
     [volume]
     type = "file"
-    file = ")" + base.file + R"("
+    file = ")" + base.file +
+                           R"("
     albedo = 0.95
     samples = 16
     bounces = 16
@@ -391,11 +398,11 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
   ImageRow row;
   row.sampler = sampler + ", " + camera + " / " + shadow;
   for (int seed = 0; seed < kSeeds; ++seed) {
-    const Config config = parseConfig(text, "freepath.toml",
-                                      {"volume.sampler=\"" + sampler + "\"",
-                                       "volume.transmittance=\"" + camera + "\"",
-                                       "volume.shadow_transmittance=\"" + shadow + "\"",
-                                       "volume.seed=" + std::to_string(seed + 1)});
+    const Config config = parseConfig(
+        text, "freepath.toml",
+        {"volume.sampler=\"" + sampler + "\"", "volume.transmittance=\"" + camera + "\"",
+         "volume.shadow_transmittance=\"" + shadow + "\"",
+         "volume.seed=" + std::to_string(seed + 1)});
     Scene scene = buildScene(config);
     const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
     Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
@@ -439,8 +446,8 @@ int main(int argc, char** argv) {
   gl::EglContext context({0, false});
   std::printf("GL: %s\n", context.info().renderer.c_str());
   // The media's files in a folder of this run, removed at the end.
-  const std::filesystem::path files =
-      std::filesystem::temp_directory_path() / ("clusterlight-freepath-" + std::to_string(::getpid()));
+  const std::filesystem::path files = std::filesystem::temp_directory_path() /
+                                      ("clusterlight-freepath-" + std::to_string(::getpid()));
   std::filesystem::create_directories(files);
   std::vector<Medium> media = {cloud(), blobs(), gaussians(), shell(files)};
   for (Medium& m : media) {
@@ -469,7 +476,8 @@ int main(int argc, char** argv) {
 
   std::printf(
       "\n### (c) Multiple-scattering image (64×48, 16 paths per pixel, 4 seeds)\n\n"
-      "| medium | sampler, camera / shadow transmittance | pixel variance | of T | volume pass ms | "
+      "| medium | sampler, camera / shadow transmittance | pixel variance | of T | volume pass ms "
+      "| "
       "look-ups + DDA / pixel | efficiency ÷ woodcock, ratio / ratio (time) | (work) |\n"
       "|---|---|---|---|---|---|---|---|\n");
   std::ofstream icsv(out / "freepath_image.csv");
@@ -479,11 +487,11 @@ int main(int argc, char** argv) {
   };
   for (const Medium& m : media) {
     ImageRow base;
-    for (const Case& c : {Case{"woodcock", "ratio", "ratio"},
-                          Case{"majorant-grid", "ratio", "ratio"},
-                          Case{"majorant-grid", "unbiased-raymarch", "ratio"},
-                          Case{"majorant-grid", "unbiased-raymarch", "unbiased-raymarch"},
-                          Case{"majorant-grid", "residual", "residual"}}) {
+    for (const Case& c :
+         {Case{"woodcock", "ratio", "ratio"}, Case{"majorant-grid", "ratio", "ratio"},
+          Case{"majorant-grid", "unbiased-raymarch", "ratio"},
+          Case{"majorant-grid", "unbiased-raymarch", "unbiased-raymarch"},
+          Case{"majorant-grid", "residual", "residual"}}) {
       const ImageRow r = image(m, c.sampler, c.camera, c.shadow);
       if (base.ms == 0.0) base = r;
       const double et = 1.0 / (r.variance * r.ms), ew = 1.0 / (r.variance * r.work);

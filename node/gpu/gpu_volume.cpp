@@ -133,8 +133,7 @@ gl::Defines GpuVolume::defines() const {
   return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
           {"MAJORANT_RUNS", runs_ ? "1" : "0"},
           {"CAMERA_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.transmittance))},
-          {"SHADOW_TRANSMITTANCE",
-           std::to_string(static_cast<int>(settings_.shadowTransmittance))},
+          {"SHADOW_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.shadowTransmittance))},
           {"CONTROL_RUNS", controlRuns_ ? "1" : "0"}};
 }
 

@@ -149,9 +149,9 @@ ControlGrid chooseControl(const DenseVolume& volume, double opticalPerVoxel, int
     const MajorantGrid bounds = buildMajorantGrid(volume, cell);
     // The rate on plain cells: each doubling kept only if it gains more than 10 %.
     float k = rates.front();
-    double score = modelCost(chords, fromMajorants(bounds, false, k, opticalPerVoxel),
-                             opticalPerVoxel)
-                       .inefficiency();
+    double score =
+        modelCost(chords, fromMajorants(bounds, false, k, opticalPerVoxel), opticalPerVoxel)
+            .inefficiency();
     for (std::size_t i = 1; i < rates.size(); ++i) {
       const double s = modelCost(chords, fromMajorants(bounds, false, rates[i], opticalPerVoxel),
                                  opticalPerVoxel)
@@ -176,8 +176,7 @@ ControlGrid chooseControl(const DenseVolume& volume, double opticalPerVoxel, int
   return best;
 }
 
-double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid,
-                           double stepVoxels) {
+double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid, double stepVoxels) {
   const std::vector<ModelChord> set = modelChords(volume, 256);
   if (set.empty()) return 0.0;
   MajorantGrid cellsOnly;  // for cellOf

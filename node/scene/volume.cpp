@@ -250,7 +250,8 @@ void writeProceduralVdb(ProceduralVolume kind, const Bounds& bounds, float voxel
   file.close();
 }
 
-void writeDenseVdb(const DenseVolume& volume, const std::string& path, const std::string& gridName) {
+void writeDenseVdb(const DenseVolume& volume, const std::string& path,
+                   const std::string& gridName) {
   initialiseOpenVdb();
   openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
   grid->setName(gridName);

@@ -76,7 +76,7 @@ struct VolumeSettings {
   int controlCellVoxels = 0;  // control cell edge in voxels (volume.control_cell); 0: cost model
   float residualRate = 0.0f;  // residual samples per unit bound (volume.residual_rate); 0: model
   static constexpr Range kResidualRateRange{0, 256};
-  int samples = 16;                               // paths per pixel
+  int samples = 16;  // paths per pixel
   static constexpr Range kSamplesRange{1, 65536};
   int bounces = 16;  // scattering events per path at most (1: single scattering)
   static constexpr Range kBouncesRange{1, 1024};

@@ -33,12 +33,12 @@ TEST(Shaders, AllProgramsBuild) {
         for (int camera = 1; camera <= 3; ++camera)
           for (int shadow = 1; shadow <= 3; ++shadow) {
             const std::string c = std::to_string(camera), s = std::to_string(shadow);
-            EXPECT_NO_THROW((void)gl::Program::compute(
-                program, {{"VOLUME_SAMPLER", std::to_string(sampler)},
-                          {"MAJORANT_RUNS", runs},
-                          {"CONTROL_RUNS", runs},
-                          {"CAMERA_TRANSMITTANCE", c},
-                          {"SHADOW_TRANSMITTANCE", s}}))
+            EXPECT_NO_THROW(
+                (void)gl::Program::compute(program, {{"VOLUME_SAMPLER", std::to_string(sampler)},
+                                                     {"MAJORANT_RUNS", runs},
+                                                     {"CONTROL_RUNS", runs},
+                                                     {"CAMERA_TRANSMITTANCE", c},
+                                                     {"SHADOW_TRANSMITTANCE", s}}))
                 << program << ", VOLUME_SAMPLER " << sampler << ", runs " << runs
                 << ", CAMERA_TRANSMITTANCE " << c << ", SHADOW_TRANSMITTANCE " << s;
           }

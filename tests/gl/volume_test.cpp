@@ -36,8 +36,8 @@ struct Estimator {
   MajorantRunMode runs = MajorantRunMode::kOff;
 
   [[nodiscard]] std::string name() const {
-    std::string n = kFreePathSamplers.name(sampler) + ", " +
-                    kTransmittanceEstimators.name(transmittance);
+    std::string n =
+        kFreePathSamplers.name(sampler) + ", " + kTransmittanceEstimators.name(transmittance);
     if (transmittance != TransmittanceEstimator::kRatio)
       n += " (control cell " + std::to_string(controlCell) +
            (runs == MajorantRunMode::kOn ? ", runs)" : ")");
@@ -148,9 +148,10 @@ void expectTransmittance(const char* what, const ProbeResult& r, double expected
   }
   const Estimate a = meanOf(escaped), b = meanOf(ratio);
   const double floor = 1e-6 * expected;
-  std::printf("%s: T = %.6f; escaped %.6f ± %.6f (%+.2f σ), estimator %.7f ± %.7f (%+.2f σ, %+.1e)\n",
-              what, expected, a.mean, a.standardError, (a.mean - expected) / a.standardError,
-              b.mean, b.standardError, (b.mean - expected) / b.standardError, b.mean - expected);
+  std::printf(
+      "%s: T = %.6f; escaped %.6f ± %.6f (%+.2f σ), estimator %.7f ± %.7f (%+.2f σ, %+.1e)\n", what,
+      expected, a.mean, a.standardError, (a.mean - expected) / a.standardError, b.mean,
+      b.standardError, (b.mean - expected) / b.standardError, b.mean - expected);
   EXPECT_LT(std::abs(a.mean - expected), 3.0 * a.standardError) << what;
   EXPECT_LT(std::abs(b.mean - expected), 3.0 * b.standardError + floor) << what;
 }
@@ -166,7 +167,8 @@ TEST(FreePath, HomogeneousTransmittanceIsTheClosedForm) {
     for (const ProbeRay& ray : {ProbeRay{{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 0.0f}, 0.0f, 2.0f},
                                 ProbeRay{{0.05f, 0.1f, 0.2f}, diagonal, 0.0f, 1.7f / diagonal.x}}) {
       const ProbeResult r = probe.run({ray}, kSamples);
-      const std::string what = e.name() + ", homogeneous, length " + std::to_string(ray.t1 - ray.t0);
+      const std::string what =
+          e.name() + ", homogeneous, length " + std::to_string(ray.t1 - ray.t0);
       expectTransmittance(what.c_str(), r, std::exp(-0.9 * (ray.t1 - ray.t0)));
     }
   }
@@ -240,7 +242,8 @@ TEST(FreePath, SharpEdgedMediumIsItsOpticalDepthInTileAndBrickMode) {
         FreePathProbe probe(brick.settings, brick.data);
         const ProbeResult rb = probe.run({part}, kSamples);
         const std::string what = e.name() + ", shell, brick " + std::to_string(b);
-        expectTransmittance(what.c_str(), rb, std::exp(-opticalDepth(tile, part, part.t0, part.t1)));
+        expectTransmittance(what.c_str(), rb,
+                            std::exp(-opticalDepth(tile, part, part.t0, part.t1)));
       }
     }
   }
@@ -359,21 +362,20 @@ TEST(VolumeImage, WoodcockAndMajorantGridGiveTheSameImage) {
 TEST(VolumeImage, EveryTransmittanceEstimatorGivesTheSameImage) {
   // Against Woodcock with ratio tracking on both kinds of ray (thesis 3.1): the majorant grid
   // with each estimator on camera rays and on shadow rays, each with its own seed.
-  const Config base = parseConfig(
-      kCloudScene, "cloud.toml",
-      {"volume.sampler=\"woodcock\"", "volume.transmittance=\"ratio\"",
-       "volume.shadow_transmittance=\"ratio\""});
+  const Config base = parseConfig(kCloudScene, "cloud.toml",
+                                  {"volume.sampler=\"woodcock\"", "volume.transmittance=\"ratio\"",
+                                   "volume.shadow_transmittance=\"ratio\""});
   const RegionResult a = testing::renderConfigResult(base);
   int seed = 3;
   for (const auto& [camera, shadow] : std::vector<std::pair<std::string, std::string>>{
            {"unbiased-raymarch", "ratio"},
            {"residual", "residual"},
            {"unbiased-raymarch", "unbiased-raymarch"}}) {
-    const Config c = parseConfig(kCloudScene, "cloud.toml",
-                                 {"volume.sampler=\"majorant-grid\"",
-                                  "volume.transmittance=\"" + camera + "\"",
-                                  "volume.shadow_transmittance=\"" + shadow + "\"",
-                                  "volume.seed=" + std::to_string(seed++)});
+    const Config c =
+        parseConfig(kCloudScene, "cloud.toml",
+                    {"volume.sampler=\"majorant-grid\"", "volume.transmittance=\"" + camera + "\"",
+                     "volume.shadow_transmittance=\"" + shadow + "\"",
+                     "volume.seed=" + std::to_string(seed++)});
     const RegionResult b = testing::renderConfigResult(c);
     const std::string what = "woodcock, ratio − majorant-grid, " + camera + " / " + shadow;
     for (const char* channel : {"volume.R", "volume.T", "R"})

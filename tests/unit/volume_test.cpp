@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "node/scene/control_grid.hpp"
 #include "node/scene/majorant_grid.hpp"
 #include "node/scene/volume.hpp"
 
@@ -86,8 +87,20 @@ TEST(Volume, MajorantBoundsEveryTrilinearLookupOfItsCell) {
       ASSERT_LE(density, bound) << "cell size " << cell << " at " << p.x << "," << p.y << ","
                                 << p.z;
       tightest = std::min(tightest, bound - density);
+      // The lower bound (decomposition tracking's control, the control grid's range) too.
+      ASSERT_GE(density, g.min[(static_cast<std::size_t>(c.z) * g.cells.y + c.y) * g.cells.x + c.x])
+          << "cell size " << cell;
     }
     EXPECT_GE(tightest, 0.0f);
+    // The control grid: every look-up of a cell within its residual bound of its control.
+    const ControlGrid control = buildControlGrid(v, cell, false, 1.0f, 0.05);
+    for (int i = 0; i < 20000; ++i) {
+      const glm::vec3 p(u(rng), u(rng), u(rng));
+      const glm::ivec3 c = g.cellOf(v.toStored(p));
+      const std::size_t at = (static_cast<std::size_t>(c.z) * g.cells.y + c.y) * g.cells.x + c.x;
+      ASSERT_LE(std::abs(v.trilinear(p) - control.control[at]), control.residual[at] * 1.000001f)
+          << "control cell size " << cell;
+    }
   }
   // A homogeneous medium's majorant is its density.
   const std::string boxPath = tempPath("box2.vdb");
@@ -95,6 +108,13 @@ TEST(Volume, MajorantBoundsEveryTrilinearLookupOfItsCell) {
   const DenseVolume b = readVdbBlock(boxPath, "density", box(glm::vec3(0.2f), glm::vec3(0.8f)), 1);
   const MajorantGrid g = buildMajorantGrid(b, 4);
   for (float m : g.max) EXPECT_EQ(m, 2.0f);
+  for (float m : g.min) EXPECT_EQ(m, 2.0f);
+  // Its control is the density, with no residual: no estimator looks anything up there.
+  const ControlGrid c = buildControlGrid(b, 4, true, 2.0f, 0.05);
+  for (std::size_t i = 0; i < c.control.size(); ++i) {
+    EXPECT_EQ(c.control[i], 2.0f);
+    EXPECT_EQ(c.residual[i], 0.0f);
+  }
   std::filesystem::remove(path);
   std::filesystem::remove(boxPath);
 }
@@ -292,6 +312,58 @@ TEST(Downsample, KeepsConstantsAndRampsAndTheTotalDensity) {
     EXPECT_NEAR(coarseMass / fineMass, 1.0, 1e-5) << f;
   }
   EXPECT_EQ(downsample(fine, 1, clip).values, fine.values);
+}
+
+TEST(Volume, ControlGridRunsBoundTheirCubesAndTheModelsFollowTheMedium) {
+  // A ramp along x beside a constant slab: runs of the density's spread cover the slab only,
+  // each run's control and residual bounding every cell of its cube.
+  DenseVolume v;
+  v.size = glm::ivec3(32);
+  v.values.resize(32 * 32 * 32);
+  for (int k = 0; k < 32; ++k)
+    for (int j = 0; j < 32; ++j)
+      for (int i = 0; i < 32; ++i)
+        v.values[(k * 32 + j) * 32 + i] = i < 16 ? 1.0f : 1.0f + 0.5f * static_cast<float>(i - 16);
+  const MajorantGrid bounds = buildMajorantGrid(v, 2);
+  const ControlGrid g = buildControlGrid(v, 2, true, 1.0f, 1.0);
+  const glm::ivec3 n = g.cells;
+  auto at = [&](glm::ivec3 c) { return (static_cast<std::size_t>(c.z) * n.y + c.y) * n.x + c.x; };
+  bool longRun = false;
+  for (int k = 0; k < n.z; ++k)
+    for (int j = 0; j < n.y; ++j)
+      for (int i = 0; i < n.x; ++i) {
+        const std::size_t c = at({i, j, k});
+        const int r = static_cast<int>(g.reach[c]) - 1;
+        longRun = longRun || r > 0;
+        for (int z = std::max(k - r, 0); z <= std::min(k + r, n.z - 1); ++z)
+          for (int y = std::max(j - r, 0); y <= std::min(j + r, n.y - 1); ++y)
+            for (int x = std::max(i - r, 0); x <= std::min(i + r, n.x - 1); ++x) {
+              const std::size_t o = at({x, y, z});
+              ASSERT_LE(bounds.max[o], g.control[c] + g.residual[c] * 1.000001f);
+              ASSERT_GE(bounds.min[o], g.control[c] - g.residual[c] * 1.000001f);
+            }
+        if (i >= 9) {
+          EXPECT_EQ(g.reach[c], 1.0f) << "the ramp has no runs: cell " << i;
+        }
+      }
+  EXPECT_TRUE(longRun) << "the constant slab is crossed in runs";
+  // Unbiased raymarching's model: a uniform medium needs no look-up at any cell size, so the
+  // largest cell (fewest DDA steps) wins; residual ratio tracking's variance is 0 there too.
+  DenseVolume uniform;
+  uniform.size = glm::ivec3(64);
+  uniform.values.assign(64 * 64 * 64, 1.0f);
+  EXPECT_EQ(chooseRaymarchControl(uniform, 1.0).cellVoxels, 64);
+  const ControlGrid u = chooseControl(uniform, 0.05);
+  EXPECT_EQ(u.cellVoxels, 64);
+  EXPECT_EQ(transmittanceCost(uniform, u, 0.05).variance, 0.0);
+  // The ramp: the model's variance falls as the rate rises, its look-ups grow with it.
+  const TransmittanceCost k1 =
+      transmittanceCost(v, buildControlGrid(v, 2, false, 1.0f, 0.05), 0.05);
+  const TransmittanceCost k8 =
+      transmittanceCost(v, buildControlGrid(v, 2, false, 8.0f, 0.05), 0.05);
+  EXPECT_LT(k8.variance, k1.variance);
+  EXPECT_GT(k8.lookups, k1.lookups);
+  EXPECT_GT(raymarchControlCost(v, buildControlGrid(v, 1, false, 1.0f, 0.0), 1.0), 0.0);
 }
 
 }  // namespace
