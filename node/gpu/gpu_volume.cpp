@@ -90,7 +90,6 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
       control = chooseControl(v, opticalPerVoxel, settings.controlCellVoxels, settings.runs,
                               settings.residualRate);
     }
-    controlCellVoxels_ = control.cellVoxels;
     controlRuns_ = control.runs;
     b.controlCells = glm::ivec4(control.cells, 0);
     b.control = glm::vec4(static_cast<float>(control.cellVoxels), control.rate, 0.0f, 0.0f);

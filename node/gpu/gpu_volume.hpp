@@ -40,10 +40,6 @@ class GpuVolume {
   [[nodiscard]] int cellVoxels() const { return cellVoxels_; }
   // Whether the DDA walks runs of cells (MajorantChoice).
   [[nodiscard]] bool runs() const { return runs_; }
-  // The control grid's choice where an estimator on it is on (cellVoxels 0 where none is).
-  [[nodiscard]] int controlCellVoxels() const { return controlCellVoxels_; }
-  [[nodiscard]] bool controlRuns() const { return controlRuns_; }
-  [[nodiscard]] float residualRate() const { return block_.control.y; }
   // The programs' defines for this volume: VOLUME_SAMPLER, MAJORANT_RUNS, CAMERA_TRANSMITTANCE
   // and SHADOW_TRANSMITTANCE (1 ratio, 2 residual, 3 unbiased raymarch) and CONTROL_RUNS.
   [[nodiscard]] gl::Defines defines() const;
@@ -63,8 +59,7 @@ class GpuVolume {
   float voxelSize_ = 1.0f;
   int cellVoxels_ = 1;
   bool runs_ = false;
-  int controlCellVoxels_ = 0;
-  bool controlRuns_ = false;
+  bool controlRuns_ = false;  // the control grid's walk (CONTROL_RUNS)
   gl::Buffer params_, counters_;
   gl::Texture density_, majorant_, control_;
 };

@@ -34,7 +34,6 @@ class FreePathProbe {
   // `trace` leaves out reads 0).
   [[nodiscard]] ProbeResult run(const std::vector<ProbeRay>& rays, int samples, int seed = 1,
                                 ProbeTrace trace = ProbeTrace::kBoth);
-  [[nodiscard]] const GpuVolume& volume() const { return volume_; }
 
  private:
   GpuVolume volume_;
