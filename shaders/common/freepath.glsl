@@ -302,6 +302,8 @@ float transmittanceUnbiased(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   for (int j = 2; j < 64; ++j) {
     // Order j with probability q = min(1, |term|), its term divided by q: unbiased, and the
     // expected number of further orders is below Σ |term| (small where the estimates agree).
+    // The bound of 63 orders truncates only a series whose terms Π (X₀ − X_i)/i stay ≥ 1 that
+    // long, which needs estimates of τ dozens apart (not counted: a bias there, if ever met).
     float q = min(1.0, abs(term));
     if (q <= 0.0 || next(rng) >= q) break;
     float Xj = opticalDepths(o, d, t0, t1, vec2(next(rng), 0.5)).x;
