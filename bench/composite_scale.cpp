@@ -8,6 +8,7 @@
 //
 //   composite_scale [--megapixels M,M..] [--coverage dense|sparse|both] [--strategies S,S..]
 //                   [--compress on|off|both] [--repetitions R] [--model ALPHA,BETA[,GAMMA]]
+//                   [--torus DIMS...,CORES,LOOPBACK_BYTES_PER_S] (the link-sharing model too)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
 //
 // The model's γ, unless given, is measured at start: rank 0 composites 32 MB behind 32 MB of its
@@ -23,11 +24,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/measure.hpp"
+#include "bench/torus_model.hpp"
 #include "compositor/strategy.hpp"
 #include "core/errors.hpp"
 #include "core/host_memory.hpp"
@@ -52,6 +55,7 @@ struct Options {
   bool check = false;
   bool sharedBuffers = false;
   std::string label = "-";
+  std::optional<bench::Torus> torus;  // --torus: the link-sharing model beside the plain one
 };
 
 std::vector<std::string> split(const std::string& s, char by) {
@@ -114,6 +118,15 @@ Options parse(int argc, char** argv) {
       o.speedRatio = number(value(), "--speed-ratio");
     } else if (a == "--label") {
       o.label = value();
+    } else if (a == "--torus") {
+      const std::vector<std::string> p = split(value(), ',');
+      if (p.size() < 3) throw InputError("composite_scale: --torus wants DIMS...,CORES,LOOPBACK");
+      bench::Torus t;
+      for (std::size_t i = 0; i + 2 < p.size(); ++i)
+        t.dims.push_back(static_cast<int>(number(p[i], "--torus")));
+      t.cores = static_cast<int>(number(p[p.size() - 2], "--torus"));
+      t.loopback = number(p.back(), "--torus");
+      o.torus = t;
     } else {
       throw InputError("composite_scale: unknown argument " + a + " (see the file's header)");
     }
@@ -304,6 +317,13 @@ int main(int argc, char** argv) {
         "MB sent/rank mean | model ms | model error | serial check |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   }
+  struct TorusRow {
+    double megapixels;
+    bool sparse;
+    std::string plan;
+    double ms, model, torus;
+  };
+  std::vector<TorusRow> torusRows;
   for (double mp : o.megapixels)
     for (bool sparse : o.sparse)
       for (const std::string& strategy : o.strategies)
@@ -327,6 +347,9 @@ int main(int argc, char** argv) {
               cost.compute = sum / n / static_cast<double>(layout().pixelBytes()) / o.speedRatio;
           }
           const double model = compositor::modelSeconds(plan, bytes, cost) * 1e3;
+          if (o.torus)
+            torusRows.push_back({mp, sparse, row.plan, row.ms, model,
+                                 bench::torusModelSeconds(plan, N, bytes, cost, *o.torus) * 1e3});
           std::printf(
               "| %s | %d | %g | %s | %s | %s | %.3f | %.2f | %.2f | %.3f | %+.0f %% | %s |\n",
               o.label.c_str(), N, mp, sparse ? "10 %" : "dense",
@@ -336,6 +359,17 @@ int main(int argc, char** argv) {
               row.equal < 0 ? "-" : (row.equal ? "equal" : "DIFFERS"));
           std::fflush(stdout);
         }
+  if (world.rank() == 0 && o.torus) {
+    std::printf(
+        "\nthe model with link sharing on the torus (bench/torus_model.hpp):\n\n"
+        "| platform | ranks | MP | coverage | strategy | ms | model ms | error | torus model ms | "
+        "error |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const TorusRow& r : torusRows)
+      std::printf("| %s | %d | %g | %s | %s | %.3f | %.3f | %+.0f %% | %.3f | %+.0f %% |\n",
+                  o.label.c_str(), N, r.megapixels, r.sparse ? "10 %" : "dense", r.plan.c_str(),
+                  r.ms, r.model, (r.model / r.ms - 1.0) * 100.0, r.torus,
+                  (r.torus / r.ms - 1.0) * 100.0);
+  }
   if (world.rank() == 0)
     for (const auto& [kernel, seconds] : mpi::chargedKernels())
       std::printf("charged kernel %s: %.3g s/pixel, %.3g s/byte\n", kernel.c_str(), seconds,
