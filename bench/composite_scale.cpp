@@ -24,14 +24,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/measure.hpp"
-#include "bench/torus_model.hpp"
 #include "compositor/strategy.hpp"
+#include "compositor/torus_cost.hpp"
 #include "core/errors.hpp"
 #include "core/host_memory.hpp"
 #include "mpi/communicator.hpp"
@@ -55,7 +54,6 @@ struct Options {
   bool check = false;
   bool sharedBuffers = false;
   std::string label = "-";
-  std::optional<bench::Torus> torus;  // --torus: the link-sharing model beside the plain one
 };
 
 std::vector<std::string> split(const std::string& s, char by) {
@@ -121,12 +119,11 @@ Options parse(int argc, char** argv) {
     } else if (a == "--torus") {
       const std::vector<std::string> p = split(value(), ',');
       if (p.size() < 3) throw InputError("composite_scale: --torus wants DIMS...,CORES,LOOPBACK");
-      bench::Torus t;
+      o.model.torus.clear();
       for (std::size_t i = 0; i + 2 < p.size(); ++i)
-        t.dims.push_back(static_cast<int>(number(p[i], "--torus")));
-      t.cores = static_cast<int>(number(p[p.size() - 2], "--torus"));
-      t.loopback = number(p.back(), "--torus");
-      o.torus = t;
+        o.model.torus.push_back(static_cast<int>(number(p[i], "--torus")));
+      o.model.ranksPerNode = static_cast<int>(number(p[p.size() - 2], "--torus"));
+      o.model.loopbackBandwidth = number(p.back(), "--torus");
     } else {
       throw InputError("composite_scale: unknown argument " + a + " (see the file's header)");
     }
@@ -346,10 +343,14 @@ int main(int argc, char** argv) {
             if (n > 0)
               cost.compute = sum / n / static_cast<double>(layout().pixelBytes()) / o.speedRatio;
           }
-          const double model = compositor::modelSeconds(plan, bytes, cost) * 1e3;
-          if (o.torus)
-            torusRows.push_back({mp, sparse, row.plan, row.ms, model,
-                                 bench::torusModelSeconds(plan, N, bytes, cost, *o.torus) * 1e3});
+          // The plain model in the main table; on a torus (--torus: what `auto` planned with) the
+          // model with link sharing in a second one.
+          compositor::CostModel plain = cost;
+          plain.torus.clear();
+          const double model = compositor::modelSeconds(plan, bytes, plain) * 1e3;
+          if (!cost.torus.empty())
+            torusRows.push_back({mp, sparse, strategy == "auto" ? "auto: " + row.plan : row.plan,
+                                 row.ms, model, compositor::modelSeconds(plan, bytes, cost) * 1e3});
           std::printf(
               "| %s | %d | %g | %s | %s | %s | %.3f | %.2f | %.2f | %.3f | %+.0f %% | %s |\n",
               o.label.c_str(), N, mp, sparse ? "10 %" : "dense",
@@ -359,9 +360,9 @@ int main(int argc, char** argv) {
               row.equal < 0 ? "-" : (row.equal ? "equal" : "DIFFERS"));
           std::fflush(stdout);
         }
-  if (world.rank() == 0 && o.torus) {
+  if (world.rank() == 0 && !o.model.torus.empty()) {
     std::printf(
-        "\nthe model with link sharing on the torus (bench/torus_model.hpp):\n\n"
+        "\nthe model with link sharing on the torus (compositor/torus_cost.hpp):\n\n"
         "| platform | ranks | MP | coverage | strategy | ms | model ms | error | torus model ms | "
         "error |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for (const TorusRow& r : torusRows)

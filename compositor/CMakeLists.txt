@@ -12,6 +12,7 @@ add_library(clusterlight_compositor STATIC
   redistribute.cpp
   run_length.cpp
   strategy.cpp
+  torus_cost.cpp
   transport.cpp)
 target_link_libraries(clusterlight_compositor PUBLIC clusterlight_core clusterlight_decomp clusterlight_mpi
                                                PRIVATE Imath::Imath clusterlight_warnings)

@@ -25,6 +25,12 @@ struct CostModel {
   double latency = 50e-6;
   double bandwidth = 5e9;
   double compute = 0.5e-9;
+  // A torus (compositor/torus_cost.hpp): nodes along each dimension, the first varying fastest;
+  // empty: every rank a link of its own. Ranks a node (rank r on node r / ranksPerNode) and the
+  // bandwidth of a node's messages to itself.
+  std::vector<int> torus;
+  int ranksPerNode = 1;
+  double loopbackBandwidth = 1e9;
 };
 
 struct CompositeSettings {

@@ -1,5 +1,7 @@
 #include "compositor/strategy.hpp"
 
+#include "compositor/torus_cost.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <functional>
@@ -11,6 +13,7 @@
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
 #include "compositor/tags.hpp"
+#include "compositor/torus_cost.hpp"
 #include "compositor/transport.hpp"
 #include "core/check.hpp"
 #include "mpi/clock.hpp"
@@ -66,6 +69,12 @@ Region boundingBox(const Region& a, const Region& b) {
 }  // namespace
 
 double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model) {
+  if (!model.torus.empty()) {
+    int ranks = plan.fold;
+    int product = 1;
+    for (int k : plan.factors) product *= std::max(k, 1);
+    return torusModelSeconds(plan, ranks + product, bytes, model);
+  }
   const double alpha = model.latency, beta = model.bandwidth, gamma = model.compute;
   double t = 0.0, b = static_cast<double>(bytes);
   if (plan.fold > 0) t += alpha + b / beta + b * gamma;
@@ -111,8 +120,17 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
     case Strategy::kAuto:
       break;
   }
+  // Radix-k with factors of at most 8, and with factors of 4 (groups of four ranks: a node of
+  // four cores composites its round over its loopback).
+  std::vector<int> fours;
+  int rest = ranks;
+  while (rest % 4 == 0 && rest > 1) fours.push_back(4), rest /= 4;
+  for (int f : smallFactors(rest))
+    if (f > 1) fours.push_back(f);
+  if (fours.empty()) fours.push_back(1);
   Plan best = binarySwap();
-  for (const Plan& p : {directSend(), Plan{Strategy::kRadixK, 0, smallFactors(ranks)}})
+  for (const Plan& p : {directSend(), Plan{Strategy::kRadixK, 0, smallFactors(ranks)},
+                        Plan{Strategy::kRadixK, 0, fours}})
     if (modelSeconds(p, bytes, settings.model) < modelSeconds(best, bytes, settings.model))
       best = p;
   return best;

@@ -32,7 +32,8 @@ struct Plan {
 // The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α (the model's
 // latency) plus its bytes over β (its bandwidth), and compositing a received byte γ (its compute).
 // Round i with factor k on the current b bytes: (k − 1)(α + (b/k)/β + (b/k)γ); a fold adds
-// α + B/β + Bγ.
+// α + B/β + Bγ. Where the model names a torus, the rounds are priced with link sharing on it
+// (compositor/torus_cost.hpp).
 [[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model);
 
 // The plan for N ranks. kAuto: the cheapest by the model among direct send, binary swap and

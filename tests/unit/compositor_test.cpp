@@ -14,6 +14,7 @@
 #include "compositor/operators.hpp"
 #include "compositor/run_length.hpp"
 #include "compositor/strategy.hpp"
+#include "compositor/torus_cost.hpp"
 #include "core/errors.hpp"
 #include "decomp/block_interleave.hpp"
 
@@ -155,6 +156,40 @@ TEST(Plans, FactorsAndFolds) {
   EXPECT_THROW((void)planComposite(12, {Strategy::kRadixK, {5, 2}, true}, mb), InputError);
   // The model prefers fewer messages at equal bytes: binary swap at powers of two.
   EXPECT_EQ(planComposite(8, {Strategy::kAuto, {}, true}, mb).strategy, Strategy::kBinarySwap);
+}
+
+TEST(Plans, TorusRoutesAndLinkSharing) {
+  // A ring of 4 nodes: to the nearer side, ties to the right, across the wrap.
+  using Hops = std::vector<std::tuple<int, int, int>>;
+  EXPECT_EQ(torusRoute({4}, 0, 1), (Hops{{0, 0, 1}}));
+  EXPECT_EQ(torusRoute({4}, 0, 2), (Hops{{0, 0, 1}, {1, 0, 1}}));
+  EXPECT_EQ(torusRoute({4}, 2, 0), (Hops{{2, 0, -1}, {1, 0, -1}}));
+  EXPECT_EQ(torusRoute({4}, 3, 0), (Hops{{3, 0, 1}}));  // the wrap link
+  // 2×2: the first dimension first.
+  EXPECT_EQ(torusRoute({2, 2}, 0, 3), (Hops{{0, 0, 1}, {1, 1, 1}}));
+  // Binary swap on 4 ranks of a ring of 4, a rank a node, no latency or compute: round 1 (partners
+  // 1 apart, 0↔1, 2↔3) uses each link once: half the image over β; round 2 (0↔2, 1↔3, pieces of a
+  // quarter) puts 0→2 and 1→3 on the link 1→2: twice a quarter. The plain model: ½ + ¼.
+  CostModel m;
+  m.latency = 0.0, m.compute = 0.0, m.bandwidth = 1.0;
+  const Plan swap{Strategy::kBinarySwap, 0, {2, 2}};
+  EXPECT_DOUBLE_EQ(modelSeconds(swap, 1000, m), 750.0);
+  m.torus = {4};
+  EXPECT_DOUBLE_EQ(modelSeconds(swap, 1000, m), 500.0 + 500.0);
+  // Four ranks a node on 16 ranks: radix-k 4×4's first round stays on the nodes (the loopback's
+  // time for one piece), and `auto` takes it over binary swap, whose rounds cross links shared by
+  // a node's four ranks.
+  m.torus = {2, 2};
+  m.ranksPerNode = 4;
+  m.loopbackBandwidth = 8.0;
+  const Plan radix{Strategy::kRadixK, 0, {4, 4}};
+  const Plan swap16 = planComposite(16, {Strategy::kBinarySwap, {}, true}, 4096);
+  EXPECT_LT(modelSeconds(radix, 4096, m), modelSeconds(swap16, 4096, m));
+  CompositeSettings settings;
+  settings.model = m;
+  const Plan chosen = planComposite(16, settings, 4096);
+  EXPECT_EQ(chosen.strategy, Strategy::kRadixK);
+  EXPECT_EQ(chosen.factors, (std::vector<int>{4, 4}));
 }
 
 // Dealt round-robin, the blocks cover every pixel once; each rank's blocks sit at distinct places
