@@ -235,6 +235,18 @@ Row measure(const Medium& m, const std::vector<ProbeRay>& rays, const std::vecto
   return row;
 }
 
+// The row of `base` with its settings changed by `configure`, labelled.
+template <class Configure>
+Row measureRow(const Medium& base, const std::vector<ProbeRay>& rays,
+               const std::vector<double>& exact, ProbeTrace trace, const std::string& name,
+               const std::string& cell, Configure configure) {
+  Medium m = base;
+  configure(m.settings);
+  Row r = measure(m, rays, exact, trace);
+  r.estimator = name, r.cell = cell;
+  return r;
+}
+
 void printRow(const std::string& medium, const Row& r, const Row& base, std::ofstream& csv,
               const char* part) {
   std::printf(
@@ -259,11 +271,7 @@ void transmittance(const Medium& base, std::ofstream& csv) {
   const double opv = base.settings.extinction * v.voxelSize;
   const ControlGrid model = chooseControl(v, opv);
   auto run = [&](const std::string& name, const std::string& cell, auto configure) {
-    Medium m = base;
-    configure(m.settings);
-    Row r = measure(m, rays, exact, ProbeTrace::kTransmittance);
-    r.estimator = name, r.cell = cell;
-    return r;
+    return measureRow(base, rays, exact, ProbeTrace::kTransmittance, name, cell, configure);
   };
   const Row woodcock = run("woodcock, ratio", "—", [](VolumeSettings& s) {
     s.sampler = FreePathSampler::kWoodcock;
@@ -333,11 +341,7 @@ void distances(const Medium& base, std::ofstream& csv) {
   const DenseVolume& v = base.data.block;
   const MajorantChoice model = chooseMajorant(v, base.settings.extinction * v.voxelSize);
   auto run = [&](const std::string& name, const std::string& cell, auto configure) {
-    Medium m = base;
-    configure(m.settings);
-    Row r = measure(m, rays, exact, ProbeTrace::kDistance);
-    r.estimator = name, r.cell = cell;
-    return r;
+    return measureRow(base, rays, exact, ProbeTrace::kDistance, name, cell, configure);
   };
   const Row woodcock =
       run("woodcock", "—", [](VolumeSettings& s) { s.sampler = FreePathSampler::kWoodcock; });

@@ -129,13 +129,7 @@ TransmittanceCost transmittanceCost(const DenseVolume& volume, const ControlGrid
 
 ControlGrid chooseControl(const DenseVolume& volume, double opticalPerVoxel, int cellVoxels,
                           MajorantRunMode mode, float rate) {
-  std::vector<int> cells;
-  if (cellVoxels > 0) {
-    cells.push_back(cellVoxels);
-  } else {
-    const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
-    for (int s = 1; s <= 64 && s <= largest; s *= 2) cells.push_back(s);
-  }
+  const std::vector<int> cells = candidateCells(volume, cellVoxels);
   std::vector<float> rates;
   if (rate > 0.0f) {
     rates.push_back(rate);
@@ -176,8 +170,11 @@ ControlGrid chooseControl(const DenseVolume& volume, double opticalPerVoxel, int
   return best;
 }
 
-double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid, double stepVoxels) {
-  const std::vector<ModelChord> set = modelChords(volume, 256);
+namespace {
+
+// raymarchControlCost over a given set of chords.
+double raymarchCost(const std::vector<ModelChord>& set, const ControlGrid& grid,
+                    double stepVoxels) {
   if (set.empty()) return 0.0;
   MajorantGrid cellsOnly;  // for cellOf
   cellsOnly.cellVoxels = grid.cellVoxels;
@@ -196,19 +193,21 @@ double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid, d
   return cost / static_cast<double>(set.size());
 }
 
+}  // namespace
+
+double raymarchControlCost(const DenseVolume& volume, const ControlGrid& grid, double stepVoxels) {
+  return raymarchCost(modelChords(volume, 256), grid, stepVoxels);
+}
+
 ControlGrid chooseRaymarchControl(const DenseVolume& volume, double stepVoxels, int cellVoxels) {
-  std::vector<int> cells;
-  if (cellVoxels > 0) {
-    cells.push_back(cellVoxels);
-  } else {
-    const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
-    for (int s = 1; s <= 64 && s <= largest; s *= 2) cells.push_back(s);
-  }
+  const std::vector<int> cells = candidateCells(volume, cellVoxels);
+  const std::vector<ModelChord> chords =
+      cells.size() > 1 ? modelChords(volume, 256) : std::vector<ModelChord>();
   ControlGrid best;
   double bestCost = 1e300;
   for (int cell : cells) {
     ControlGrid g = fromMajorants(buildMajorantGrid(volume, cell), false, 1.0f, 0.0);
-    const double cost = cells.size() > 1 ? raymarchControlCost(volume, g, stepVoxels) : 0.0;
+    const double cost = raymarchCost(chords, g, stepVoxels);
     if (cost <= bestCost * (1.0 + 1e-9)) bestCost = std::min(cost, bestCost), best = std::move(g);
   }
   return best;

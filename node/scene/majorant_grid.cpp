@@ -217,15 +217,17 @@ MajorantCost majorantCost(const DenseVolume& volume, int cellVoxels, double opti
   return c;
 }
 
+std::vector<int> candidateCells(const DenseVolume& volume, int cellVoxels) {
+  if (cellVoxels > 0) return {cellVoxels};
+  std::vector<int> cells;
+  const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
+  for (int s = 1; s <= 64 && s <= largest; s *= 2) cells.push_back(s);
+  return cells;
+}
+
 MajorantChoice chooseMajorant(const DenseVolume& volume, double opticalPerVoxel, int cellVoxels,
                               MajorantRunMode mode) {
-  std::vector<int> cells;
-  if (cellVoxels > 0) {
-    cells.push_back(cellVoxels);
-  } else {
-    const int largest = std::max({volume.size.x, volume.size.y, volume.size.z});
-    for (int s = 1; s <= 64 && s <= largest; s *= 2) cells.push_back(s);
-  }
+  const std::vector<int> cells = candidateCells(volume, cellVoxels);
   std::vector<bool> walks;
   if (mode != MajorantRunMode::kOn) walks.push_back(false);
   if (mode != MajorantRunMode::kOff) walks.push_back(true);

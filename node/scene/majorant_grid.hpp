@@ -97,6 +97,10 @@ inline constexpr double kRunExcess = 0.25 * kDdaStepCost;
 // look-ups took 1.2× the plain walk's time (bench/README.md, free-path sampling).
 inline constexpr double kRunStepCost = 1.25 * kDdaStepCost;
 
+// The cell sizes a cost model weighs: `cellVoxels` alone if > 0, else 1, 2, 4, …, 64 voxels up to
+// the block's longest side.
+[[nodiscard]] std::vector<int> candidateCells(const DenseVolume& volume, int cellVoxels);
+
 // The cell size among 1, 2, 4, …, 64 voxels (or `cellVoxels` if > 0) and whether to walk runs
 // (`mode` auto: both ways) with the lowest modelled cost; ties go to plain cells, then to the
 // larger cell. With the choice come its grid and its walk (the runs, or each cell its own), as

@@ -314,30 +314,27 @@ float transmittanceUnbiased(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
 }
 #endif
 
+// The estimator of each kind of ray: TransmittanceEstimator's value n names transmittanceBy<n>;
+// the raymarch sampler sums its quadrature for both.
+#define transmittanceBy1 transmittanceRatio
+#define transmittanceBy2 transmittanceResidual
+#define transmittanceBy3 transmittanceUnbiased
+#define ESTIMATOR_NAMED(n) transmittanceBy##n
+#define ESTIMATOR(n) ESTIMATOR_NAMED(n)
+#if VOLUME_SAMPLER == 1
+#define CAMERA_ESTIMATOR transmittanceRaymarch
+#define SHADOW_ESTIMATOR transmittanceRaymarch
+#else
+#define CAMERA_ESTIMATOR ESTIMATOR(CAMERA_TRANSMITTANCE)
+#define SHADOW_ESTIMATOR ESTIMATOR(SHADOW_TRANSMITTANCE)
+#endif
+
 // Along a camera ray (CAMERA_TRANSMITTANCE).
 float transmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
-  if (t1 <= t0) return 1.0;
-#if VOLUME_SAMPLER == 1
-  return transmittanceRaymarch(o, d, t0, t1, rng);
-#elif CAMERA_TRANSMITTANCE == 1
-  return transmittanceRatio(o, d, t0, t1, rng);
-#elif CAMERA_TRANSMITTANCE == 2
-  return transmittanceResidual(o, d, t0, t1, rng);
-#else
-  return transmittanceUnbiased(o, d, t0, t1, rng);
-#endif
+  return t1 <= t0 ? 1.0 : CAMERA_ESTIMATOR(o, d, t0, t1, rng);
 }
 
 // Along a shadow ray of next-event estimation (SHADOW_TRANSMITTANCE).
 float shadowTransmittance(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
-  if (t1 <= t0) return 1.0;
-#if VOLUME_SAMPLER == 1
-  return transmittanceRaymarch(o, d, t0, t1, rng);
-#elif SHADOW_TRANSMITTANCE == 1
-  return transmittanceRatio(o, d, t0, t1, rng);
-#elif SHADOW_TRANSMITTANCE == 2
-  return transmittanceResidual(o, d, t0, t1, rng);
-#else
-  return transmittanceUnbiased(o, d, t0, t1, rng);
-#endif
+  return t1 <= t0 ? 1.0 : SHADOW_ESTIMATOR(o, d, t0, t1, rng);
 }
