@@ -31,13 +31,16 @@ class KdTree {
   // Bricks in the order a ray travelling along `direction` meets them (a light's order).
   [[nodiscard]] std::vector<int> frontToBackAlong(const Point3& direction) const;
 
- private:
+  // The tree itself (node 0 the root), for walks elsewhere (the GPU's brick look-up).
   struct Node {
     int axis = -1;  // -1: a leaf
     float split = 0.0f;
     int left = -1, right = -1;
     int brick = -1;
   };
+  [[nodiscard]] const std::vector<Node>& nodes() const { return nodes_; }
+
+ private:
   int grow(const Box& box, std::vector<int>& items, std::size_t first, std::size_t last, int n,
            std::span<const Point3> points, std::span<const double> weights);
   template <class FirstIsLeft>

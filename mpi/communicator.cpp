@@ -223,6 +223,46 @@ std::vector<std::string> Communicator::gather(const std::string& text, int root)
   return out;
 }
 
+std::vector<std::byte> Communicator::exchange(std::span<const std::byte> data,
+                                              std::span<const std::uint64_t> counts,
+                                              std::size_t elementBytes,
+                                              std::vector<std::uint64_t>& received) const {
+  const Impl& c = impl();
+  if (counts.size() != static_cast<std::size_t>(c.size) || elementBytes == 0)
+    throw InternalError("exchange: one count per rank and elements of at least a byte");
+  std::vector<std::uint64_t> from(static_cast<std::size_t>(c.size));
+  check(MPI_Alltoall(counts.data(), 1, MPI_UINT64_T, from.data(), 1, MPI_UINT64_T, c.comm),
+        "MPI_Alltoall");
+  MPI_Datatype element;
+  check(MPI_Type_contiguous(toInt(elementBytes, "MPI_Type_contiguous"), MPI_BYTE, &element),
+        "MPI_Type_contiguous");
+  check(MPI_Type_commit(&element), "MPI_Type_commit");
+  std::vector<int> sendCounts(counts.size()), sendDispls(counts.size()), recvCounts(counts.size()),
+      recvDispls(counts.size());
+  std::uint64_t sent = 0, got = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    sendCounts[r] = toInt(counts[r], "MPI_Alltoallv");
+    sendDispls[r] = toInt(sent, "MPI_Alltoallv");
+    recvCounts[r] = toInt(from[r], "MPI_Alltoallv");
+    recvDispls[r] = toInt(got, "MPI_Alltoallv");
+    sent += counts[r];
+    got += from[r];
+  }
+  if (data.size() != sent * elementBytes) {
+    MPI_Type_free(&element);
+    throw InternalError("exchange: the data does not match the counts");
+  }
+  std::vector<std::byte> out(got * elementBytes);
+  const int rc = MPI_Alltoallv(data.data(), sendCounts.data(), sendDispls.data(), element,
+                               out.data(), recvCounts.data(), recvDispls.data(), element, c.comm);
+  MPI_Type_free(&element);
+  check(rc, "MPI_Alltoallv");
+  c.bytesSent += (sent - counts[static_cast<std::size_t>(c.rank)]) * elementBytes +
+                 counts.size() * sizeof(std::uint64_t);
+  received = std::move(from);
+  return out;
+}
+
 std::uint64_t Communicator::bytesSent() const {
   return impl().bytesSent.load() + (impl().isolated ? impl().isolated->bytesSent() : 0);
 }

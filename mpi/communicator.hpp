@@ -90,6 +90,14 @@ class Communicator {
                                                            int root) const;
   [[nodiscard]] std::vector<std::string> gather(const std::string& text, int root) const;
 
+  // All-to-all of elements of `elementBytes` bytes: `data` holds counts[d] elements for each rank
+  // d in rank order; returns what every rank sent this one, in source order, with `received[s]`
+  // elements from rank s (one MPI_Alltoall of the counts, one MPI_Alltoallv of the elements).
+  [[nodiscard]] std::vector<std::byte> exchange(std::span<const std::byte> data,
+                                                std::span<const std::uint64_t> counts,
+                                                std::size_t elementBytes,
+                                                std::vector<std::uint64_t>& received) const;
+
   // Bytes this rank sent on this communicator (messages and collectives), its isolated()
   // duplicate's included.
   [[nodiscard]] std::uint64_t bytesSent() const;

@@ -67,7 +67,8 @@ add_executable(mpi_tests
   mpi/error_policy_test.cpp
   mpi/frame_memory_test.cpp
   mpi/gather_test.cpp
-  mpi/frame_invariance_test.cpp)
+  mpi/frame_invariance_test.cpp
+  mpi/forwarding_test.cpp)
 target_link_libraries(mpi_tests PRIVATE clusterlight_app GTest::gtest Imath::Imath clusterlight_warnings)
 
 function(clusterlight_mpi_test name ranks filter timeout)
@@ -90,9 +91,15 @@ endforeach()
 clusterlight_mpi_test(mpi.tile_invariance.n4 4 "TileInvariance.*" 300)
 clusterlight_mpi_test(mpi.brick_invariance.n4 4 "BrickInvariance.*" 600)
 clusterlight_mpi_test(mpi.volume_brick_invariance.n3 3 "VolumeBrickInvariance.*" 300)
-# These three render through GL as well (scripts/sanitize runs them without leak checks).
+# Brick mode's forwarding against tile mode: sub-communicators of 2–5 ranks in one launch, 8 in
+# another (both oversubscribed on CI's 2 cores).
+clusterlight_mpi_test(mpi.forwarding.n5 5
+  "VolumeForwarding.MultipleScatteringMatchesTileMode:VolumeForwarding.WhiteFurnaceIsOne:VolumeForwarding.PathsCrossThreeBricks"
+  900)
+clusterlight_mpi_test(mpi.forwarding.n8 8 "VolumeForwarding.MultipleScatteringMatchesTileModeAtEightRanks" 600)
+# These render through GL as well (scripts/sanitize runs them without leak checks).
 set_tests_properties(mpi.tile_invariance.n4 mpi.brick_invariance.n4 mpi.volume_brick_invariance.n3
-                     PROPERTIES LABELS "mpi;gl")
+                     mpi.forwarding.n5 mpi.forwarding.n8 PROPERTIES LABELS "mpi;gl")
 
 # --- the executable end to end: exit statuses, messages, files -------------------------------------
 add_executable(exr_equal tools/exr_equal.cpp)
@@ -143,6 +150,12 @@ add_test(NAME cli.rank_dies.n2
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/kill_rank.sh ${MPIEXEC_EXECUTABLE}
                  $<TARGET_FILE:clusterlight> ${CLI_OUT}/killed)
 set_tests_properties(cli.rank_dies.n2 PROPERTIES TIMEOUT 120 PROCESSORS 2
+                                                 ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
+# The same in brick mode, mid-round while paths are forwarded between the bricks.
+add_test(NAME cli.rank_dies_forwarding.n2
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/kill_rank.sh ${MPIEXEC_EXECUTABLE}
+                 $<TARGET_FILE:clusterlight> ${CLI_OUT}/killed_bricks bricks)
+set_tests_properties(cli.rank_dies_forwarding.n2 PROPERTIES TIMEOUT 120 PROCESSORS 2
                                                  ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
 
 # The test volumes (good and bad OpenVDB files) for the CLI tests.

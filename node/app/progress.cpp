@@ -39,6 +39,17 @@ void Progress::volumeSamples(int done, int total) {
                elapsed, left);
 }
 
+void Progress::forwardRound(int round, int launched, int total, std::uint64_t inFlight) {
+  if (!enabled_) return;
+  const auto now = Clock::now();
+  if (round == 0) volumeStart_ = now, volumeLast_ = 0.0;
+  const double elapsed = std::chrono::duration<double>(now - volumeStart_).count();
+  if (sinceFrame() < kQuietSeconds || elapsed - volumeLast_ < kQuietSeconds) return;
+  volumeLast_ = elapsed;
+  spdlog::info("volume: round {}, {}/{} samples per pixel launched, {} paths in flight, {:.1f} s",
+               round + 1, launched, total, inFlight, elapsed);
+}
+
 void Progress::frameDone() {
   if (!enabled_ || frames_ <= 1) return;
   const double total = std::chrono::duration<double>(Clock::now() - sequenceStart_).count();

@@ -4,6 +4,7 @@
 // pace so far; in a sequence, each frame as it ends with the time left. Short stills print
 // nothing here.
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 namespace cl {
@@ -14,6 +15,8 @@ class Progress {
   void frameStarted(int frame, int frames);
   void passDone(const std::string& name);
   void volumeSamples(int done, int total);
+  // Brick mode's forwarding: after each round (a line at most every 2 s, as volumeSamples).
+  void forwardRound(int round, int launched, int total, std::uint64_t inFlight);
   void frameDone();
 
  private:

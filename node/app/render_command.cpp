@@ -270,8 +270,12 @@ std::vector<FrameRecord> renderSequence(const mpi::Communicator& world,
     job.renderer->setCamera(current.camera);
     progress.frameStarted(f, frames);
     const auto frameStart = std::chrono::steady_clock::now();
-    FrameResult frame = job.bricks ? renderBrickFrame(world, *job.renderer, current, job.tree)
-                                   : renderFrame(world, *job.renderer, current, 0, job.deal.get());
+    const ForwardProgress rounds = [&](int round, int launched, int total, std::uint64_t flying) {
+      if (job.isRoot) progress.forwardRound(round, launched, total, flying);
+    };
+    FrameResult frame = job.bricks
+                            ? renderBrickFrame(world, *job.renderer, current, job.tree, 0, rounds)
+                            : renderFrame(world, *job.renderer, current, 0, job.deal.get());
     FrameRecord record;
     record.wallMs = msSince(frameStart);
     writeFrame(world, job, writer, attributes, current.camera, f,

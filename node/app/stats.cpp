@@ -99,6 +99,33 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
         {"lookups_per_path", frame.volume.paths
                                  ? static_cast<double>(frame.volume.lookups) / frame.volume.paths
                                  : 0.0}}}};
+  if (!frame.forward.rounds.empty()) {
+    const ForwardStats& f = frame.forward;
+    nlohmann::ordered_json rounds = nlohmann::ordered_json::array();
+    for (const ForwardRound& r : f.rounds)
+      rounds.push_back({{"camera_samples", r.cameraSamples},
+                        {"paths_sent", r.pathsSent},
+                        {"bytes_sent", r.bytesSent},
+                        {"paths_received", r.pathsReceived},
+                        {"bytes_received", r.bytesReceived},
+                        {"paths_kept", r.pathsKept},
+                        {"in_flight", r.inFlight},
+                        {"trace_ms", r.traceMs},
+                        {"exchange_ms", r.exchangeMs}});
+    auto kinds = [](const std::array<std::uint64_t, kPathKinds>& v) {
+      return nlohmann::ordered_json{{"path", v[0]}, {"transmittance", v[1]}, {"shadow", v[2]}};
+    };
+    out["forwarding"] = {{"rounds", f.rounds.size()},
+                         {"samples_per_round", f.samplesPerRound},
+                         {"bytes_per_path", sizeof(ForwardedPath)},
+                         {"launched", kinds(f.counters.launched)},
+                         {"ended_here", kinds(f.counters.ended)},
+                         {"suspended", f.counters.suspended},
+                         {"lost", f.counters.lost},
+                         {"deposits", f.counters.deposits},
+                         {"arrivals_in_third_brick", f.counters.thirdBrick},
+                         {"per_round", rounds}};
+  }
   if (frames.size() > 1) {
     nlohmann::ordered_json perFrame = nlohmann::ordered_json::array();
     for (const FrameRecord& f : frames) perFrame.push_back(passesJson(f.result.passes));

@@ -249,6 +249,7 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
       static_cast<int>(r.integer("volume.samples", v.samples, VolumeSettings::kSamplesRange));
   v.bounces =
       static_cast<int>(r.integer("volume.bounces", v.bounces, VolumeSettings::kBouncesRange));
+  v.brickScattering = r.choice("volume.brick_scattering", v.brickScattering, kBrickScatterings);
   v.seed = static_cast<int>(r.integer("volume.seed", v.seed, VolumeSettings::kSeedRange));
   v.lightMapSize = static_cast<int>(
       r.integer("volume.light_map", v.lightMapSize, VolumeSettings::kLightMapSizeRange));

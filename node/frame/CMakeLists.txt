@@ -3,6 +3,7 @@
 add_library(clusterlight_frame STATIC
   brick_frame.cpp
   bricks.cpp
+  forward_rounds.cpp
   log_average.cpp
   tile_frame.cpp)
 target_link_libraries(clusterlight_frame

@@ -4,6 +4,7 @@
 
 #include "compositor/gather.hpp"
 #include "compositor/halo.hpp"
+#include "node/frame/forward_rounds.hpp"
 #include "node/frame/log_average.hpp"
 #include "node/render/channels.hpp"
 #include "node/render/pass_timer.hpp"
@@ -11,7 +12,8 @@
 namespace cl {
 
 FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
-                             const Config& config, const decomp::KdTree& tree, int root) {
+                             const Config& config, const decomp::KdTree& tree, int root,
+                             const ForwardProgress& forwardProgress) {
   const std::uint64_t sentBefore = comm.bytesSent();
   FrameResult out;
   PassTimer laps(out.passes, &renderer.passObserver());
@@ -52,8 +54,10 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows);
   laps.lap("shading", false);
 
-  // 5. The volume: each brick's part over the whole frame, clipped at the composited depth that
-  // every rank now learns (the bands are disjoint, +inf elsewhere: a minimum joins them).
+  // 5. The volume, clipped at the composited depth that every rank now learns (the bands are
+  // disjoint, +inf elsewhere: a minimum joins them): multiple scattering by forwarding, each
+  // rank launching the camera rays that enter the volume in its brick; or each brick's single
+  // scattering over the whole frame.
   if (renderer.hasVolume()) {
     const int width = config.image.width;
     std::vector<float> depth(static_cast<std::size_t>(width) * config.image.height,
@@ -64,12 +68,21 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
             reinterpret_cast<const float*>(band.pixels.pixel(x, y))[channels::kGbufferDepth.offset];
     comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
     laps.lap("volume-depth", false);
-    compositor::Fragment part = renderer.renderVolumeFragment(depth, out.volume);
-    laps.lap("volume", false);
-    const glm::vec3 eye = config.camera.position;
-    const compositor::Composited joined =
-        compositor::composite(comm, std::move(part), compositor::Operator::kOver,
-                              tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
+    compositor::Composited joined;
+    if (config.volume.brickScattering == BrickScattering::kForward) {
+      // Multiple scattering: paths forwarded between the bricks; each rank's deposits summed.
+      compositor::Fragment part =
+          forwardVolume(comm, renderer, tree, depth, out.volume, out.forward, forwardProgress);
+      laps.lap("volume", false);
+      joined = compositor::composite(comm, std::move(part), compositor::Operator::kSum, {},
+                                     config.compositor);
+    } else {
+      compositor::Fragment part = renderer.renderVolumeFragment(depth, out.volume);
+      laps.lap("volume", false);
+      const glm::vec3 eye = config.camera.position;
+      joined = compositor::composite(comm, std::move(part), compositor::Operator::kOver,
+                                     tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
+    }
     // The over-composite's bands differ from the G-buffer's (they follow the brick order, and
     // the plan may differ with the bytes): its rows for this rank's band from their owners.
     const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);

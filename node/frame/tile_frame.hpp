@@ -9,6 +9,7 @@
 #include "core/region.hpp"
 #include "mpi/communicator.hpp"
 #include "mpi/work_counter.hpp"
+#include "node/frame/forward_rounds.hpp"
 #include "node/render/renderer.hpp"
 
 namespace cl {
@@ -23,6 +24,7 @@ struct FrameResult {
   std::uint64_t compositeBytesReadInPlace = 0;  // … and read in place from node partners
   double logAverage = 1.0;  // of the whole frame's exposed luminance, on every rank
   VolumeCounters volume;    // this rank's volume work
+  ForwardStats forward;     // brick mode with forwarding: the rounds and this rank's paths
 };
 
 // The medium's blocks are traced in chunks spread over the whole frame (chunk c: the 8×8 blocks

@@ -144,6 +144,12 @@ void GpuVolume::bind() const {
   if (control_.id() != 0) glBindTextureUnit(10, control_.id());
 }
 
+void GpuVolume::setSeed(int seed) {
+  block_.counts.y = seed;
+  glNamedBufferSubData(params_.id(), offsetof(VolumeBlock, counts), sizeof(glm::ivec4),
+                       &block_.counts);
+}
+
 void GpuVolume::setBatch(int first, int count) {
   block_.counts.z = first;
   block_.counts.w = count;
@@ -151,7 +157,7 @@ void GpuVolume::setBatch(int first, int count) {
                        &block_.counts);
 }
 
-void GpuVolume::clearCounters() {
+void GpuVolume::clearCounters() const {
   const std::uint32_t zero = 0;
   glClearNamedBufferData(counters_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
 }

@@ -33,7 +33,9 @@ class GpuVolume {
   void bind() const;
   // Sets the samples of the next dispatch (counts.z, counts.w of the block).
   void setBatch(int first, int count);
-  void clearCounters();
+  // The seed of the random streams (counts.y): independent estimates of the same frame.
+  void setSeed(int seed);
+  void clearCounters() const;
   [[nodiscard]] VolumeCounters readCounters() const;
 
   [[nodiscard]] const VolumeBlock& block() const { return block_; }

@@ -2,6 +2,7 @@
 add_library(clusterlight_passes STATIC
   ao_params.cpp
   ao_pass.cpp
+  forward_pass.cpp
   freepath_probe.cpp
   gbuffer_pass.cpp
   lighting_pass.cpp

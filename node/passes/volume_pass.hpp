@@ -45,6 +45,7 @@ class VolumePass {
   [[nodiscard]] GLuint accumulated() const { return accum_.id(); }
   [[nodiscard]] VolumeCounters counters() const { return volume_.readCounters(); }
   [[nodiscard]] const GpuVolume& volume() const { return volume_; }
+  void setSeed(int seed) { volume_.setSeed(seed); }
   [[nodiscard]] int samples() const { return volume_.settings().samples; }
 
  private:

@@ -122,6 +122,7 @@ Renderer::Renderer(const Config& config, const Scene& scene, const Bounds& world
                        GL_DYNAMIC_STORAGE_BIT);
   if (volume) {
     volume_ = std::make_unique<VolumePass>(config.volume, *volume, config.sun.direction);
+    volumeWhole_ = volume->whole;
     bindConstants();
     volume_->computeLightShare();
   }
@@ -348,12 +349,8 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   return readShaded(region, gbuffer, region.y - gbufferRows.y);
 }
 
-compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewDepth,
-                                                    VolumeCounters& counters) {
-  CL_CHECK(volume_ != nullptr);
+void Renderer::uploadViewDepth(std::span<const float> viewDepth) {
   CL_CHECK_EQ(viewDepth.size(), static_cast<std::size_t>(width_) * height_);
-  bindConstants();
-  // The composited depth of the whole frame into the G-buffer's depth texture (GL rows).
   std::vector<float> depth(viewDepth.size());
   forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
     depth[i] = glDepthOf(viewDepth[static_cast<std::size_t>(y) * width_ + x]);
@@ -361,6 +358,13 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTextureSubImage2D(gbuffer_.viewDepth(), 0, 0, 0, width_, height_, GL_RED, GL_FLOAT,
                       depth.data());
+}
+
+compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewDepth,
+                                                    VolumeCounters& counters) {
+  CL_CHECK(volume_ != nullptr);
+  bindConstants();
+  uploadViewDepth(viewDepth);
   const Region full{0, 0, width_, height_};
   volume_->render({gbuffer_.viewDepth(), shadow_.depthTexture()}, full, progress_);
   counters = volume_->counters();
@@ -380,6 +384,33 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   });
   out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
   return out;
+}
+
+void Renderer::beginForwarding(const decomp::KdTree& tree, int rank,
+                               std::span<const float> viewDepth) {
+  CL_CHECK(volume_ != nullptr);
+  if (!forward_)
+    forward_ =
+        std::make_unique<ForwardPass>(volume_->volume(), tree, rank, volumeWhole_, width_, height_);
+  volume_->volume().clearCounters();
+  forward_->clear();
+  bindConstants();
+  uploadViewDepth(viewDepth);
+}
+
+void Renderer::forwardCamera(int firstSample, int samples, PathsByRank& out) {
+  bindConstants();
+  forward_->traceCamera({gbuffer_.viewDepth(), shadow_.depthTexture()}, firstSample, samples, out);
+}
+
+void Renderer::forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank& out) {
+  bindConstants();
+  forward_->traceIncoming({gbuffer_.viewDepth(), shadow_.depthTexture()}, paths, out);
+}
+
+compositor::Fragment Renderer::forwardedFragment(VolumeCounters& counters) const {
+  counters = volume_->counters();
+  return forward_->deposits(volume_->samples(), fragmentMemory_);
 }
 
 }  // namespace cl

@@ -16,6 +16,7 @@
 #include "node/gpu/frame_constants.hpp"
 #include "node/gpu/gpu_scene.hpp"
 #include "node/passes/ao_pass.hpp"
+#include "node/passes/forward_pass.hpp"
 #include "node/passes/gbuffer_pass.hpp"
 #include "node/passes/lighting_pass.hpp"
 #include "node/passes/scatter_pass.hpp"
@@ -107,6 +108,20 @@ class Renderer {
   [[nodiscard]] bool hasVolumeLightTotal() const { return volume_->hasLightTotal(); }
   [[nodiscard]] compositor::Fragment renderVolumeFragment(std::span<const float> viewDepth,
                                                           VolumeCounters& counters);
+  // Brick mode's multiple scattering by path forwarding (node/frame/forward_rounds.hpp drives
+  // the rounds): beginForwarding clips the camera rays at `viewDepth` (as renderVolumeFragment)
+  // and clears the accumulation — the pass is made on the first call, for `tree` and `rank`;
+  // forwardCamera and forwardIncoming trace a job; forwardedFragment reads the accumulation.
+  void beginForwarding(const decomp::KdTree& tree, int rank, std::span<const float> viewDepth);
+  void forwardCamera(int firstSample, int samples, PathsByRank& out);
+  void forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank& out);
+  [[nodiscard]] compositor::Fragment forwardedFragment(VolumeCounters& counters) const;
+  [[nodiscard]] const ForwardCounters& forwardCounters() const { return forward_->counters(); }
+  [[nodiscard]] int volumeSamples() const { return volume_->samples(); }
+  // The volume's random streams' seed (volume.seed) for the next frames.
+  void setVolumeSeed(int seed) { volume_->setSeed(seed); }
+  [[nodiscard]] int frameWidth() const { return width_; }
+  [[nodiscard]] int frameHeight() const { return height_; }
   // Where brick mode's fragments (G-buffer, volume) are placed: the node's shared memory, so
   // that partners on the node composite them in place (nullptr: the heap).
   void setFragmentMemory(compositor::BufferSource* memory) { fragmentMemory_ = memory; }
@@ -115,12 +130,16 @@ class Renderer {
     passObserver_ = std::move(passes), progress_ = std::move(volume);
   }
   [[nodiscard]] const PassObserver& passObserver() const { return passObserver_; }
+  [[nodiscard]] const VolumeProgress& volumeProgress() const { return progress_; }
 
  private:
   [[nodiscard]] Region toGl(const Region& region) const {
     return {region.x, height_ - region.y - region.height, region.width, region.height};
   }
   void bindConstants() const;
+  // The whole frame's composited view depth (rows from the top, +inf: no surface) into the
+  // G-buffer's depth texture, where the volume's camera rays are clipped.
+  void uploadViewDepth(std::span<const float> viewDepth);
   // `region` of the G-buffer textures as a fragment of gbufferLayout(), with its active bounds
   // (in the fragment memory, if set).
   [[nodiscard]] compositor::Fragment readGBuffer(const Region& region);
@@ -142,6 +161,8 @@ class Renderer {
   LightingPass lighting_;
   ScatterPass scatter_;
   std::unique_ptr<VolumePass> volume_;
+  std::unique_ptr<ForwardPass> forward_;
+  Bounds volumeWhole_;
   VolumeProgress progress_;
   PassObserver passObserver_;
   gl::PixelReader reader_;

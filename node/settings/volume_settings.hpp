@@ -45,6 +45,14 @@ inline constexpr EnumTable<TransmittanceEstimator, 3> kTransmittanceEstimators{
       {TransmittanceEstimator::kResidual, "residual"},
       {TransmittanceEstimator::kUnbiasedRaymarch, "unbiased-raymarch"}}}};
 
+// What brick mode computes of the medium (docs/exactness.md): multiple scattering with paths and
+// shadow rays forwarded between the ranks' bricks (node/frame/forward_rounds.hpp), or each brick's
+// single scattering joined with over (the sun across the other bricks from the light map).
+enum class BrickScattering { kForward, kSingle };
+inline constexpr EnumTable<BrickScattering, 2> kBrickScatterings{
+    "brick scattering",
+    {{{BrickScattering::kForward, "forward"}, {BrickScattering::kSingle, "single"}}}};
+
 struct VolumeSettings {
   VolumeSource source = VolumeSource::kNone;  // volume.type
   std::string file;                           // OpenVDB file (type "file"), resolved path
@@ -80,7 +88,8 @@ struct VolumeSettings {
   static constexpr Range kSamplesRange{1, 65536};
   int bounces = 16;  // scattering events per path at most (1: single scattering)
   static constexpr Range kBouncesRange{1, 1024};
-  int seed = 1;  // of the per-pixel random streams
+  BrickScattering brickScattering = BrickScattering::kForward;  // volume.brick_scattering
+  int seed = 1;                                                 // of the per-pixel random streams
   static constexpr Range kSeedRange{0, 1073741824};
   int lightMapSize = 128;  // light-space optical-depth map, texels per side
   static constexpr Range kLightMapSizeRange{8, 1024};

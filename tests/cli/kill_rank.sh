@@ -2,12 +2,13 @@
 # A rank that dies mid-render: start a long render on 2 ranks, SIGKILL rank 1 once it is rendering,
 # and check that the job ends within 10 s of the kill, with a non-zero status, a message naming the
 # lost rank, and no output file left behind.
-#   kill_rank.sh MPIEXEC CLUSTERLIGHT OUT_PREFIX
+#   kill_rank.sh MPIEXEC CLUSTERLIGHT OUT_PREFIX [MODE]
+# MODE bricks: in brick mode, rank 1 killed while paths are forwarded between the bricks in rounds.
 set -u
-mpiexec=$1 exe=$2 out=$3
+mpiexec=$1 exe=$2 out=$3 mode=${4:-tiles}
 rm -f "$out.exr" "$out.png" "$out.log"
 # Long enough that rank 1 is still tracing paths when it is killed (minutes of work).
-"$mpiexec" -n 2 "$exe" render --set volume.samples=65536 -o "$out.exr" >"$out.log" 2>&1 &
+"$mpiexec" -n 2 "$exe" render --mode "$mode" --set volume.samples=65536 -o "$out.exr" >"$out.log" 2>&1 &
 job=$!
 
 # Rank 1: the clusterlight process whose environment says so (Open MPI sets OMPI_COMM_WORLD_RANK).

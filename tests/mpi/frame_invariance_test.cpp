@@ -242,6 +242,7 @@ TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
   const Config config = parseConfig(
       defaultConfigText(), kDefaultConfigName,
       {"image.width=240", "image.height=135", "sun.shadow_map_size=1024", "render.mode=\"bricks\"",
+       "volume.brick_scattering=\"single\"",
        "volume.samples=64", "ao.method=\"off\"", "fog.enabled=false"});
   Scene scene = buildScene(config);
   const VolumeExtent extent = volumeExtent(config.volume);

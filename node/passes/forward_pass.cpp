@@ -1,0 +1,209 @@
+#include "node/passes/forward_pass.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/check.hpp"
+#include "core/errors.hpp"
+#include "node/gl/check.hpp"
+#include "node/render/channels.hpp"
+
+namespace cl {
+
+namespace {
+
+// forward.comp's counter words.
+constexpr int kCounterWords = 12;
+enum Counter {
+  kOutgoing = 0,
+  kOverflow = 1,
+  kLaunched = 2,
+  kEnded = 5,
+  kLost = 8,
+  kSuspended = 9,
+  kDeposits = 10,
+  kDeep = 11
+};
+
+struct GpuNode {
+  std::int32_t axis;
+  float split;
+  std::int32_t left, right;
+};
+
+}  // namespace
+
+ForwardCounters& ForwardCounters::operator+=(const ForwardCounters& o) {
+  for (int k = 0; k < kPathKinds; ++k) launched[k] += o.launched[k], ended[k] += o.ended[k];
+  lost += o.lost, suspended += o.suspended, deposits += o.deposits, thirdBrick += o.thirdBrick;
+  return *this;
+}
+
+ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, int rank,
+                         const Bounds& whole, int width, int height)
+    : volume_(volume),
+      program_(gl::Program::compute("volume/forward.comp", volume.defines())),
+      nodes_(gl::Buffer::create()),
+      outgoing_(gl::Buffer::create()),
+      outgoingRank_(gl::Buffer::create()),
+      deposits_(gl::Buffer::create()),
+      counterBuffer_(gl::Buffer::create()),
+      rank_(rank),
+      ranks_(tree.brickCount()),
+      width_(width),
+      height_(height) {
+  CL_CHECK(rank >= 0 && rank < ranks_);
+  std::vector<GpuNode> nodes;
+  for (const decomp::KdTree::Node& n : tree.nodes())
+    nodes.push_back(n.axis < 0 ? GpuNode{-1, 0.0f, n.brick, -1}
+                               : GpuNode{n.axis, n.split, n.left, n.right});
+  glNamedBufferStorage(nodes_.id(), static_cast<GLsizeiptr>(nodes.size() * sizeof(GpuNode)),
+                       nodes.data(), 0);
+  glNamedBufferStorage(outgoing_.id(), static_cast<GLsizeiptr>(kCapacity) * 48, nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(outgoingRank_.id(), static_cast<GLsizeiptr>(kCapacity) * 4, nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(deposits_.id(), static_cast<GLsizeiptr>(width) * height * 32, nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(counterBuffer_.id(), kCounterWords * 4, nullptr, GL_DYNAMIC_STORAGE_BIT);
+  // The next brick is looked up a thousandth of a voxel past a face (doubled while that is still
+  // this brick): far above float rounding at the box's scale, far below any brick's size.
+  const float extent = std::max({std::abs(whole.lo.x), std::abs(whole.lo.y), std::abs(whole.lo.z),
+                                 std::abs(whole.hi.x), std::abs(whole.hi.y), std::abs(whole.hi.z)});
+  const float nudge = std::max(1e-3f * volume.voxelSize(), 4e-7f * extent);
+  wholeLo_ = glm::vec4(whole.lo, nudge);
+  wholeHi_ = glm::vec4(whole.hi, 0.0f);
+  clear();
+  gl::checkGl("creating the forwarding pass");
+}
+
+void ForwardPass::clear() {
+  const std::uint32_t zero = 0;
+  glClearNamedBufferData(deposits_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  glClearNamedBufferData(counterBuffer_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  counters_ = {};
+}
+
+void ForwardPass::traceCamera(const VolumeInputs& in, int first, int count, PathsByRank& out) {
+  // An invocation a pixel, its `count` samples in turn: rows a dispatch so that every item's
+  // outputs fit the queue.
+  const std::uint64_t perRow = static_cast<std::uint64_t>(width_) * count * kOutputLimit;
+  CL_CHECK_LE(perRow, static_cast<std::uint64_t>(kCapacity));
+  const int rows = static_cast<int>(kCapacity / perRow);
+  for (int y = 0; y < height_; y += rows)
+    dispatch(in, 0, static_cast<std::uint32_t>(y),
+             static_cast<std::uint32_t>(std::min(rows, height_ - y)), first, count, out);
+}
+
+void ForwardPass::traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,
+                                PathsByRank& out) {
+  if (paths.empty()) return;
+  if (paths.size() > incomingCapacity_) {
+    // Grown to what arrives (a quarter more), never shrunk: reused by later rounds and frames.
+    incomingCapacity_ = paths.size() + paths.size() / 4;
+    incoming_ = gl::Buffer::create();
+    glNamedBufferStorage(incoming_.id(), static_cast<GLsizeiptr>(incomingCapacity_ * 48), nullptr,
+                         GL_DYNAMIC_STORAGE_BIT);
+  }
+  // By kind, then pixel: an invocation's lanes then run the same code on neighbouring rays (on
+  // llvmpipe a divergent branch costs both sides; mixed kinds cost every kind's code).
+  sorted_.assign(paths.begin(), paths.end());
+  const auto key = [](const ForwardedPath& p) {
+    return (static_cast<std::uint64_t>((p.words[10] >> 16) & 3u) << 32) | p.words[9];
+  };
+  std::stable_sort(sorted_.begin(), sorted_.end(),
+                   [&](const ForwardedPath& a, const ForwardedPath& b) { return key(a) < key(b); });
+  glNamedBufferSubData(incoming_.id(), 0, static_cast<GLsizeiptr>(sorted_.size() * 48),
+                       sorted_.data());
+  const std::size_t chunk = kCapacity / kOutputLimit;
+  for (std::size_t i = 0; i < paths.size(); i += chunk) {
+    const std::size_t n = std::min(chunk, paths.size() - i);
+    dispatch(in, 1, static_cast<std::uint32_t>(i),
+             static_cast<std::uint32_t>((n + kPathsPerInvocation - 1) / kPathsPerInvocation),
+             static_cast<int>(i + n), kPathsPerInvocation, out);
+  }
+}
+
+void ForwardPass::dispatch(const VolumeInputs& in, int job, std::uint32_t first,
+                           std::uint32_t invocations, int limitX, int perInvocation,
+                           PathsByRank& out) {
+  out.resize(static_cast<std::size_t>(ranks_));
+  volume_.bind();
+  program_.use();
+  glBindTextureUnit(0, in.viewDepth);
+  glBindTextureUnit(3, in.shadowMap);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, nodes_.id());
+  if (incoming_.id()) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, incoming_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, outgoing_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, outgoingRank_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 15, deposits_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 16, counterBuffer_.id());
+  glUniform4i(0, job, static_cast<GLint>(first), static_cast<GLint>(invocations), rank_);
+  glUniform4i(1, limitX, kCapacity, kOutputLimit - 1, perInvocation);
+  glUniform4fv(2, 1, &wholeLo_[0]);
+  glUniform4fv(3, 1, &wholeHi_[0]);
+  if (job == 0)
+    glDispatchCompute(static_cast<GLuint>((width_ + 7) / 8), (invocations + 7) / 8, 1);
+  else
+    glDispatchCompute(1, (invocations + 63) / 64, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
+
+  std::uint32_t raw[kCounterWords];
+  glGetNamedBufferSubData(counterBuffer_.id(), 0, sizeof(raw), raw);
+  if (raw[kOverflow] != 0)
+    throw InternalError("forwarding: " + std::to_string(raw[kOverflow]) +
+                        " paths past the outgoing queue's capacity");
+  const std::uint32_t sent = raw[kOutgoing];
+  if (sent > 0) {
+    std::vector<ForwardedPath> paths(sent);
+    std::vector<std::uint32_t> ranks(sent);
+    glGetNamedBufferSubData(outgoing_.id(), 0, static_cast<GLsizeiptr>(sent) * 48, paths.data());
+    glGetNamedBufferSubData(outgoingRank_.id(), 0, static_cast<GLsizeiptr>(sent) * 4, ranks.data());
+    for (std::uint32_t i = 0; i < sent; ++i) {
+      CL_CHECK_LT(ranks[i], static_cast<std::uint32_t>(ranks_));
+      out[ranks[i]].push_back(paths[i]);
+    }
+  }
+  for (int k = 0; k < kPathKinds; ++k) {
+    counters_.launched[k] += raw[kLaunched + k];
+    counters_.ended[k] += raw[kEnded + k];
+  }
+  counters_.lost += raw[kLost];
+  counters_.suspended += raw[kSuspended];
+  counters_.deposits += raw[kDeposits];
+  counters_.thirdBrick += raw[kDeep];
+  const std::uint32_t zero = 0;
+  glClearNamedBufferData(counterBuffer_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+  for (GLuint unit : {0u, 3u}) glBindTextureUnit(unit, 0);
+  gl::checkGl("forwarding pass");
+}
+
+compositor::Fragment ForwardPass::deposits(int samples, compositor::BufferSource* memory) const {
+  std::vector<std::uint32_t> raw(static_cast<std::size_t>(width_) * height_ * 8);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  glGetNamedBufferSubData(deposits_.id(), 0, static_cast<GLsizeiptr>(raw.size() * 4), raw.data());
+  gl::checkGl("reading the deposits");
+  compositor::Fragment out(width_, height_, volumeLayout(), memory);
+  const double scale = 1.0 / (16777216.0 * samples);
+  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+  for (int y = 0; y < height_; ++y) {
+    const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
+    auto* px = reinterpret_cast<float*>(out.pixel(0, y));
+    for (int x = 0; x < width_; ++x, px += 4) {
+      const std::uint32_t* sums = &raw[8 * (glRow + static_cast<std::size_t>(x))];
+      bool any = false;
+      for (int c = 0; c < 4; ++c) {
+        const auto v = static_cast<std::int64_t>(
+            (static_cast<std::uint64_t>(sums[2 * c + 1]) << 32) | sums[2 * c]);
+        px[c] = static_cast<float>(static_cast<double>(v) * scale);
+        any = any || v != 0;
+      }
+      if (any)
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  return out;
+}
+
+}  // namespace cl

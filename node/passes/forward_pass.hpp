@@ -1,0 +1,88 @@
+#pragma once
+// Brick mode's multiple scattering on the GPU by path forwarding (shaders/volume/forward.comp):
+// wavefront jobs over this rank's brick — the camera paths of a batch of samples, or a queue of
+// paths received from other ranks — whose paths that leave the brick come back grouped by the
+// rank that owns where they go; contributions are deposited on this rank into a frame-sized
+// 64-bit fixed-point accumulation. Buffers are made once and reused across jobs, rounds and
+// frames; only outgoing paths are read back, only incoming ones uploaded.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "compositor/fragment.hpp"
+#include "decomp/kd_tree.hpp"
+#include "node/gl/objects.hpp"
+#include "node/gl/program.hpp"
+#include "node/gpu/gpu_volume.hpp"
+#include "node/passes/volume_pass.hpp"
+#include "node/scene/scene.hpp"
+
+namespace cl {
+
+// A path in flight: position, remaining length, direction (octahedral), weight, pixel, sample,
+// kind, bounce and random-stream counter in 48 bytes (forward.comp, packPath).
+struct ForwardedPath {
+  std::array<std::uint32_t, 12> words;
+};
+static_assert(sizeof(ForwardedPath) == 48);
+
+// Outgoing paths by destination rank (a rank's own entry: paths suspended to its next round).
+using PathsByRank = std::vector<std::vector<ForwardedPath>>;
+
+// Path kinds: the camera's (or a scattered) path, the camera segment's transmittance, a shadow ray.
+inline constexpr int kPathKinds = 3;
+
+struct ForwardCounters {
+  std::array<std::uint64_t, kPathKinds> launched{}, ended{};
+  std::uint64_t lost = 0;        // left a brick where no other brick was found (0 expected)
+  std::uint64_t suspended = 0;   // held to this rank's next round (an item's output limit)
+  std::uint64_t deposits = 0;    // contributions added to the accumulation
+  std::uint64_t thirdBrick = 0;  // arrivals of paths in their third brick or later
+
+  ForwardCounters& operator+=(const ForwardCounters& o);
+};
+
+class ForwardPass {
+ public:
+  // Needs a current GL context; `volume` (its block, this rank's brick of `tree`) outlives it.
+  ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, int rank, const Bounds& whole,
+              int width, int height);
+
+  // Zeroes the accumulation and the counters (a frame's start).
+  void clear();
+  // Camera samples [first, first + count) of every pixel whose ray enters the volume in this
+  // brick, clipped at `in.viewDepth`; paths that leave the brick are appended to `out`.
+  void traceCamera(const VolumeInputs& in, int first, int count, PathsByRank& out);
+  // The paths in `paths`, received from other ranks (or suspended here).
+  void traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,
+                     PathsByRank& out);
+  // The accumulation as premultiplied means over `samples` (volumeLayout(): L.rgb, 1 − T; its
+  // sum over the ranks is the pixel's estimate), with its active bounds.
+  [[nodiscard]] compositor::Fragment deposits(int samples, compositor::BufferSource* memory) const;
+  [[nodiscard]] const ForwardCounters& counters() const { return counters_; }
+
+  // Outputs of one item at most (a path is suspended past limit − 1) and the outgoing queue's
+  // capacity: a job is dispatched in chunks of capacity / limit items.
+  static constexpr int kOutputLimit = 4;
+  static constexpr int kCapacity = 1 << 20;
+  // Incoming paths an invocation traces (its counts and deposits added once).
+  static constexpr int kPathsPerInvocation = 4;
+
+ private:
+  // One dispatch of `invocations` invocations of `job` (0 camera, 1 incoming) from pixel or path
+  // `first`; limitX: the batch's first sample, or the incoming chunk's end.
+  void dispatch(const VolumeInputs& in, int job, std::uint32_t first, std::uint32_t invocations,
+                int limitX, int perInvocation, PathsByRank& out);
+
+  const GpuVolume& volume_;
+  gl::Program program_;
+  gl::Buffer nodes_, incoming_, outgoing_, outgoingRank_, deposits_, counterBuffer_;
+  std::size_t incomingCapacity_ = 0;
+  std::vector<ForwardedPath> sorted_;  // the incoming queue as uploaded
+  int rank_, ranks_, width_, height_;
+  glm::vec4 wholeLo_, wholeHi_;
+  ForwardCounters counters_;
+};
+
+}  // namespace cl
