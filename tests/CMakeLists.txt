@@ -94,7 +94,7 @@ clusterlight_mpi_test(mpi.volume_brick_invariance.n3 3 "VolumeBrickInvariance.*"
 # Brick mode's forwarding against tile mode: sub-communicators of 2–5 ranks in one launch, 8 in
 # another (both oversubscribed on CI's 2 cores).
 clusterlight_mpi_test(mpi.forwarding.n5 5
-  "VolumeForwarding.MultipleScatteringMatchesTileMode:VolumeForwarding.WhiteFurnaceIsOne:VolumeForwarding.PathsCrossThreeBricks"
+  "VolumeForwarding.MultipleScatteringMatchesTileMode:VolumeForwarding.WhiteFurnaceIsOne:VolumeForwarding.PathsCrossThreeBricks:VolumeForwarding.VdbShellMatchesTileMode"
   900)
 clusterlight_mpi_test(mpi.forwarding.n8 8 "VolumeForwarding.MultipleScatteringMatchesTileModeAtEightRanks" 600)
 # These render through GL as well (scripts/sanitize runs them without leak checks).
@@ -170,6 +170,19 @@ foreach(mode tiles bricks)
     EXPECT_STDOUT "wrote .*vdb_${mode}.exr" FILES ${CLI_OUT}/vdb_${mode}.exr)
   set_tests_properties(cli.render_vdb_${mode}.n2 PROPERTIES FIXTURES_REQUIRED test_volumes)
 endforeach()
+
+# A volume longer than GL_MAX_3D_TEXTURE_SIZE (2 400 voxels along x): brick mode on 4 ranks holds
+# it at full resolution (rank 0's slab 604 voxels along x, ghost layers included) and traces its
+# multiple scattering across the slabs; tile mode must downsample it, with its warning.
+clusterlight_cli_test(cli.long_volume_bricks.n4 RANKS 4 EXPECT_EXIT 0 MAX_SECONDS 120
+  ARGS render ${CMAKE_CURRENT_SOURCE_DIR}/data/long_volume.toml --mode bricks
+       -o ${CLI_OUT}/long_volume_bricks.exr --stats ${CLI_OUT}/long_volume_bricks.json
+  EXPECT_STDERR "block [(]6[0-9][0-9]×37×37[)]"
+  FILES ${CLI_OUT}/long_volume_bricks.exr ${CLI_OUT}/long_volume_bricks.json)
+clusterlight_cli_test(cli.long_volume_tiles.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
+  ARGS render ${CMAKE_CURRENT_SOURCE_DIR}/data/long_volume.toml --mode tiles
+       -o ${CLI_OUT}/long_volume_tiles.exr
+  EXPECT_STDERR "volume: downsampled by 2" FILES ${CLI_OUT}/long_volume_tiles.exr)
 
 # The Embree reference end to end, rows split over 2 ranks.
 clusterlight_cli_test(cli.reference_ao.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 120

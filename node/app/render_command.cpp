@@ -300,9 +300,16 @@ void report(const mpi::Communicator& world, const RenderOptions& options, const 
   const Config& config = job.config;
   const int frames = job.frames();
   const double totalMs = msSince(job.start);
-  const nlohmann::ordered_json stats = gatherStats(
-      world, rankStats(world, job.local, job.context->info(), records, job.drawn().triangleCount()),
-      records, config, job.scene.triangleCount(), job.setupMs, totalMs);
+  nlohmann::ordered_json mine =
+      rankStats(world, job.local, job.context->info(), records, job.drawn().triangleCount());
+  if (job.volume) {
+    // This rank's block (ghost layer included), for the memory figures of brick mode.
+    const glm::ivec3 size = job.volume->block.size;
+    mine["volume"]["block_voxels"] = job.volume->block.values.size();
+    mine["volume"]["block_size"] = {size.x, size.y, size.z};
+  }
+  const nlohmann::ordered_json stats =
+      gatherStats(world, mine, records, config, job.scene.triangleCount(), job.setupMs, totalMs);
   if (!options.stats.empty())
     mpi::collectively(world, [&] {
       if (job.isRoot) writeTextFile(options.stats, stats.dump(2) + "\n");

@@ -5,7 +5,8 @@
 // Henyey–Greenstein scattering; the sun by next-event estimation, its transmittance by
 // SHADOW_TRANSMITTANCE (and, in brick mode, the light map for the bricks nearer the sun) times the
 // surfaces' shadow map; the sky where a scattered path leaves the box; Russian roulette from the third
-// bounce. Brick mode stops after the first scattering event (single scattering, README).
+// bounce. Brick mode here is volume.brick_scattering = "single": it stops after the first
+// scattering event (multiple scattering in brick mode: forward.comp).
 // Accumulates Σ L.rgb and Σ T (the camera segment's transmittance, CAMERA_TRANSMITTANCE) per pixel.
 #include "common/frame.glsl"
 #include "common/volume_params.glsl"

@@ -27,7 +27,8 @@ TEST(Shaders, AllProgramsBuild) {
           << "AO_TRANSFER " << transfer;
   // The medium's programs for every sampler, with and without runs of majorant cells and of
   // control cells, every camera and shadow transmittance estimator.
-  for (const char* program : {"volume/volume.comp", "volume/light_map.comp", "volume/probe.comp"})
+  for (const char* program :
+       {"volume/volume.comp", "volume/light_map.comp", "volume/probe.comp", "volume/forward.comp"})
     for (int sampler = 1; sampler <= 3; ++sampler)
       for (const char* runs : {"0", "1"})
         for (int camera = 1; camera <= 3; ++camera)

@@ -189,9 +189,10 @@ void expectSameImage(const SeedMeans& ref, const SeedMeans& got, const std::stri
   }
 }
 
-void compareAt(const mpi::Communicator& world, const std::vector<int>& counts) {
+void compareAt(const mpi::Communicator& world, const std::vector<int>& counts,
+               const std::vector<std::string>& settings = {}, const std::string& name = "") {
   (void)testing::MpiGlEnvironment::context();
-  const Config config = forwardingConfig();
+  const Config config = forwardingConfig(settings);
   const std::vector<compositor::Image> tile = tileRenders(world, config);
   SeedMeans reference;
   if (world.rank() == 0) reference = seedMeans(tile);
@@ -200,7 +201,7 @@ void compareAt(const mpi::Communicator& world, const std::vector<int>& counts) {
     const mpi::Communicator comm = testing::firstRanks(world, n);
     if (!comm.valid()) continue;
     const BrickRun run = brickRenders(comm, config);
-    const std::string label = std::to_string(n) + " ranks";
+    const std::string label = name + std::to_string(n) + " ranks";
     if (comm.rank() != 0) continue;
     std::printf("%s: %d rounds, %llu paths forwarded\n", label.c_str(), run.rounds,
                 static_cast<unsigned long long>(run.sent));
@@ -211,6 +212,19 @@ void compareAt(const mpi::Communicator& world, const std::vector<int>& counts) {
 
 TEST(VolumeForwarding, MultipleScatteringMatchesTileMode) {
   compareAt(mpi::Communicator::world(), {2, 3, 4, 5});
+}
+
+// A volume read from an OpenVDB file: a thin shell with edges one voxel wide where the cloud is
+// (density 6: optical depth about 1.4 through a wall).
+TEST(VolumeForwarding, VdbShellMatchesTileMode) {
+  const mpi::Communicator world = mpi::Communicator::world();
+  const std::string file = "forwarding_shell_" + std::to_string(world.size()) + ".vdb";
+  if (world.rank() == 0)
+    writeProceduralVdb(ProceduralVolume::kThinShell,
+                       Bounds{glm::vec3(-1.5f, 3.4f, -5.0f), glm::vec3(5.5f, 6.2f, 0.5f)}, 0.06f,
+                       6.0f, file, "density");
+  world.barrier();
+  compareAt(world, {2, 5}, {"volume.type=\"file\"", "volume.file=\"" + file + "\""}, "VDB, ");
 }
 
 TEST(VolumeForwarding, MultipleScatteringMatchesTileModeAtEightRanks) {
