@@ -6,7 +6,6 @@
 #include "core/check.hpp"
 #include "core/errors.hpp"
 #include "node/gl/check.hpp"
-#include "node/render/channels.hpp"
 
 namespace cl {
 
@@ -178,12 +177,14 @@ void ForwardPass::dispatch(const VolumeInputs& in, int job, std::uint32_t first,
   gl::checkGl("forwarding pass");
 }
 
-compositor::Fragment ForwardPass::deposits(int samples, compositor::BufferSource* memory) const {
+void ForwardPass::readDeposits(int samples, compositor::Fragment& out) const {
+  CL_CHECK_EQ(out.width(), width_);
+  CL_CHECK_EQ(out.height(), height_);
+  CL_CHECK_EQ(out.layout().pixelBytes(), 16u);
   std::vector<std::uint32_t> raw(static_cast<std::size_t>(width_) * height_ * 8);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
   glGetNamedBufferSubData(deposits_.id(), 0, static_cast<GLsizeiptr>(raw.size() * 4), raw.data());
   gl::checkGl("reading the deposits");
-  compositor::Fragment out(width_, height_, volumeLayout(), memory);
   const double scale = 1.0 / (16777216.0 * samples);
   int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   for (int y = 0; y < height_; ++y) {
@@ -203,7 +204,6 @@ compositor::Fragment ForwardPass::deposits(int samples, compositor::BufferSource
     }
   }
   out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
-  return out;
 }
 
 }  // namespace cl

@@ -57,9 +57,10 @@ class ForwardPass {
   // The paths in `paths`, received from other ranks (or suspended here).
   void traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,
                      PathsByRank& out);
-  // The accumulation as premultiplied means over `samples` (volumeLayout(): L.rgb, 1 − T; its
-  // sum over the ranks is the pixel's estimate), with its active bounds.
-  [[nodiscard]] compositor::Fragment deposits(int samples, compositor::BufferSource* memory) const;
+  // The accumulation as premultiplied means over `samples` into `out` (the frame's size, four
+  // floats a pixel: L.rgb, 1 − T — their sum over the ranks is the pixel's estimate), with its
+  // active bounds.
+  void readDeposits(int samples, compositor::Fragment& out) const;
   [[nodiscard]] const ForwardCounters& counters() const { return counters_; }
 
   // Outputs of one item at most (a path is suspended past limit − 1) and the outgoing queue's

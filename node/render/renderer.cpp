@@ -410,7 +410,9 @@ void Renderer::forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank
 
 compositor::Fragment Renderer::forwardedFragment(VolumeCounters& counters) const {
   counters = volume_->counters();
-  return forward_->deposits(volume_->samples(), fragmentMemory_);
+  compositor::Fragment out(width_, height_, volumeLayout(), fragmentMemory_);
+  forward_->readDeposits(volume_->samples(), out);
+  return out;
 }
 
 }  // namespace cl
