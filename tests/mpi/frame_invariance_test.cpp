@@ -239,11 +239,11 @@ using testing::meanOf;
 TEST(VolumeBrickInvariance, SingleScatteringMatchesOneRankWithinItsError) {
   const mpi::Communicator world = mpi::Communicator::world();
   (void)testing::MpiGlEnvironment::context();
-  const Config config = parseConfig(
-      defaultConfigText(), kDefaultConfigName,
-      {"image.width=240", "image.height=135", "sun.shadow_map_size=1024", "render.mode=\"bricks\"",
-       "volume.brick_scattering=\"single\"",
-       "volume.samples=64", "ao.method=\"off\"", "fog.enabled=false"});
+  const Config config =
+      parseConfig(defaultConfigText(), kDefaultConfigName,
+                  {"image.width=240", "image.height=135", "sun.shadow_map_size=1024",
+                   "render.mode=\"bricks\"", "volume.brick_scattering=\"single\"",
+                   "volume.samples=64", "ao.method=\"off\"", "fog.enabled=false"});
   Scene scene = buildScene(config);
   const VolumeExtent extent = volumeExtent(config.volume);
   scene.bounds.extend(extent.bounds);
