@@ -226,12 +226,13 @@ clusterlight_cli_test(cli.render_bricks.n4 RANKS 4 EXPECT_EXIT 0 MAX_SECONDS 120
        -o ${CLI_OUT}/bricks_n4.exr --stats ${CLI_OUT}/bricks_n4.json
   EXPECT_STDOUT "bricks mode" FILES ${CLI_OUT}/bricks_n4.exr ${CLI_OUT}/bricks_n4.json)
 set_tests_properties(cli.render_bricks.n4 PROPERTIES FIXTURES_SETUP render_bricks_n4)
-# Seven bricks of the default scene: two of them hold no part of the cloud (a 1×1×1 block each),
+# Seven bricks of the default scene balanced by triangles and the cloud's box (mixed): two of them
+# hold no part of the cloud (a 1×1×1 block each),
 # which must render, not hang (the majorant cost model once drew chords through a point forever).
 clusterlight_cli_test(cli.render_bricks_without_volume_parts.n7 RANKS 7 EXPECT_EXIT 0
   MAX_SECONDS 120
   ARGS render -v --mode bricks --set image.width=129 --set image.height=65 --set volume.samples=4
-       -o ${CLI_OUT}/bricks_n7.exr
+       --set render.brick_balance="mixed" -o ${CLI_OUT}/bricks_n7.exr
   EXPECT_STDERR "volume: 1 voxels in this rank's block .1×1×1."
   FILES ${CLI_OUT}/bricks_n7.exr ${CLI_OUT}/bricks_n7.png)
 add_test(NAME cli.render_bricks.n4_reads_in_place

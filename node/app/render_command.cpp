@@ -117,7 +117,7 @@ void buildJobScene(const mpi::Communicator& world, RenderJob& job) {
   // Brick mode: every rank keeps only its brick's triangles (the whole scene's bounds stay) and
   // its brick's block of the volume.
   job.tree = brickTree(job.scene, job.bricks ? world.size() : 1,
-                       job.extent ? &job.extent->bounds : nullptr);
+                       job.extent ? &job.extent->bounds : nullptr, config.render.brickBalance);
   if (job.bricks) job.mine = brickScene(job.scene, job.tree, world.rank());
   job.brick = brickBounds(job.tree, world.rank());
   spdlog::info("{}: {}×{} pixels, {} objects, {} triangles, {} rank(s), mode {}{}", job.configName,

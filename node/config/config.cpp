@@ -307,6 +307,7 @@ Config parseConfig(const std::string& text, const std::string& file,
       r.string("dof.method", kFilterMethods.name(c.dof.method), {"importance", "full"}));
   c.dof.taps = static_cast<int>(r.integer("dof.taps", c.dof.taps, DofSettings::kTapsRange));
   c.render.mode = r.choice("render.mode", c.render.mode, kRenderModes);
+  c.render.brickBalance = r.choice("render.brick_balance", c.render.brickBalance, kBrickBalances);
   c.compositor.strategy =
       r.choice("compositor.strategy", c.compositor.strategy, compositor::kStrategies);
   for (std::int64_t k : r.integers("compositor.radix_factors", {},

@@ -19,13 +19,16 @@ decomp::Point3 centroid(const Mesh& m, std::size_t t) {
 
 }  // namespace
 
-decomp::KdTree brickTree(const Scene& scene, int bricks, const Bounds* volume) {
+decomp::KdTree brickTree(const Scene& scene, int bricks, const Bounds* volume,
+                         BrickBalance balance) {
+  const bool withVolume = volume && !volume->empty();
   std::vector<decomp::Point3> points;
-  for (const Mesh& m : scene.meshes)
-    for (std::size_t t = 0; t < m.triangleCount(); ++t) points.push_back(centroid(m, t));
+  if (!withVolume || balance == BrickBalance::kMixed)
+    for (const Mesh& m : scene.meshes)
+      for (std::size_t t = 0; t < m.triangleCount(); ++t) points.push_back(centroid(m, t));
   std::vector<double> weights(points.size(), 1.0);
-  if (volume && !volume->empty()) {
-    constexpr int kLattice = 8;
+  if (withVolume) {
+    constexpr int kLattice = 32;
     const double each = std::max<double>(1.0, static_cast<double>(points.size())) /
                         (kLattice * kLattice * kLattice);
     for (int k = 0; k < kLattice; ++k)

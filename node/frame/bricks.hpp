@@ -6,11 +6,14 @@
 
 namespace cl {
 
-// Balanced by triangles and, with a volume, by its box: a lattice of 8³ points over it whose
-// weights add up to the triangle count (half the balance each; the box, not the voxels, so that
-// no rank reads the grid to plan the split).
+// Balanced by the triangles, and with a volume by its box — the box, not the voxels, so that no
+// rank reads the grid to plan the split: a lattice of 32³ equal weights over it. kVolume: the
+// lattice alone (the bricks split the volume's box evenly, to a lattice step: each rank's block is
+// 1/N of the volume plus its ghost layer); kMixed: the lattice's weights add up to the triangle
+// count (half the balance each).
 [[nodiscard]] decomp::KdTree brickTree(const Scene& scene, int bricks,
-                                       const Bounds* volume = nullptr);
+                                       const Bounds* volume = nullptr,
+                                       BrickBalance balance = BrickBalance::kVolume);
 
 // Brick `brick`'s box.
 [[nodiscard]] Bounds brickBounds(const decomp::KdTree& tree, int brick);

@@ -81,8 +81,15 @@ struct SunSettings {
 enum class RenderMode { kTiles, kBricks };
 inline constexpr EnumTable<RenderMode, 2> kRenderModes{
     "render mode", {{{RenderMode::kTiles, "tiles"}, {RenderMode::kBricks, "bricks"}}}};
+// What brick mode's kd-tree balances where there is a volume: the volume's box alone (each rank
+// then holds 1/N of the volume, plus its ghost layer), or the triangles and the volume's box
+// half each (node/frame/bricks.hpp).
+enum class BrickBalance { kVolume, kMixed };
+inline constexpr EnumTable<BrickBalance, 2> kBrickBalances{
+    "brick balance", {{{BrickBalance::kVolume, "volume"}, {BrickBalance::kMixed, "mixed"}}}};
 struct RenderSettings {
   RenderMode mode = RenderMode::kTiles;
+  BrickBalance brickBalance = BrickBalance::kVolume;  // render.brick_balance
 };
 
 struct Transform {
