@@ -2,7 +2,8 @@
 // Pass 5: the participating medium (shaders/volume/volume.comp, the sampler a #define), path
 // traced over a region in batches of samples, clipped at the G-buffer's surfaces; and this rank's
 // share of the light-space optical-depth map (shaders/volume/light_map.comp) through which
-// surfaces see the volume's shadow and, in brick mode, the sun is seen across the other bricks.
+// surfaces see the volume's shadow and, in brick mode with volume.brick_scattering = "single",
+// the sun is seen across the other bricks (forwarding traces it exactly: forward_pass.hpp).
 #include <functional>
 #include <span>
 #include <vector>
