@@ -109,6 +109,7 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
                         {"paths_received", r.pathsReceived},
                         {"bytes_received", r.bytesReceived},
                         {"paths_kept", r.pathsKept},
+                        {"record_bytes_sent", r.recordBytesSent},
                         {"in_flight", r.inFlight},
                         {"trace_ms", r.traceMs},
                         {"exchange_ms", r.exchangeMs}});

@@ -250,6 +250,7 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   v.bounces =
       static_cast<int>(r.integer("volume.bounces", v.bounces, VolumeSettings::kBouncesRange));
   v.brickScattering = r.choice("volume.brick_scattering", v.brickScattering, kBrickScatterings);
+  v.brickDeposits = r.choice("volume.brick_deposits", v.brickDeposits, kBrickDepositModes);
   v.seed = static_cast<int>(r.integer("volume.seed", v.seed, VolumeSettings::kSeedRange));
   v.lightMapSize = static_cast<int>(
       r.integer("volume.light_map", v.lightMapSize, VolumeSettings::kLightMapSizeRange));

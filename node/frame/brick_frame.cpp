@@ -69,13 +69,32 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
     comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
     laps.lap("volume-depth", false);
     compositor::Composited joined;
+    bool joinedHere = false;  // owner mode: the band's sums are this rank's already
     if (config.volume.brickScattering == BrickScattering::kForward) {
       // Multiple scattering: paths forwarded between the bricks; each rank's deposits summed.
-      compositor::Fragment part =
-          forwardVolume(comm, renderer, tree, depth, out.volume, out.forward, forwardProgress);
-      laps.lap("volume", false);
-      joined = compositor::composite(comm, std::move(part), compositor::Operator::kSum, {},
-                                     config.compositor);
+      if (config.volume.brickDeposits == BrickDeposits::kOwner) {
+        // Each deposit to the rank whose band holds its pixel: the bands' rows from every rank.
+        std::vector<std::int32_t> bands(2 * static_cast<std::size_t>(comm.size()), 0);
+        bands[2 * comm.rank()] = band.owned.y;
+        bands[2 * comm.rank() + 1] = band.owned.height;
+        comm.allreduce(std::span<std::int32_t>(bands), mpi::ReduceOp::kSum);
+        DepositOwners owners{std::vector<int>(static_cast<std::size_t>(config.image.height), 0),
+                             band.owned};
+        for (int r = 0; r < comm.size(); ++r)
+          for (int y = bands[2 * r]; y < bands[2 * r] + bands[2 * r + 1]; ++y)
+            owners.rowOwner[y] = r;
+        const compositor::Fragment mine = forwardVolume(comm, renderer, tree, depth, out.volume,
+                                                        out.forward, forwardProgress, &owners);
+        laps.lap("volume", false);
+        if (!band.owned.empty()) composeVolume(shaded, mine, 0);
+        joinedHere = true;
+      } else {
+        compositor::Fragment part =
+            forwardVolume(comm, renderer, tree, depth, out.volume, out.forward, forwardProgress);
+        laps.lap("volume", false);
+        joined = compositor::composite(comm, std::move(part), compositor::Operator::kSum, {},
+                                       config.compositor);
+      }
     } else {
       compositor::Fragment part = renderer.renderVolumeFragment(depth, out.volume);
       laps.lap("volume", false);
@@ -83,12 +102,14 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
       joined = compositor::composite(comm, std::move(part), compositor::Operator::kOver,
                                      tree.frontToBack({eye.x, eye.y, eye.z}), config.compositor);
     }
-    // The over-composite's bands differ from the G-buffer's (they follow the brick order, and
-    // the plan may differ with the bytes): its rows for this rank's band from their owners.
-    const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);
-    if (!band.owned.empty()) composeVolume(shaded, rows.pixels, 0);
-    out.compositeBytes += joined.stats.bytesSent;
-    out.compositeBytesReadInPlace += joined.stats.bytesReadInPlace;
+    if (!joinedHere) {
+      // The composite's bands differ from the G-buffer's (over follows the brick order, and the
+      // plan may differ with the bytes): its rows for this rank's band from their owners.
+      const compositor::BandWithHalo rows = compositor::fetchRows(comm, joined, band.owned);
+      if (!band.owned.empty()) composeVolume(shaded, rows.pixels, 0);
+      out.compositeBytes += joined.stats.bytesSent;
+      out.compositeBytesReadInPlace += joined.stats.bytesReadInPlace;
+    }
     laps.lap("volume-composite", false);
   }
 

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/check.hpp"
+#include "node/render/channels.hpp"
 
 namespace cl {
 
@@ -28,10 +29,26 @@ int forwardSamplesPerRound(int width, int height, int samples) {
 compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& renderer,
                                    const decomp::KdTree& tree, std::span<const float> viewDepth,
                                    VolumeCounters& counters, ForwardStats& stats,
-                                   const ForwardProgress& progress) {
+                                   const ForwardProgress& progress, const DepositOwners* owners) {
   const int ranks = comm.size(), rank = comm.rank();
   CL_CHECK_EQ(tree.brickCount(), ranks);
-  renderer.beginForwarding(tree, rank, viewDepth);
+  renderer.beginForwarding(tree, rank, viewDepth, owners != nullptr);
+  const int width = renderer.frameWidth(), height = renderer.frameHeight();
+  // Owner mode: the band's sums, in double (records arrive in any order).
+  std::vector<double> band;
+  if (owners) {
+    CL_CHECK_EQ(owners->rowOwner.size(), static_cast<std::size_t>(height));
+    band.assign(static_cast<std::size_t>(owners->band.height) * width * 4, 0.0);
+  }
+  auto addRecords = [&](std::span<const DepositRecord> records) {
+    for (const DepositRecord& d : records) {
+      const int row = height - 1 - static_cast<int>(d.pixel / static_cast<std::uint32_t>(width));
+      const int x = static_cast<int>(d.pixel % static_cast<std::uint32_t>(width));
+      CL_CHECK(row >= owners->band.y && row < owners->band.y + owners->band.height);
+      double* px = &band[(static_cast<std::size_t>(row - owners->band.y) * width + x) * 4];
+      for (int c = 0; c < 4; ++c) px[c] += d.sum[c];
+    }
+  };
   const int total = renderer.volumeSamples();
   stats = {};
   stats.samplesPerRound =
@@ -76,6 +93,30 @@ compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& rend
     r.pathsReceived = got.size() / sizeof(ForwardedPath);
     r.bytesReceived = got.size();
     r.pathsKept = out[rank].size();
+    if (owners) {
+      // This round's deposit records to the owners of their rows (this rank's kept here).
+      std::vector<std::vector<DepositRecord>> byOwner(static_cast<std::size_t>(ranks));
+      for (const DepositRecord& d : renderer.takeForwardRecords()) {
+        const int row = height - 1 - static_cast<int>(d.pixel / static_cast<std::uint32_t>(width));
+        byOwner[static_cast<std::size_t>(owners->rowOwner[row])].push_back(d);
+      }
+      addRecords(byOwner[rank]);
+      std::vector<std::uint64_t> recordCounts(static_cast<std::size_t>(ranks), 0);
+      std::vector<std::byte> records;
+      for (int d = 0; d < ranks; ++d) {
+        if (d == rank) continue;
+        recordCounts[d] = byOwner[d].size();
+        const auto* bytes = reinterpret_cast<const std::byte*>(byOwner[d].data());
+        records.insert(records.end(), bytes, bytes + byOwner[d].size() * sizeof(DepositRecord));
+      }
+      std::vector<std::uint64_t> from;
+      const std::vector<std::byte> arrived =
+          comm.exchange(records, recordCounts, sizeof(DepositRecord), from);
+      std::vector<DepositRecord> theirs(arrived.size() / sizeof(DepositRecord));
+      if (!arrived.empty()) std::memcpy(theirs.data(), arrived.data(), arrived.size());
+      addRecords(theirs);
+      r.recordBytesSent = records.size();
+    }
     r.inFlight = comm.allreduce(static_cast<std::uint64_t>(inbox.size()), mpi::ReduceOp::kSum);
     r.exchangeMs = msSince(start);
     stats.rounds.push_back(r);
@@ -83,7 +124,26 @@ compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& rend
     if (r.inFlight == 0 && launched >= total) break;
   }
   stats.counters = renderer.forwardCounters();
-  return renderer.forwardedFragment(counters);
+  if (!owners) return renderer.forwardedFragment(counters);
+  counters = renderer.volumeCounters();
+  compositor::Fragment result(width, owners->band.height, volumeLayout());
+  const double inv = 1.0 / total;
+  int x0 = width, y0 = owners->band.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < owners->band.height; ++y) {
+    auto* px = reinterpret_cast<float*>(result.pixel(0, y));
+    for (int x = 0; x < width; ++x, px += 4) {
+      const double* sum = &band[(static_cast<std::size_t>(y) * width + x) * 4];
+      bool any = false;
+      for (int c = 0; c < 4; ++c) {
+        px[c] = static_cast<float>(sum[c] * inv);
+        any = any || sum[c] != 0.0;
+      }
+      if (any)
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  result.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  return result;
 }
 
 }  // namespace cl

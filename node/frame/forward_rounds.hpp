@@ -23,8 +23,9 @@ namespace cl {
 struct ForwardRound {
   int cameraSamples = 0;  // samples per pixel launched this round
   std::uint64_t pathsSent = 0, pathsReceived = 0, bytesSent = 0, bytesReceived = 0;
-  std::uint64_t pathsKept = 0;  // suspended here for the next round
-  std::uint64_t inFlight = 0;   // over all ranks after the exchange
+  std::uint64_t pathsKept = 0;        // suspended here for the next round
+  std::uint64_t inFlight = 0;         // over all ranks after the exchange
+  std::uint64_t recordBytesSent = 0;  // deposit records to other ranks (brick_deposits = owner)
   double traceMs = 0.0, exchangeMs = 0.0;
 };
 
@@ -44,12 +45,22 @@ struct ForwardStats {
 using ForwardProgress =
     std::function<void(int round, int launched, int total, std::uint64_t inFlight)>;
 
+// Deposits sent to their pixel's owner (volume.brick_deposits = "owner"): the rank that owns each
+// image row (rows from the top) and this rank's band.
+struct DepositOwners {
+  std::vector<int> rowOwner;
+  Region band;
+};
+
 // All ranks call it together, after the composited depth is known everywhere (`viewDepth`: the
-// whole frame's, rows from the top, +inf where nothing was hit).
+// whole frame's, rows from the top, +inf where nothing was hit). Returns this rank's frame-sized
+// accumulation (to be joined with sum); with `owners`, the band's sums of the records it received
+// instead (premultiplied means, its rows only).
 [[nodiscard]] compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& renderer,
                                                  const decomp::KdTree& tree,
                                                  std::span<const float> viewDepth,
                                                  VolumeCounters& counters, ForwardStats& stats,
-                                                 const ForwardProgress& progress = {});
+                                                 const ForwardProgress& progress = {},
+                                                 const DepositOwners* owners = nullptr);
 
 }  // namespace cl

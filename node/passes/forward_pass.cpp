@@ -12,7 +12,7 @@ namespace cl {
 namespace {
 
 // forward.comp's counter words.
-constexpr int kCounterWords = 12;
+constexpr int kCounterWords = 13;
 enum Counter {
   kOutgoing = 0,
   kOverflow = 1,
@@ -21,8 +21,11 @@ enum Counter {
   kLost = 8,
   kSuspended = 9,
   kDeposits = 10,
-  kDeep = 11
+  kDeep = 11,
+  kRecords = 12
 };
+// Deposit records a dispatch at most: one an item.
+constexpr int kRecordCapacity = ForwardPass::kCapacity / ForwardPass::kOutputLimit;
 
 struct GpuNode {
   std::int32_t axis;
@@ -47,6 +50,8 @@ ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, in
       outgoingRank_(gl::Buffer::create()),
       deposits_(gl::Buffer::create()),
       counterBuffer_(gl::Buffer::create()),
+      recordSums_(gl::Buffer::create()),
+      recordPixels_(gl::Buffer::create()),
       rank_(rank),
       ranks_(tree.brickCount()),
       width_(width),
@@ -65,6 +70,10 @@ ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, in
   glNamedBufferStorage(deposits_.id(), static_cast<GLsizeiptr>(width) * height * 32, nullptr,
                        GL_DYNAMIC_STORAGE_BIT);
   glNamedBufferStorage(counterBuffer_.id(), kCounterWords * 4, nullptr, GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(recordSums_.id(), static_cast<GLsizeiptr>(kRecordCapacity) * 16, nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  glNamedBufferStorage(recordPixels_.id(), static_cast<GLsizeiptr>(kRecordCapacity) * 4, nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
   // The next brick is looked up a thousandth of a voxel past a face (doubled while that is still
   // this brick): far above float rounding at the box's scale, far below any brick's size.
   const float extent = std::max({std::abs(whole.lo.x), std::abs(whole.lo.y), std::abs(whole.lo.z),
@@ -76,7 +85,9 @@ ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, in
   gl::checkGl("creating the forwarding pass");
 }
 
-void ForwardPass::clear() {
+void ForwardPass::clear(bool records) {
+  recordMode_ = records;
+  records_.clear();
   const std::uint32_t zero = 0;
   glClearNamedBufferData(deposits_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
   glClearNamedBufferData(counterBuffer_.id(), GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
@@ -137,6 +148,9 @@ void ForwardPass::dispatch(const VolumeInputs& in, int job, std::uint32_t first,
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, outgoingRank_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 15, deposits_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 16, counterBuffer_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 17, recordSums_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 18, recordPixels_.id());
+  glUniform4i(4, recordMode_ ? 1 : 0, kRecordCapacity, 0, 0);
   glUniform4i(0, job, static_cast<GLint>(first), static_cast<GLint>(invocations), rank_);
   glUniform4i(1, limitX, kCapacity, kOutputLimit - 1, perInvocation);
   glUniform4fv(2, 1, &wholeLo_[0]);
@@ -162,6 +176,15 @@ void ForwardPass::dispatch(const VolumeInputs& in, int job, std::uint32_t first,
       CL_CHECK_LT(ranks[i], static_cast<std::uint32_t>(ranks_));
       out[ranks[i]].push_back(paths[i]);
     }
+  }
+  if (const std::uint32_t n = raw[kRecords]; n > 0) {
+    std::vector<float> sums(4 * static_cast<std::size_t>(n));
+    std::vector<std::uint32_t> pixels(n);
+    glGetNamedBufferSubData(recordSums_.id(), 0, static_cast<GLsizeiptr>(n) * 16, sums.data());
+    glGetNamedBufferSubData(recordPixels_.id(), 0, static_cast<GLsizeiptr>(n) * 4, pixels.data());
+    for (std::uint32_t i = 0; i < n; ++i)
+      records_.push_back(
+          {pixels[i], {sums[4 * i], sums[4 * i + 1], sums[4 * i + 2], sums[4 * i + 3]}});
   }
   for (int k = 0; k < kPathKinds; ++k) {
     counters_.launched[k] += raw[kLaunched + k];

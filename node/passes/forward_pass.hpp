@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "compositor/fragment.hpp"
@@ -26,6 +27,13 @@ struct ForwardedPath {
   std::array<std::uint32_t, 12> words;
 };
 static_assert(sizeof(ForwardedPath) == 48);
+
+// A deposit sent to its pixel's owner: an item's sum (L.rgb, 1 − T) at a pixel (GL rows).
+struct DepositRecord {
+  std::uint32_t pixel;
+  std::array<float, 4> sum;
+};
+static_assert(sizeof(DepositRecord) == 20);
 
 // Outgoing paths by destination rank (a rank's own entry: paths suspended to its next round).
 using PathsByRank = std::vector<std::vector<ForwardedPath>>;
@@ -49,8 +57,11 @@ class ForwardPass {
   ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, int rank, const Bounds& whole,
               int width, int height);
 
-  // Zeroes the accumulation and the counters (a frame's start).
-  void clear();
+  // Zeroes the accumulation and the counters (a frame's start). With `records`, the jobs' deposits
+  // come back as records (takeRecords) instead of being accumulated.
+  void clear(bool records = false);
+  // The deposit records of the jobs since the last call.
+  [[nodiscard]] std::vector<DepositRecord> takeRecords() { return std::exchange(records_, {}); }
   // Camera samples [first, first + count) of every pixel whose ray enters the volume in this
   // brick, clipped at `in.viewDepth`; paths that leave the brick are appended to `out`.
   void traceCamera(const VolumeInputs& in, int first, int count, PathsByRank& out);
@@ -79,6 +90,9 @@ class ForwardPass {
   const GpuVolume& volume_;
   gl::Program program_;
   gl::Buffer nodes_, incoming_, outgoing_, outgoingRank_, deposits_, counterBuffer_;
+  gl::Buffer recordSums_, recordPixels_;
+  bool recordMode_ = false;
+  std::vector<DepositRecord> records_;
   std::size_t incomingCapacity_ = 0;
   std::vector<ForwardedPath> sorted_;  // the incoming queue as uploaded
   int rank_, ranks_, width_, height_;

@@ -387,13 +387,13 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
 }
 
 void Renderer::beginForwarding(const decomp::KdTree& tree, int rank,
-                               std::span<const float> viewDepth) {
+                               std::span<const float> viewDepth, bool records) {
   CL_CHECK(volume_ != nullptr);
   if (!forward_)
     forward_ =
         std::make_unique<ForwardPass>(volume_->volume(), tree, rank, volumeWhole_, width_, height_);
   volume_->volume().clearCounters();
-  forward_->clear();
+  forward_->clear(records);
   bindConstants();
   uploadViewDepth(viewDepth);
 }

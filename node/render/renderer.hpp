@@ -112,12 +112,16 @@ class Renderer {
   // the rounds): beginForwarding clips the camera rays at `viewDepth` (as renderVolumeFragment)
   // and clears the accumulation — the pass is made on the first call, for `tree` and `rank`;
   // forwardCamera and forwardIncoming trace a job; forwardedFragment reads the accumulation.
-  void beginForwarding(const decomp::KdTree& tree, int rank, std::span<const float> viewDepth);
+  void beginForwarding(const decomp::KdTree& tree, int rank, std::span<const float> viewDepth,
+                       bool records = false);
+  // With records: the deposit records of the jobs since the last call.
+  [[nodiscard]] std::vector<DepositRecord> takeForwardRecords() { return forward_->takeRecords(); }
   void forwardCamera(int firstSample, int samples, PathsByRank& out);
   void forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank& out);
   [[nodiscard]] compositor::Fragment forwardedFragment(VolumeCounters& counters) const;
   [[nodiscard]] const ForwardCounters& forwardCounters() const { return forward_->counters(); }
   [[nodiscard]] int volumeSamples() const { return volume_->samples(); }
+  [[nodiscard]] VolumeCounters volumeCounters() const { return volume_->counters(); }
   // The volume's random streams' seed (volume.seed) for the next frames.
   void setVolumeSeed(int seed) { volume_->setSeed(seed); }
   [[nodiscard]] int frameWidth() const { return width_; }

@@ -53,6 +53,13 @@ inline constexpr EnumTable<BrickScattering, 2> kBrickScatterings{
     "brick scattering",
     {{{BrickScattering::kForward, "forward"}, {BrickScattering::kSingle, "single"}}}};
 
+// Where brick mode's forwarded deposits are summed: on the rank that computes them, into a
+// frame-sized accumulation joined by the compositor's sum; or sent, an item's sum a record, to
+// the rank whose band holds the pixel (with the paths each round).
+enum class BrickDeposits { kSum, kOwner };
+inline constexpr EnumTable<BrickDeposits, 2> kBrickDepositModes{
+    "brick deposits", {{{BrickDeposits::kSum, "sum"}, {BrickDeposits::kOwner, "owner"}}}};
+
 struct VolumeSettings {
   VolumeSource source = VolumeSource::kNone;  // volume.type
   std::string file;                           // OpenVDB file (type "file"), resolved path
@@ -89,6 +96,7 @@ struct VolumeSettings {
   int bounces = 16;  // scattering events per path at most (1: single scattering)
   static constexpr Range kBouncesRange{1, 1024};
   BrickScattering brickScattering = BrickScattering::kForward;  // volume.brick_scattering
+  BrickDeposits brickDeposits = BrickDeposits::kSum;            // volume.brick_deposits
   int seed = 1;                                                 // of the per-pixel random streams
   static constexpr Range kSeedRange{0, 1073741824};
   int lightMapSize = 128;  // light-space optical-depth map, texels per side

@@ -44,8 +44,14 @@ layout(std430, binding = 14) writeonly buffer OutgoingRank { uint outgoingRank[]
 layout(std430, binding = 15) buffer Deposits { uint deposit[]; };
 // [0] outgoing paths, [1] outgoing past the capacity (an error), [2..4] launched by kind,
 // [5..7] ended by kind, [8] lost (no brick found beyond this one), [9] suspended, [10] deposits,
-// [11] arrivals in a third brick or later.
+// [11] arrivals in a third brick or later, [12] deposit records.
 layout(std430, binding = 16) buffer ForwardCounters { uint forwardCount[]; };
+// Deposits as records (records.x = 1): an item's sum (L.rgb, 1 − T) and its pixel, for the
+// pixel's owner, in place of the accumulation.
+layout(std430, binding = 17) writeonly buffer Records { vec4 recordSum[]; };
+layout(std430, binding = 18) writeonly buffer RecordPixels { uint recordPixel[]; };
+// x: 1 records, 0 the accumulation; y: the records' capacity.
+layout(location = 4) uniform ivec4 records;
 
 // x: job (0 camera, 1 incoming), y: first row or path, z: rows or invocations, w: this rank.
 layout(location = 0) uniform ivec4 job;
@@ -180,6 +186,19 @@ void depositAt(vec4 v) {
 
 // The item's sum into its pixel's pending sums (flushed to the buffer when another pixel's come).
 void endItem(uint pixel) {
+  if (records.x == 1) {
+    if (any(notEqual(itemSum, vec4(0.0)))) {
+      uint slot = atomicAdd(forwardCount[12], 1u);
+      if (slot < uint(records.y)) {
+        recordSum[slot] = itemSum;
+        recordPixel[slot] = pixel;
+      } else {
+        atomicAdd(forwardCount[1], 1u);
+      }
+    }
+    itemSum = vec4(0.0);
+    return;
+  }
   if (pixel != pendingPixel) {
     flushPending();
     pendingPixel = pixel;

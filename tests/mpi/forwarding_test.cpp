@@ -267,6 +267,47 @@ TEST(VolumeForwarding, WhiteFurnaceIsOne) {
   }
 }
 
+// Deposits sent to their pixel's owner with the paths (volume.brick_deposits = "owner") against
+// the frame-sized accumulation joined by sum: the same paths, so the same image up to rounding
+// (the accumulation sums in 64-bit fixed point of 2⁻²⁴, the owner in double).
+TEST(VolumeForwarding, OwnerDepositsEqualSummedDeposits) {
+  const mpi::Communicator world = mpi::Communicator::world();
+  (void)testing::MpiGlEnvironment::context();
+  const mpi::Communicator comm = testing::firstRanks(world, std::min(world.size(), 3));
+  if (!comm.valid()) return;
+  std::vector<compositor::Image> images;
+  std::uint64_t recordBytes = 0;
+  for (const char* mode : {"sum", "owner"}) {
+    const Config config = forwardingConfig(
+        {"volume.samples=16", std::string("volume.brick_deposits=\"") + mode + "\""});
+    Scene scene = buildScene(config);
+    const VolumeExtent extent = volumeExtent(config.volume);
+    scene.bounds.extend(extent.bounds);
+    const decomp::KdTree tree = brickTree(scene, comm.size(), &extent.bounds);
+    const Scene brick = brickScene(scene, tree, comm.rank());
+    const Bounds box = brickBounds(tree, comm.rank());
+    const VolumeData volume = volumeData(config.volume, extent, &box, comm.rank());
+    Renderer renderer(config, brick, scene.bounds, &volume);
+    FrameResult frame = renderBrickFrame(comm, renderer, config, tree);
+    for (const ForwardRound& r : frame.forward.rounds) recordBytes += r.recordBytesSent;
+    images.push_back(std::move(frame.image));
+  }
+  recordBytes = comm.allreduce(recordBytes, mpi::ReduceOp::kSum);
+  if (comm.rank() != 0) return;
+  EXPECT_GT(recordBytes, 0u) << "records must travel between ranks";
+  double worst = 0.0;
+  for (const char* channel : kChannels) {
+    const int c = images[0].channelIndex(channel);
+    for (int y = 0; y < images[0].height(); ++y)
+      for (int x = 0; x < images[0].width(); ++x)
+        worst = std::max(
+            worst, std::abs(static_cast<double>(images[0].at(x, y, c)) - images[1].at(x, y, c)));
+  }
+  std::printf("owner against sum deposits: largest difference %.3g, %llu record bytes\n", worst,
+              static_cast<unsigned long long>(recordBytes));
+  EXPECT_LE(worst, 1e-5);
+}
+
 // Four slabs across the cloud along x (the tree's box stretched along x, its weight on the cloud):
 // shadow rays and scattered paths cross three bricks and more, and the image is still tile mode's.
 TEST(VolumeForwarding, PathsCrossThreeBricks) {
