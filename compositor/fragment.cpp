@@ -84,6 +84,18 @@ Fragment copiedInto(const Fragment& from, BufferSource* source) {
   return out;
 }
 
+void Fragment::fitActiveBoundsToNonZero() {
+  const std::size_t bytes = layout_.pixelBytes();
+  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+  for (int y = 0; y < height_; ++y) {
+    const std::byte* px = pixel(0, y);
+    for (int x = 0; x < width_; ++x, px += bytes)
+      if (std::any_of(px, px + bytes, [](std::byte b) { return b != std::byte{0}; }))
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+}
+
 void Fragment::setActiveBounds(const Region& r) {
   CL_CHECK(r.empty() ||
            (r.x >= 0 && r.y >= 0 && r.x + r.width <= width_ && r.y + r.height <= height_));

@@ -69,6 +69,9 @@ class Fragment {
   // producer that knows better says so; an empty rectangle means nothing is active.
   [[nodiscard]] const Region& activeBounds() const { return active_; }
   void setActiveBounds(const Region& r);
+  // The active bounds fitted to the pixels with a non-zero byte, for fragments whose identity is
+  // zero (premultiplied colour under over, anything under sum).
+  void fitActiveBoundsToNonZero();
 
  private:
   int width_ = 0;

@@ -146,13 +146,16 @@ void GpuVolume::bind() const {
 
 void GpuVolume::setSeed(int seed) {
   block_.counts.y = seed;
-  glNamedBufferSubData(params_.id(), offsetof(VolumeBlock, counts), sizeof(glm::ivec4),
-                       &block_.counts);
+  uploadCounts();
 }
 
 void GpuVolume::setBatch(int first, int count) {
   block_.counts.z = first;
   block_.counts.w = count;
+  uploadCounts();
+}
+
+void GpuVolume::uploadCounts() const {
   glNamedBufferSubData(params_.id(), offsetof(VolumeBlock, counts), sizeof(glm::ivec4),
                        &block_.counts);
 }

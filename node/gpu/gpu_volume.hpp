@@ -53,6 +53,7 @@ class GpuVolume {
 
  private:
   [[nodiscard]] bool controlGrid() const;  // an estimator on the control grid is on
+  void uploadCounts() const;               // the block's counts (seed, batch) to the GPU
 
   VolumeSettings settings_;
   VolumeBlock block_;

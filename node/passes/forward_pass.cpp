@@ -209,24 +209,19 @@ void ForwardPass::readDeposits(int samples, compositor::Fragment& out) const {
   glGetNamedBufferSubData(deposits_.id(), 0, static_cast<GLsizeiptr>(raw.size() * 4), raw.data());
   gl::checkGl("reading the deposits");
   const double scale = 1.0 / (16777216.0 * samples);
-  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   for (int y = 0; y < height_; ++y) {
     const std::size_t glRow = static_cast<std::size_t>(height_ - 1 - y) * width_;
     auto* px = reinterpret_cast<float*>(out.pixel(0, y));
     for (int x = 0; x < width_; ++x, px += 4) {
       const std::uint32_t* sums = &raw[8 * (glRow + static_cast<std::size_t>(x))];
-      bool any = false;
       for (int c = 0; c < 4; ++c) {
         const auto v = static_cast<std::int64_t>(
             (static_cast<std::uint64_t>(sums[2 * c + 1]) << 32) | sums[2 * c]);
         px[c] = static_cast<float>(static_cast<double>(v) * scale);
-        any = any || v != 0;
       }
-      if (any)
-        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
     }
   }
-  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  out.fitActiveBoundsToNonZero();
 }
 
 }  // namespace cl

@@ -370,19 +370,13 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   counters = volume_->counters();
   compositor::Fragment out(width_, height_, volumeLayout(), fragmentMemory_);
   const float inv = 1.0f / static_cast<float>(volume_->samples());
-  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
   const gl::ReadRequest request{volume_->accumulated(), full, 4};
   reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
     forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
-      auto* px = reinterpret_cast<float*>(out.pixel(x, y));
-      volumeMeans(&planes[0][4 * i], px, inv);
-      if (px[0] != 0.0f || px[1] != 0.0f || px[2] != 0.0f || px[3] != 0.0f) {
-        x0 = std::min(x0, x), x1 = std::max(x1, x);
-        y0 = std::min(y0, y), y1 = std::max(y1, y);
-      }
+      volumeMeans(&planes[0][4 * i], reinterpret_cast<float*>(out.pixel(x, y)), inv);
     });
   });
-  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  out.fitActiveBoundsToNonZero();
   return out;
 }
 
@@ -408,8 +402,7 @@ void Renderer::forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank
   forward_->traceIncoming({gbuffer_.viewDepth(), shadow_.depthTexture()}, paths, out);
 }
 
-compositor::Fragment Renderer::forwardedFragment(VolumeCounters& counters) const {
-  counters = volume_->counters();
+compositor::Fragment Renderer::forwardedFragment() const {
   compositor::Fragment out(width_, height_, volumeLayout(), fragmentMemory_);
   forward_->readDeposits(volume_->samples(), out);
   return out;

@@ -118,7 +118,7 @@ class Renderer {
   [[nodiscard]] std::vector<DepositRecord> takeForwardRecords() { return forward_->takeRecords(); }
   void forwardCamera(int firstSample, int samples, PathsByRank& out);
   void forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank& out);
-  [[nodiscard]] compositor::Fragment forwardedFragment(VolumeCounters& counters) const;
+  [[nodiscard]] compositor::Fragment forwardedFragment() const;
   [[nodiscard]] const ForwardCounters& forwardCounters() const { return forward_->counters(); }
   [[nodiscard]] int volumeSamples() const { return volume_->samples(); }
   [[nodiscard]] VolumeCounters volumeCounters() const { return volume_->counters(); }

@@ -97,12 +97,13 @@ struct BrickRun {
   std::vector<compositor::Image> images;  // rank 0's
   ForwardCounters total;                  // summed over the ranks and seeds
   std::uint64_t sent = 0, received = 0;
-  int rounds = 0;  // the first seed's
+  std::uint64_t recordBytes = 0;  // deposit records between ranks (brick_deposits = owner)
+  int rounds = 0;                 // the first seed's
 };
 
-// kSeeds brick-mode renders with forwarding on `comm`, over `tree` (by default the scene's).
+// `seeds` brick-mode renders with forwarding on `comm`, over `tree` (by default the scene's).
 BrickRun brickRenders(const mpi::Communicator& comm, const Config& config,
-                      const decomp::KdTree* given = nullptr) {
+                      const decomp::KdTree* given = nullptr, int seeds = kSeeds) {
   Scene scene = buildScene(config);
   const VolumeExtent extent = volumeExtent(config.volume);
   scene.bounds.extend(extent.bounds);
@@ -112,7 +113,7 @@ BrickRun brickRenders(const mpi::Communicator& comm, const Config& config,
   const VolumeData volume = volumeData(config.volume, extent, &box, comm.rank());
   Renderer renderer(config, brick, scene.bounds, &volume);
   BrickRun run;
-  for (int s = 0; s < kSeeds; ++s) {
+  for (int s = 0; s < seeds; ++s) {
     renderer.setVolumeSeed(2000 + s);
     FrameResult frame = renderBrickFrame(comm, renderer, config, tree);
     if (s == 0) run.rounds = static_cast<int>(frame.forward.rounds.size());
@@ -125,8 +126,10 @@ BrickRun brickRenders(const mpi::Communicator& comm, const Config& config,
     c.thirdBrick = comm.allreduce(c.thirdBrick, mpi::ReduceOp::kSum);
     run.total += c;
     std::uint64_t sent = 0, received = 0;
+    std::uint64_t records = 0;
     for (const ForwardRound& r : frame.forward.rounds)
-      sent += r.pathsSent, received += r.pathsReceived;
+      sent += r.pathsSent, received += r.pathsReceived, records += r.recordBytesSent;
+    run.recordBytes += comm.allreduce(records, mpi::ReduceOp::kSum);
     run.sent += comm.allreduce(sent, mpi::ReduceOp::kSum);
     run.received += comm.allreduce(received, mpi::ReduceOp::kSum);
     if (comm.rank() == 0) run.images.push_back(std::move(frame.image));
@@ -137,7 +140,9 @@ BrickRun brickRenders(const mpi::Communicator& comm, const Config& config,
 // Every path launched ends exactly once, on some rank; none is lost; what is sent arrives.
 void expectConservation(const BrickRun& run, const std::string& label, bool sunLit = true) {
   for (int k = 0; k < kPathKinds; ++k) {
-    if (sunLit || k != 2) EXPECT_GT(run.total.launched[k], 0u) << label << ", kind " << k;
+    if (sunLit || k != 2) {
+      EXPECT_GT(run.total.launched[k], 0u) << label << ", kind " << k;
+    }
     EXPECT_EQ(run.total.launched[k], run.total.ended[k]) << label << ", kind " << k;
   }
   EXPECT_EQ(run.total.lost, 0u) << label;
@@ -192,7 +197,9 @@ void expectSameImage(const SeedMeans& ref, const SeedMeans& got, const std::stri
     // T is a product of a power-series estimate per brick, whose pixel means are not yet normal at
     // 128 seeds (at 8 ranks its per-pixel error is 18× tile mode's); measured 0.2–1.12 %, and
     // pixels behind the VDB shell's walls (T ≈ 10⁻⁵, errors ≈ 10⁻¹⁰) differ by rounding alone.
-    if (c < 3) EXPECT_LE(fraction, 0.01) << label << ", " << kChannels[c];
+    if (c < 3) {
+      EXPECT_LE(fraction, 0.01) << label << ", " << kChannels[c];
+    }
   }
 }
 
@@ -275,36 +282,26 @@ TEST(VolumeForwarding, OwnerDepositsEqualSummedDeposits) {
   (void)testing::MpiGlEnvironment::context();
   const mpi::Communicator comm = testing::firstRanks(world, std::min(world.size(), 3));
   if (!comm.valid()) return;
-  std::vector<compositor::Image> images;
-  std::uint64_t recordBytes = 0;
-  for (const char* mode : {"sum", "owner"}) {
-    const Config config = forwardingConfig(
-        {"volume.samples=16", std::string("volume.brick_deposits=\"") + mode + "\""});
-    Scene scene = buildScene(config);
-    const VolumeExtent extent = volumeExtent(config.volume);
-    scene.bounds.extend(extent.bounds);
-    const decomp::KdTree tree = brickTree(scene, comm.size(), &extent.bounds);
-    const Scene brick = brickScene(scene, tree, comm.rank());
-    const Bounds box = brickBounds(tree, comm.rank());
-    const VolumeData volume = volumeData(config.volume, extent, &box, comm.rank());
-    Renderer renderer(config, brick, scene.bounds, &volume);
-    FrameResult frame = renderBrickFrame(comm, renderer, config, tree);
-    for (const ForwardRound& r : frame.forward.rounds) recordBytes += r.recordBytesSent;
-    images.push_back(std::move(frame.image));
-  }
-  recordBytes = comm.allreduce(recordBytes, mpi::ReduceOp::kSum);
+  std::vector<BrickRun> runs;
+  for (const char* mode : {"sum", "owner"})
+    runs.push_back(
+        brickRenders(comm,
+                     forwardingConfig({"volume.samples=16",
+                                       std::string("volume.brick_deposits=\"") + mode + "\""}),
+                     nullptr, 1));
   if (comm.rank() != 0) return;
-  EXPECT_GT(recordBytes, 0u) << "records must travel between ranks";
+  EXPECT_GT(runs[1].recordBytes, 0u) << "records must travel between ranks";
+  const compositor::Image& sum = runs[0].images[0];
+  const compositor::Image& owner = runs[1].images[0];
   double worst = 0.0;
   for (const char* channel : kChannels) {
-    const int c = images[0].channelIndex(channel);
-    for (int y = 0; y < images[0].height(); ++y)
-      for (int x = 0; x < images[0].width(); ++x)
-        worst = std::max(
-            worst, std::abs(static_cast<double>(images[0].at(x, y, c)) - images[1].at(x, y, c)));
+    const int c = sum.channelIndex(channel);
+    for (int y = 0; y < sum.height(); ++y)
+      for (int x = 0; x < sum.width(); ++x)
+        worst = std::max(worst, std::abs(static_cast<double>(sum.at(x, y, c)) - owner.at(x, y, c)));
   }
   std::printf("owner against sum deposits: largest difference %.3g, %llu record bytes\n", worst,
-              static_cast<unsigned long long>(recordBytes));
+              static_cast<unsigned long long>(runs[1].recordBytes));
   EXPECT_LE(worst, 1e-5);
 }
 
