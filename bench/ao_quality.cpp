@@ -5,6 +5,7 @@
 // pass's time (median of 3 after a warm-up; the pass ends with glFinish). Then the ambient
 // transfers (obscurance, interreflection, multibounce) against the interreflection reference.
 // Writes OUT/ao_quality.csv and, with gnuplot, OUT/ao_quality.png (error against fetches).
+// Each setting once with one depth layer and once with two (ao.second_layer).
 //   build/bench/ao_quality [OUT folder] [scale]   (scale < 1 shrinks the images, for a quick run)
 #include <OpenImageIO/imagebufalgo.h>
 
@@ -63,13 +64,18 @@ struct Row {
   double ms = 0, rmseAo = 0, rmseVolume = 0, ssimAo = 0, noise = 0;
 };
 
-// The two settings every method runs in: "raw" shows the estimator alone (one sample pattern for
-// every pixel, no blur), "pipeline" the defaults (4×4 interleaved rotations, 5×5 blur).
+// The settings every method runs in: "raw" shows the estimator alone (one sample pattern for
+// every pixel, no blur), "pipeline" the defaults (4×4 interleaved rotations, 5×5 blur); each
+// also with the second depth layer (ao.second_layer) for the methods that read it.
 struct Setting {
   const char* name;
   int interleave, blur;
+  bool secondLayer;
 };
-constexpr Setting kSettings[] = {{"raw", 1, 0}, {"pipeline", 4, 2}};
+constexpr Setting kSettings[] = {{"raw", 1, 0, false},
+                                 {"pipeline", 4, 2, false},
+                                 {"raw+layer2", 1, 0, true},
+                                 {"pipeline+layer2", 4, 2, true}};
 
 }  // namespace
 
@@ -119,8 +125,13 @@ int main(int argc, char** argv) {
       for (const char* method : methods) {
         Config c = base;
         c.ao.method = kAoMethods.parse(method);
+        // vao and gtao do not read the second layer: their rows would repeat.
+        if (setting.secondLayer &&
+            (c.ao.method == AoMethod::kVao || c.ao.method == AoMethod::kGtao))
+          continue;
         c.ao.interleave = setting.interleave;
         c.ao.blurRadius = setting.blur;
+        c.ao.secondLayer = setting.secondLayer;
         // The method's own limit (N = 256): RMSE against it is the noise at N, the rest bias.
         c.ao.samples = 256;
         compositor::Image converged;
@@ -204,10 +215,10 @@ int main(int argc, char** argv) {
   }
   {
     std::ofstream gp(out + "/ao_quality.gp");
-    gp << "set terminal pngcairo size 1500,900 font ',10'\nset output '" << out
+    gp << "set terminal pngcairo size 1500,1800 font ',10'\nset output '" << out
        << "/ao_quality.png'\nset datafile separator ','\nset logscale x 2\nset key top right\n"
           "set xlabel 'texel fetches per pixel'\nset ylabel 'RMSE against the Embree obscurance'\n"
-          "set multiplot layout 2,3\n";
+          "set multiplot layout 4,3\n";
     for (const Setting& setting : kSettings)
       for (const auto& [name, path] : scenes) {
         gp << "set title '" << name << ", " << setting.name << "'\nplot ";

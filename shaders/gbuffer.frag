@@ -1,8 +1,11 @@
 #version 450 core
 // G-buffer: view depth, world normal (turned to the side of the surface the viewer sees: surfaces
 // are two-sided, and the test is geometric, so it does not depend on the triangles' winding),
-// albedo.
+// albedo. With backLayer (node/passes/gbuffer_pass.hpp), only the view depth of fragments seen
+// from behind — the shading normal facing away from the eye — into the second layer's target.
 #include "common/frame.glsl"
+
+layout(location = 0) uniform int backLayer;
 
 in vec3 vNormal;
 in vec3 vAlbedo;
@@ -16,6 +19,10 @@ layout(location = 2) out vec4 outAlbedo;
 void main() {
   vec3 n = normalize(vNormal);
   outDepth = vViewDepth;
+  if (backLayer != 0) {
+    if (dot(n, frame.inverseView[3].xyz - vWorld) >= 0.0) discard;
+    return;
+  }
   // The face as seen: its geometric normal towards the eye; the shading normal on the same side
   // (an interpolated normal may lean away from the eye near a silhouette and still be right).
   vec3 face = cross(dFdx(vWorld), dFdy(vWorld));

@@ -187,6 +187,7 @@ AoSettings readAo(ConfigReader& r) {
   a.maxScreenFraction = static_cast<float>(
       r.real("ao.max_screen_radius", a.maxScreenFraction, AoSettings::kMaxScreenFractionRange));
   a.bias = static_cast<float>(r.real("ao.bias", a.bias, AoSettings::kBiasRange));
+  a.secondLayer = r.boolean("ao.second_layer", a.secondLayer);
   return a;
 }
 

@@ -48,10 +48,24 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   const compositor::BandWithHalo withHalo =
       compositor::exchangeHalo(comm, band, config.image.height, renderer.halo());
   laps.lap("halo", false);
+  // The ambient pass's second depth layer: its own composite by the depth operator (each
+  // pixel's minimum: the one-rank layer), and the same rows as the G-buffer's from its owners.
+  compositor::BandWithHalo backRows;
+  if (renderer.hasSecondLayer()) {
+    const compositor::Composited back =
+        compositor::composite(comm, renderer.renderBackLayerFragment(),
+                              compositor::Operator::kDepthNearest, {}, config.compositor);
+    backRows = compositor::fetchRows(comm, back, withHalo.rows);
+    out.compositeBytes += back.stats.bytesSent;
+    out.compositeBytesReadInPlace += back.stats.bytesReadInPlace;
+    laps.lap("gbuffer-back", false);
+  }
 
   // 4. Ambient occlusion and lighting on the owned band.
   out.region = band.owned;
-  compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows);
+  compositor::Image shaded =
+      renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows,
+                           renderer.hasSecondLayer() ? &backRows.pixels : nullptr);
   laps.lap("shading", false);
 
   // 5. The volume, clipped at the composited depth that every rank now learns (the bands are

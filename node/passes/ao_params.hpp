@@ -12,8 +12,9 @@ namespace cl {
 struct alignas(16) AoBlock {
   glm::vec4 shape{0.0f};  // x: R, y: p, z: bias (world units), w: max screen radius (pixels)
   glm::ivec4 counts{0};   // x: N, y: interleave n, z: blur radius, w: method
+  glm::ivec4 layers{0};   // x: 1 with the second depth layer
 };
-static_assert(sizeof(AoBlock) == 32, "std140 layout of AoParams");
+static_assert(sizeof(AoBlock) == 48, "std140 layout of AoParams");
 inline constexpr unsigned kAoParamsBinding = 1;
 
 [[nodiscard]] AoBlock aoBlock(const AoSettings& s, int imageHeight);

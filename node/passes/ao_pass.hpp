@@ -12,6 +12,7 @@ namespace cl {
 
 struct AoInputs {
   GLuint viewDepth, normal;
+  GLuint backDepth = 0;  // the second depth layer (read with settings.secondLayer)
 };
 
 class AoPass {

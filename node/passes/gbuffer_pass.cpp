@@ -12,7 +12,9 @@ GBufferPass::GBufferPass(int width, int height)
       normal_(gl::makeTexture2D(GL_RGBA16F, width, height)),
       albedo_(gl::makeTexture2D(GL_RGBA16F, width, height)),
       depthBuffer_(gl::makeTexture2D(GL_DEPTH_COMPONENT32F, width, height)),
+      backDepth_(gl::makeTexture2D(GL_R32F, width, height)),
       framebuffer_(gl::Framebuffer::create()),
+      backFramebuffer_(gl::Framebuffer::create()),
       program_(gl::Program::graphics("gbuffer.vert", "gbuffer.frag")) {
   const GLuint fb = framebuffer_.id();
   glNamedFramebufferTexture(fb, GL_COLOR_ATTACHMENT0, viewDepth_.id(), 0);
@@ -23,8 +25,19 @@ GBufferPass::GBufferPass(int width, int height)
   glNamedFramebufferDrawBuffers(fb, 3, buffers);
   if (glCheckNamedFramebufferStatus(fb, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw InternalError("G-buffer framebuffer is incomplete");
+  // The second layer: its own colour target, the same depth buffer (cleared for it).
+  const GLuint back = backFramebuffer_.id();
+  glNamedFramebufferTexture(back, GL_COLOR_ATTACHMENT0, backDepth_.id(), 0);
+  glNamedFramebufferTexture(back, GL_DEPTH_ATTACHMENT, depthBuffer_.id(), 0);
+  glNamedFramebufferDrawBuffer(back, GL_COLOR_ATTACHMENT0);
+  if (glCheckNamedFramebufferStatus(back, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw InternalError("G-buffer second-layer framebuffer is incomplete");
   gl::checkGl("creating the G-buffer pass");
 }
+
+namespace {
+constexpr GLint kBackLayerLocation = 0;  // gbuffer.frag's backLayer
+}  // namespace
 
 void GBufferPass::render(const GpuScene& scene, const Region& glRegion) {
   const GLuint fb = framebuffer_.id();
@@ -41,10 +54,33 @@ void GBufferPass::render(const GpuScene& scene, const Region& glRegion) {
   for (int i = 0; i < 3; ++i) glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);
   glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
   program_.use();
+  glUniform1i(kBackLayerLocation, 0);
   scene.draw();
   glDisable(GL_SCISSOR_TEST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   gl::checkGl("G-buffer pass");
+}
+
+void GBufferPass::renderBackLayer(const GpuScene& scene, const Region& glRegion) {
+  const GLuint fb = backFramebuffer_.id();
+  glBindFramebuffer(GL_FRAMEBUFFER, fb);
+  glViewport(0, 0, width_, height_);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(glRegion.x, glRegion.y, glRegion.width, glRegion.height);
+  glDisable(GL_CULL_FACE);  // facing is the shading normal's, not the winding's
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  const float zero[4] = {0, 0, 0, 0};
+  const float one = 1.0f;
+  glClearNamedFramebufferfv(fb, GL_COLOR, 0, zero);
+  glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
+  program_.use();
+  glUniform1i(kBackLayerLocation, 1);
+  scene.draw();
+  glDisable(GL_SCISSOR_TEST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::checkGl("G-buffer second layer");
 }
 
 }  // namespace cl

@@ -18,6 +18,11 @@ const compositor::PixelLayout& gbufferLayout() {
   return kLayout;
 }
 
+const compositor::PixelLayout& backLayerLayout() {
+  static const compositor::PixelLayout kLayout = compositor::PixelLayout::floats({"Z"});
+  return kLayout;
+}
+
 const compositor::PixelLayout& volumeLayout() {
   static const compositor::PixelLayout kLayout =
       compositor::PixelLayout::floats({"R", "G", "B", "A"});

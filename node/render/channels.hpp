@@ -56,6 +56,10 @@ namespace cl {
 // The G-buffer fragment's layout: the frame's Z, normal and albedo channels, in that order.
 [[nodiscard]] const compositor::PixelLayout& gbufferLayout();
 
+// The second depth layer's fragment (ao.second_layer): one float "Z", +inf where there is none,
+// joined by the depth operator (a minimum).
+[[nodiscard]] const compositor::PixelLayout& backLayerLayout();
+
 // The volume fragment's layout, floats: premultiplied R, G, B (the medium's radiance L) and
 // A = 1 − T, joined with over in front-to-back brick order.
 [[nodiscard]] const compositor::PixelLayout& volumeLayout();

@@ -144,7 +144,7 @@ int Renderer::halo() const {
 }
 
 void Renderer::shade(const Region& glRegion, PassTimer* timer) {
-  ao_.render({gbuffer_.viewDepth(), gbuffer_.normal()}, glRegion);
+  ao_.render({gbuffer_.viewDepth(), gbuffer_.normal(), gbuffer_.backDepth()}, glRegion);
   if (timer) timer->lap("ao");
   if (volume_) volume_->volume().bind();
   lighting_.render({gbuffer_.viewDepth(), gbuffer_.normal(), gbuffer_.albedo(),
@@ -185,8 +185,13 @@ RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
   // The tile and its halo: the ambient pass reads the G-buffer around the tile. The medium's
   // blocks lie all over the frame, and each clips its rays at the surfaces: then the whole frame.
   const Region full{0, 0, width_, height_};
-  gbuffer_.render(scene_, volume_ ? full : glRegion.grownWithin(halo(), width_, height_));
+  const Region drawn = volume_ ? full : glRegion.grownWithin(halo(), width_, height_);
+  gbuffer_.render(scene_, drawn);
   timer.lap("gbuffer");
+  if (hasSecondLayer()) {
+    gbuffer_.renderBackLayer(scene_, drawn);
+    timer.lap("gbuffer-back");
+  }
   if (!region.empty()) shade(glRegion, &timer);
   if (volume_) {
     // Chunk by chunk, each read back as it is done (the (L, 1 − T) means of its blocks).
@@ -259,6 +264,27 @@ compositor::Fragment Renderer::renderGBufferFragment() {
   return readGBuffer(full);
 }
 
+compositor::Fragment Renderer::renderBackLayerFragment() {
+  bindConstants();
+  const Region full{0, 0, width_, height_};
+  gbuffer_.renderBackLayer(scene_, toGl(full));
+  compositor::Fragment out(width_, height_, backLayerLayout(), fragmentMemory_);
+  const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), 1};
+  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+  reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
+    forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
+      const float depth = planes[0][i];
+      *reinterpret_cast<float*>(out.pixel(x, y)) = frameDepth(depth);
+      if (depth > 0.0f) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x);
+        y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    });
+  });
+  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  return out;
+}
+
 compositor::Fragment Renderer::readGBuffer(const Region& region) {
   compositor::Fragment out(region.width, region.height, gbufferLayout(), fragmentMemory_);
   const Region glRegion = toGl(region);
@@ -312,7 +338,8 @@ compositor::Image Renderer::readShaded(const Region& region, const compositor::F
 }
 
 compositor::Image Renderer::shadeRegion(const Region& region, const compositor::Fragment& gbuffer,
-                                        const Region& gbufferRows) {
+                                        const Region& gbufferRows,
+                                        const compositor::Fragment* backLayer) {
   if (region.empty()) return compositor::Image(region.width, region.height, frameChannels());
   CL_CHECK_EQ(gbuffer.width(), gbufferRows.width);
   CL_CHECK_EQ(gbuffer.height(), gbufferRows.height);
@@ -344,6 +371,17 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
                       GL_RGBA, GL_FLOAT, normal.data());
   glTextureSubImage2D(gbuffer_.albedo(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
                       GL_RGBA, GL_FLOAT, albedo.data());
+  if (hasSecondLayer()) {
+    CL_CHECK(backLayer != nullptr);
+    CL_CHECK_EQ(backLayer->width(), gbufferRows.width);
+    CL_CHECK_EQ(backLayer->height(), gbufferRows.height);
+    CL_CHECK(backLayer->layout() == backLayerLayout());
+    forEachPixelFromGl(width_, gbufferRows.height, [&](int y, int x, std::size_t i) {
+      depth[i] = glDepthOf(*reinterpret_cast<const float*>(backLayer->pixel(x, y)));
+    });
+    glTextureSubImage2D(gbuffer_.backDepth(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
+                        GL_RED, GL_FLOAT, depth.data());
+  }
   gl::checkGl("uploading the composited G-buffer");
   shade(toGl(region));
   return readShaded(region, gbuffer, region.y - gbufferRows.y);

@@ -89,12 +89,19 @@ class Renderer {
   void uploadShadowMap(std::span<const float> depths) { shadow_.upload(depths); }
   // This rank's geometry over the whole frame, read back as a fragment of gbufferLayout().
   [[nodiscard]] compositor::Fragment renderGBufferFragment();
+  // Whether the ambient pass reads a second depth layer (ao.second_layer).
+  [[nodiscard]] bool hasSecondLayer() const { return ao_.settings().secondLayer; }
+  // This rank's geometry's second depth layer over the whole frame (node/passes/gbuffer_pass.hpp)
+  // as a fragment of backLayerLayout(), with its active bounds: joined by the depth operator.
+  [[nodiscard]] compositor::Fragment renderBackLayerFragment();
   // Lights `region` (full-width rows) from a composited G-buffer band that covers the rows
   // `gbufferRows` ⊇ region — the region plus halo() rows each side, clipped to the image, so the
   // ambient pass reads across the region's border — and returns the region in frameChannels().
+  // With the second layer, `backLayer` holds its composite on the same rows.
   [[nodiscard]] compositor::Image shadeRegion(const Region& region,
                                               const compositor::Fragment& gbuffer,
-                                              const Region& gbufferRows);
+                                              const Region& gbufferRows,
+                                              const compositor::Fragment* backLayer = nullptr);
   // Pixels of G-buffer a region needs around it for the screen-space passes.
   [[nodiscard]] int halo() const;
 

@@ -54,6 +54,10 @@ struct AoSettings {
   static constexpr Range kMaxScreenFractionRange{0, 1, true};
   float bias = 0.01f;  // containment-test tolerance, a fraction of R
   static constexpr Range kBiasRange{0, 0.5};
+  // A second depth layer: the nearest surface seen from behind (its shading normal facing away
+  // from the eye) — where the first layer's object ends. The containment tests then take what lies
+  // between the two layers as solid, however deep (docs/ao.md).
+  bool secondLayer = false;
 
   [[nodiscard]] int reachPixels(int imageHeight) const {
     return static_cast<int>(maxScreenFraction * static_cast<float>(imageHeight) + 0.5f);

@@ -14,6 +14,7 @@ layout(local_size_x = 8, local_size_y = 8) in;
 
 layout(binding = 0) uniform sampler2D viewDepth;
 layout(binding = 1) uniform sampler2D worldNormal;
+layout(binding = 2) uniform sampler2D viewDepthBack;  // second layer (ao.layers.x), 0: none
 layout(binding = 0, r32f) uniform writeonly image2D outAo;  // full frame, window coordinates
 
 layout(location = 0) uniform ivec4 region;  // origin and size, window coordinates
@@ -58,11 +59,22 @@ float surfaceDepth(vec2 w, ivec2 t, float d) {
   return at > 0.0 ? clamp(at, 0.75 * d, 1.25 * d) : d;
 }
 
+// Where the solid whose surface texel t shows (at view depth `front` along the sample's ray) is
+// known to end, in view depth: with the second layer, the nearest surface seen from behind (+inf
+// where there is none: nothing behind the first layer faces away, as under an open floor);
+// without it, or where the first layer is itself seen from behind, nothing is known past `front`.
+float solidEnd(ivec2 t, float front) {
+  if (ao.layers.x == 0) return front;
+  float b = texelFetch(viewDepthBack, t, 0).r;
+  if (b <= 0.0) return 1e30;
+  return max(b, front);
+}
+
 // Thesis 2.1's containment test: is view-space point q in front of the depth buffer? With a range
 // check (a thickness heuristic, as XeGTAO's): the depth buffer says nothing of what lies behind a
 // surface, and taking all of it as solid darkens everything behind a foreground object; surfaces
 // are taken to be at most R thick, so a sample more than R behind the surface it projects onto
-// counts as free.
+// counts as free — unless the second layer says the solid goes deeper.
 bool isFree(vec3 q) {
   if (q.z >= 0.0) return true;
   ivec2 t;
@@ -70,8 +82,9 @@ bool isFree(vec3 q) {
   if (!readable(w, t)) return true;
   float d = texelFetch(viewDepth, t, 0).r;
   if (d <= 0.0) return true;
-  d = surfaceDepth(w, t, d);
-  return -q.z <= d + bias || -q.z - d > radius;
+  float front = surfaceDepth(w, t, d);
+  if (-q.z <= front + bias) return true;
+  return -q.z - front > radius && -q.z >= solidEnd(t, front);
 }
 
 // The same for the line through view-space (xy, ·) parallel to the view axis: its view depth
@@ -164,11 +177,18 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     float front = b / a - halfChord, back = b / a + halfChord;
     float cubeFront = front * front * front, L = back * back * back - cubeFront;
     chordSum += L;
-    if (d > 0.0) d = surfaceDepth(w, t, d);
-    float seen = clamp(d + bias, front, back);  // where the free part of the chord ends
+    if (d <= 0.0) {
+      freeSum += L;
+      continue;
+    }
+    d = surfaceDepth(w, t, d);
+    float end = solidEnd(t, d);
     // The range check of the containment test: surfaces are at most R thick, so a chord that
-    // starts more than R behind the surface is free.
-    freeSum += d <= 0.0 || front - d > R ? L : seen * seen * seen - cubeFront;
+    // starts more than R behind the surface is free — but for the solid the second layer shows.
+    if (front - d <= R) end = 1e30;
+    // Free: the chord in front of the solid and behind it.
+    float solid0 = clamp(d + bias, front, back), solid1 = clamp(end, solid0, back);
+    freeSum += (solid0 * solid0 * solid0 - cubeFront) + (back * back * back - solid1 * solid1 * solid1);
 #endif
   }
   float fraction = chordSum > 0.0 ? freeSum / chordSum : 1.0;

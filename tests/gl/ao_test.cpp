@@ -174,16 +174,23 @@ struct EdgeError {
   int pixels = 0;
 };
 
-// Floor pixels 0.02 R to 1.2 R from the wall, against expected(s).
+// The edge's two faces: the floor (normal +y, distance to the wall along x) and the wall
+// (normal +x, distance to the floor along y). By symmetry both have the same O(s).
+enum class EdgeFace { kFloor, kWall };
+
+// Pixels of a face 0.02 R to 1.2 R from the other, against expected(s).
 template <class F>
 EdgeError edgeError(const Config& config, const compositor::Image& image, const char* channel,
-                    F&& expected) {
+                    F&& expected, EdgeFace face = EdgeFace::kFloor) {
   EdgeError e;
-  const int c = image.channelIndex(channel), ny = image.channelIndex("normal.Y");
+  const bool floor = face == EdgeFace::kFloor;
+  const int c = image.channelIndex(channel);
+  const int nc = image.channelIndex(floor ? "normal.Y" : "normal.X");
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
-      if (!std::isfinite(image.at(x, y, 4)) || image.at(x, y, ny) < 0.99f) continue;
-      const double s = worldAt(config, image, x, y).x;
+      if (!std::isfinite(image.at(x, y, 4)) || image.at(x, y, nc) < 0.99f) continue;
+      const glm::dvec3 at = worldAt(config, image, x, y);
+      const double s = floor ? at.x : at.y;
       if (s < 0.02 || s > 1.2) continue;
       const double d = image.at(x, y, c) - expected(s);
       e.meanAbs += std::abs(d), e.bias += d, ++e.pixels;
@@ -236,6 +243,62 @@ TEST(Ambient, ConcaveEdgeGivesTheValueItsGeometryFixes) {
   EXPECT_LT(std::abs(o.bias), 0.002);
   EXPECT_LT(v.meanAbs, 0.005);
   EXPECT_LT(std::abs(v.bias), 0.002);
+}
+
+// The same edge, the camera low and far: the floor at the crease seen at about 6°.
+constexpr const char* kGrazingEdge = R"(
+  [image]
+  width = 200
+  height = 120
+  [camera]
+  position = [8.0, 0.85, 0.0]
+  look_at = [0.0, 0.5, 0.0]
+  fov_y = 40.0
+  [ao]
+  radius = 1.0
+  falloff_exponent = 0.5
+  [[object]]
+  type = "plane"
+  width = 40.0
+  depth = 40.0
+  [[object]]
+  type = "box"
+  size = [2.0, 6.0, 40.0]
+  translate = [-1.0, 3.0, 0.0]
+)";
+
+TEST(Ambient, SecondLayerHoldsTheWallAboveAGrazingFloor) {
+  // The same edge, its wall: a wall point h above the floor has the floor point's O(h). The
+  // floor is seen at a grazing angle (about 13° here), so a sample below it projects onto a floor
+  // texel far nearer along the view axis: the range check (surfaces at most R thick along the
+  // view axis) frees it and the wall reads too open. The second layer shows that nothing behind
+  // the floor faces away from the eye — the floor is solid below — and the tests count those
+  // samples occluded. The floor's pixels must keep their values with it (the wall is a box: its
+  // back faces end it).
+  const double R = 1.0, p = 0.5;
+  for (const char* method : {"uniform", "importance", "vao-slope"}) {
+    const bool volumetric = std::string(method) == "vao-slope";
+    auto expected = [&](double s) {
+      return volumetric ? edgeVolume(s, R) : edgeObscurance(s, R, p);
+    };
+    EdgeError wall[2], floor[2];
+    for (int layer = 0; layer < 2; ++layer) {
+      Config config = withAo(kGrazingEdge, method, 256, true);
+      config.ao.secondLayer = layer == 1;
+      const compositor::Image image = testing::renderConfig(config);
+      wall[layer] = edgeError(config, image, "ao", expected, EdgeFace::kWall);
+      floor[layer] = edgeError(config, image, "ao", expected, EdgeFace::kFloor);
+      ASSERT_GT(wall[layer].pixels, 1000);
+    }
+    std::printf(
+        "concave edge, %s (N = 256), wall: mean |error| %.4f (bias %+.4f) one layer, %.4f (bias "
+        "%+.4f) two layers; floor %.4f / %.4f\n",
+        method, wall[0].meanAbs, wall[0].bias, wall[1].meanAbs, wall[1].bias, floor[0].meanAbs,
+        floor[1].meanAbs);
+    EXPECT_LT(wall[1].meanAbs, 0.03) << method;
+    EXPECT_LT(wall[1].meanAbs, 0.5 * wall[0].meanAbs) << method;
+    EXPECT_LT(floor[1].meanAbs, 0.03) << method;
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,16 +44,36 @@ void writeMismatch(const std::string& name, const compositor::Image& expected,
   std::printf("wrote %s_{expected,actual,diff}.{exr,png}\n", name.c_str());
 }
 
-const char* const kAoMethods[] = {"uniform", "importance", "vao", "vao-slope", "gtao"};
+// Every method with one depth layer, and the methods that read a second layer with it.
+struct AoCase {
+  const char* method;
+  bool secondLayer;
+  [[nodiscard]] std::string label() const {
+    return std::string(method) + (secondLayer ? " (two layers)" : "");
+  }
+  [[nodiscard]] std::vector<std::string> overrides() const {
+    return {std::string("ao.method=\"") + method + "\"",
+            std::string("ao.second_layer=") + (secondLayer ? "true" : "false")};
+  }
+};
+const AoCase kAoCases[] = {{"uniform", false},   {"importance", false}, {"vao", false},
+                           {"vao-slope", false}, {"gtao", false},       {"uniform", true},
+                           {"importance", true}, {"vao-slope", true}};
+
+std::vector<std::string> withCase(std::vector<std::string> overrides, const AoCase& c) {
+  for (std::string& o : c.overrides()) overrides.push_back(std::move(o));
+  return overrides;
+}
 
 TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
   const mpi::Communicator world = mpi::Communicator::world();
   (void)testing::MpiGlEnvironment::context();
-  for (const char* method : kAoMethods) {
-    const Config config =
-        parseConfig(defaultConfigText(), kDefaultConfigName,
-                    {"image.width=203", "image.height=157", "sun.shadow_map_size=1024",
-                     std::string("ao.method=\"") + method + "\""});
+  std::map<std::string, compositor::Image> oneLayer;  // each method's one-rank image
+  for (const AoCase& aoCase : kAoCases) {
+    const std::string method = aoCase.label();
+    const Config config = parseConfig(
+        defaultConfigText(), kDefaultConfigName,
+        withCase({"image.width=203", "image.height=157", "sun.shadow_map_size=1024"}, aoCase));
     // The whole volume on every rank, as in tile mode.
     Scene scene = buildScene(config);
     const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
@@ -66,6 +87,20 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
         const FrameResult frame = renderFrame(one, renderer, config);
         reference = frame.image;
         referenceLogAverage = frame.logAverage;
+        // The second layer is in play on this scene: it changes the obscurance of many pixels.
+        if (!aoCase.secondLayer) {
+          oneLayer[aoCase.method] = reference;
+        } else {
+          const compositor::Image& single = oneLayer.at(aoCase.method);
+          const int ao = reference.channelIndex("ao");
+          int changed = 0;
+          for (int y = 0; y < reference.height(); ++y)
+            for (int x = 0; x < reference.width(); ++x)
+              changed += reference.at(x, y, ao) != single.at(x, y, ao);
+          std::printf("%s: the ao of %d pixels differs from one layer's\n", method.c_str(),
+                      changed);
+          EXPECT_GT(changed, 1000) << method;
+        }
       }
     }
     for (int n = 2; n <= world.size(); ++n) {
@@ -85,7 +120,7 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
       // Chunks taken as ranks become free (the CLI's tile mode): the same image, bit for bit, over
       // two frames (the counter's two slots).
       std::vector<compositor::Image> dealt;
-      if (method == kAoMethods[0]) {
+      if (&aoCase == &kAoCases[0]) {
         mpi::WorkCounter deal(comm);
         for (int f = 0; f < 2; ++f)
           dealt.push_back(renderFrame(comm, renderer, config, 0, &deal).image);
@@ -108,7 +143,8 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
       // runs on the gathered frame, sees the same input and the same Ȳ.
       EXPECT_EQ(frame.logAverage, referenceLogAverage) << method << ", " << n << " ranks";
       if (differing != 0)
-        writeMismatch(std::string("tile_invariance_") + method + "_n" + std::to_string(n),
+        writeMismatch("tile_invariance_" + std::string(aoCase.method) +
+                          (aoCase.secondLayer ? "_layer2" : "") + "_n" + std::to_string(n),
                       reference, frame.image);
     }
     if (world.rank() == 0) {
@@ -144,12 +180,13 @@ namespace {
 TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
   const mpi::Communicator world = mpi::Communicator::world();
   (void)testing::MpiGlEnvironment::context();
-  for (const char* method : kAoMethods) {
+  for (const AoCase& aoCase : kAoCases) {
+    const std::string method = aoCase.label();
     const Config config =
         parseConfig(defaultConfigText(), kDefaultConfigName,
-                    {"image.width=203", "image.height=157", "sun.shadow_map_size=1024",
-                     "render.mode=\"bricks\"", "volume.type=\"none\"",
-                     std::string("ao.method=\"") + method + "\""});
+                    withCase({"image.width=203", "image.height=157", "sun.shadow_map_size=1024",
+                              "render.mode=\"bricks\"", "volume.type=\"none\""},
+                             aoCase));
     const Scene scene = buildScene(config);
     compositor::Image reference;
     {
@@ -161,7 +198,7 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
     }
     // Every strategy with the default method; binary swap for the others.
     std::vector<compositor::Strategy> strategies = {compositor::Strategy::kBinarySwap};
-    if (std::string(method) == "importance")
+    if (method == "importance")
       strategies = {compositor::Strategy::kBinarySwap, compositor::Strategy::kRadixK,
                     compositor::Strategy::kDirectSend};
     // Fragments on the heap (pieces by message) and in the node's shared memory (read in place).
@@ -205,11 +242,12 @@ TEST(BrickInvariance, DefaultSceneMatchesOneRankUpToCountedDepthTies) {
               const float a = frame.image.at(x, y, 4), b = reference.at(x, y, 4);
               if (std::abs(a - b) <= 1e-5f * std::max(a, b)) ++ties;
             }
-          const std::string label = std::string(method) + ", " + std::to_string(n) + " ranks, " +
+          const std::string label = method + ", " + std::to_string(n) + " ranks, " +
                                     compositor::kStrategies.name(strategy) +
                                     (shared ? ", shared memory" : ", heap");
           if (differing != 0)
-            writeMismatch("brick_invariance_" + std::string(method) + "_n" + std::to_string(n) +
+            writeMismatch("brick_invariance_" + std::string(aoCase.method) +
+                              (aoCase.secondLayer ? "_layer2" : "") + "_n" + std::to_string(n) +
                               "_" + compositor::kStrategies.name(strategy) +
                               (shared ? "_shared" : ""),
                           reference, frame.image);
