@@ -1,12 +1,17 @@
-// bench/ao_quality: every ambient method × N ∈ {4, 8, 16, 32} on three scenes (the embedded
-// default, configs/room.toml, configs/terrain.toml with its imported mesh) against the Embree
-// ground truth of `clusterlight reference ao` for the same G-buffer, R and μ: RMSE over surface
-// pixels (from OpenImageIO's ImageBufAlgo::compare), SSIM, texel fetches per pixel and the AO
+// bench/ao_quality: every ambient method × N ∈ {4, 8, 16, 32} on the scenes of the fidelity suite
+// against the Embree ground truth of `clusterlight reference ao` for the same G-buffer, R and μ:
+// the embedded default, configs/room.toml, configs/terrain.toml (an imported mesh) and
+// configs/ao/*.toml (floors seen at 5°, 18°, 45° and 80°, creases and corners, thin occluders, a
+// dense organic mesh), each at several R. Per row: RMSE over surface pixels (from OpenImageIO's
+// ImageBufAlgo::compare), the 99th percentile of |error| and the mean error against the
+// obscurance O_ref, the RMSE against the visibility V_ref, SSIM, texel fetches per pixel and the AO
 // pass's time (median of 3 after a warm-up; the pass ends with glFinish). Then the ambient
 // transfers (obscurance, interreflection, multibounce) against the interreflection reference.
 // Writes OUT/ao_quality.csv and, with gnuplot, OUT/ao_quality.png (error against fetches).
 // Each setting once with one depth layer and once with two (ao.second_layer).
-//   build/bench/ao_quality [OUT folder] [scale]   (scale < 1 shrinks the images, for a quick run)
+//   build/bench/ao_quality [OUT folder] [scale] [scenes] [R factors]
+//   scale < 1 shrinks the images, for a quick run; scenes: comma-separated names (default all);
+//   R factors: comma-separated multiples of each scene's ao.radius (default 1).
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
@@ -58,10 +63,42 @@ double oiioRmse(const compositor::Image& a, const char* ca, const compositor::Im
   return result.rms_error * std::sqrt(all / std::max(masked, 1.0));
 }
 
+// The 99th percentile of |a − b| and the mean of a − b over the masked pixels.
+std::pair<double, double> errorTail(const compositor::Image& a, const char* ca,
+                                    const compositor::Image& b, const char* cb,
+                                    const std::vector<bool>& mask) {
+  const int ia = a.channelIndex(ca), ib = b.channelIndex(cb);
+  std::vector<double> abs;
+  double sum = 0.0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      if (!mask[static_cast<std::size_t>(y) * a.width() + x]) continue;
+      const double d = static_cast<double>(a.at(x, y, ia)) - b.at(x, y, ib);
+      abs.push_back(std::abs(d));
+      sum += d;
+    }
+  if (abs.empty()) return {0.0, 0.0};
+  const std::size_t k = std::min(abs.size() - 1, static_cast<std::size_t>(0.99 * abs.size()));
+  std::nth_element(abs.begin(), abs.begin() + static_cast<std::ptrdiff_t>(k), abs.end());
+  return {abs[k], sum / static_cast<double>(abs.size())};
+}
+
+std::vector<std::string> splitList(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    if (comma > start) out.push_back(list.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
 struct Row {
   std::string scene, setting, method;
+  double radius = 0;
   int samples = 0, fetches = 0;
-  double ms = 0, rmseAo = 0, rmseVolume = 0, ssimAo = 0, noise = 0;
+  double ms = 0, rmseAo = 0, p99Ao = 0, meanErrorAo = 0, rmseVolume = 0, ssimAo = 0, noise = 0;
 };
 
 // The settings every method runs in: "raw" shows the estimator alone (one sample pattern for
@@ -91,143 +128,182 @@ int main(int argc, char** argv) {
               std::thread::hardware_concurrency());
 
   const std::string source = CLUSTERLIGHT_SOURCE_DIR;
-  const std::pair<std::string, std::string> scenes[] = {
+  const std::vector<std::pair<std::string, std::string>> allScenes = {
       {"default", ""},
       {"room", source + "/configs/room.toml"},
-      {"terrain", source + "/configs/terrain.toml"}};
+      {"terrain", source + "/configs/terrain.toml"},
+      {"floor_05", source + "/configs/ao/floor_05.toml"},
+      {"floor_18", source + "/configs/ao/floor_18.toml"},
+      {"floor_45", source + "/configs/ao/floor_45.toml"},
+      {"floor_80", source + "/configs/ao/floor_80.toml"},
+      {"creases", source + "/configs/ao/creases.toml"},
+      {"thin", source + "/configs/ao/thin.toml"},
+      {"organic", source + "/configs/ao/organic.toml"}};
+  std::vector<std::pair<std::string, std::string>> scenes;
+  const std::vector<std::string> wanted =
+      argc > 3 ? splitList(argv[3]) : std::vector<std::string>{};
+  for (const auto& s : allScenes)
+    if (wanted.empty() || std::find(wanted.begin(), wanted.end(), s.first) != wanted.end())
+      scenes.push_back(s);
+  if (scenes.empty()) {
+    std::fprintf(stderr, "ao_quality: no scene named in '%s'\n", argv[3]);
+    return 2;
+  }
+  std::vector<double> radiusFactors;
+  for (const std::string& f : splitList(argc > 4 ? argv[4] : "1"))
+    radiusFactors.push_back(std::atof(f.c_str()));
   const char* methods[] = {"uniform", "importance", "vao", "vao-slope", "gtao"};
   std::vector<Row> rows;
   std::printf(
-      "| scene | setting | method | N | fetches/px | AO ms | RMSE vs O_ref | RMSE vs V_ref | "
-      "SSIM vs O_ref | noise (RMSE vs N=256) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "| scene | R | setting | method | N | fetches/px | AO ms | RMSE vs O_ref | p99 |error| | "
+      "mean error | RMSE vs V_ref | SSIM vs O_ref | noise (RMSE vs N=256) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> transferLines;
-  for (const auto& [name, path] : scenes) {
-    Config base = loadConfig(world, path, {}, {});
-    base.image.width = std::max(16, static_cast<int>(base.image.width * scale));
-    base.image.height = std::max(16, static_cast<int>(base.image.height * scale));
-    const Scene scene = buildScene(base);
-    // Ground truth from the G-buffer every method sees.
-    compositor::Image reference;
-    double referenceSeconds = 0.0;
-    {
-      Renderer renderer(base, scene, scene.bounds);
-      const compositor::Fragment gbuffer = renderer.renderGBufferFragment();
-      const EmbreeScene rays(scene);
-      AoReferenceSettings settings;
-      settings.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      const auto t0 = std::chrono::steady_clock::now();
-      reference =
-          referenceAo(base, rays, gbuffer, {0, 0, base.image.width, base.image.height}, settings);
-      referenceSeconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-    for (const Setting& setting : kSettings)
-      for (const char* method : methods) {
-        Config c = base;
-        c.ao.method = kAoMethods.parse(method);
-        // vao and gtao do not read the second layer: their rows would repeat.
-        if (setting.secondLayer &&
-            (c.ao.method == AoMethod::kVao || c.ao.method == AoMethod::kGtao))
-          continue;
-        c.ao.interleave = setting.interleave;
-        c.ao.blurRadius = setting.blur;
-        c.ao.secondLayer = setting.secondLayer;
-        // The method's own limit (N = 256): RMSE against it is the noise at N, the rest bias.
-        c.ao.samples = 256;
-        compositor::Image converged;
-        {
-          Renderer renderer(c, scene, scene.bounds);
-          converged = renderer.render({0, 0, c.image.width, c.image.height}).image;
-        }
-        for (int n : {4, 8, 16, 32}) {
-          c.ao.samples = n;
-          Renderer renderer(c, scene, scene.bounds);
-          const Region all{0, 0, c.image.width, c.image.height};
-          (void)renderer.render(all);  // warm-up: shader compilation
-          std::vector<double> ms;
-          RegionResult frame;
-          for (int r = 0; r < 3; ++r) {
-            frame = renderer.render(all);
-            for (const auto& p : frame.passes)
-              if (p.name == "ao") ms.push_back(p.milliseconds);
+  for (const auto& [name, path] : scenes)
+    for (const double factor : radiusFactors) {
+      Config base = loadConfig(world, path, {}, {});
+      base.image.width = std::max(16, static_cast<int>(base.image.width * scale));
+      base.image.height = std::max(16, static_cast<int>(base.image.height * scale));
+      base.ao.radius *= static_cast<float>(factor);
+      const Scene scene = buildScene(base);
+      // Ground truth from the G-buffer every method sees.
+      compositor::Image reference;
+      double referenceSeconds = 0.0;
+      {
+        Renderer renderer(base, scene, scene.bounds);
+        const compositor::Fragment gbuffer = renderer.renderGBufferFragment();
+        const EmbreeScene rays(scene);
+        AoReferenceSettings settings;
+        settings.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        const auto t0 = std::chrono::steady_clock::now();
+        reference =
+            referenceAo(base, rays, gbuffer, {0, 0, base.image.width, base.image.height}, settings);
+        referenceSeconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      }
+      for (const Setting& setting : kSettings)
+        for (const char* method : methods) {
+          Config c = base;
+          c.ao.method = kAoMethods.parse(method);
+          // vao and gtao do not read the second layer: their rows would repeat.
+          if (setting.secondLayer &&
+              (c.ao.method == AoMethod::kVao || c.ao.method == AoMethod::kGtao))
+            continue;
+          c.ao.interleave = setting.interleave;
+          c.ao.blurRadius = setting.blur;
+          c.ao.secondLayer = setting.secondLayer;
+          // The method's own limit (N = 256): RMSE against it is the noise at N, the rest bias.
+          c.ao.samples = 256;
+          compositor::Image converged;
+          {
+            Renderer renderer(c, scene, scene.bounds);
+            converged = renderer.render({0, 0, c.image.width, c.image.height}).image;
           }
-          const std::vector<bool> mask = surfaceMask(frame.image);
-          Row row{name,
-                  setting.name,
-                  method,
-                  n,
-                  aoFetchesPerPixel(c.ao),
-                  bench::median(ms),
-                  oiioRmse(frame.image, "ao", reference, "ao", mask),
-                  oiioRmse(frame.image, "ao", reference, "volume", mask),
-                  ssim({frame.image, "ao"}, {reference, "ao"}, mask),
-                  oiioRmse(frame.image, "ao", converged, "ao", mask)};
-          std::printf("| %s | %s | %s | %d | %d | %.1f | %.4f | %.4f | %.4f | %.4f |\n",
-                      name.c_str(), setting.name, method, n, row.fetches, row.ms, row.rmseAo,
-                      row.rmseVolume, row.ssimAo, row.noise);
-          std::fflush(stdout);
-          rows.push_back(row);
+          for (int n : {4, 8, 16, 32}) {
+            c.ao.samples = n;
+            Renderer renderer(c, scene, scene.bounds);
+            const Region all{0, 0, c.image.width, c.image.height};
+            (void)renderer.render(all);  // warm-up: shader compilation
+            std::vector<double> ms;
+            RegionResult frame;
+            for (int r = 0; r < 3; ++r) {
+              frame = renderer.render(all);
+              for (const auto& p : frame.passes)
+                if (p.name == "ao") ms.push_back(p.milliseconds);
+            }
+            const std::vector<bool> mask = surfaceMask(frame.image);
+            const auto [p99, meanError] = errorTail(frame.image, "ao", reference, "ao", mask);
+            Row row{name,
+                    setting.name,
+                    method,
+                    base.ao.radius,
+                    n,
+                    aoFetchesPerPixel(c.ao),
+                    bench::median(ms),
+                    oiioRmse(frame.image, "ao", reference, "ao", mask),
+                    p99,
+                    meanError,
+                    oiioRmse(frame.image, "ao", reference, "volume", mask),
+                    ssim({frame.image, "ao"}, {reference, "ao"}, mask),
+                    oiioRmse(frame.image, "ao", converged, "ao", mask)};
+            std::printf(
+                "| %s | %g | %s | %s | %d | %d | %.1f | %.4f | %.4f | %+.4f | %.4f | %.4f | %.4f "
+                "|\n",
+                name.c_str(), row.radius, setting.name, method, n, row.fetches, row.ms, row.rmseAo,
+                row.p99Ao, row.meanErrorAo, row.rmseVolume, row.ssimAo, row.noise);
+            std::fflush(stdout);
+            rows.push_back(row);
+          }
         }
-      }
-    // Transfers on the same obscurance (importance and vao-slope at N = 16): W against the walk.
-    for (const char* method : {"importance", "vao-slope"})
-      for (const char* transfer : {"obscurance", "interreflection", "multibounce"}) {
-        Config c = base;
-        c.ao.method = kAoMethods.parse(method);
-        c.ao.samples = 16;
-        c.ao.transfer = kAoTransfers.parse(transfer);
-        Renderer renderer(c, scene, scene.bounds);
-        const compositor::Image image =
-            renderer.render({0, 0, c.image.width, c.image.height}).image;
-        const std::vector<bool> mask = surfaceMask(image);
-        double sum = 0.0;
-        for (const char* ch : {"R", "G", "B"})
-          sum += std::pow(oiioRmse(image, (std::string("transfer.") + ch).c_str(), reference,
-                                   (std::string("transfer.") + ch).c_str(), mask),
-                          2);
-        char line[256];
-        std::snprintf(line, sizeof line, "| %s | %s | %s | %.4f |", name.c_str(), method, transfer,
-                      std::sqrt(sum / 3.0));
-        transferLines.push_back(line);
-      }
-    double rays = 0.0;
-    const int raysChannel = reference.channelIndex("rays");
-    for (int y = 0; y < reference.height(); ++y)
-      for (int x = 0; x < reference.width(); ++x) rays += reference.at(x, y, raysChannel);
-    std::printf("| %s | reference: %d×%d, %.0f rays/px, %.1f s |||||||||\n", name.c_str(),
-                base.image.width, base.image.height,
-                rays / (static_cast<double>(reference.width()) * reference.height()),
-                referenceSeconds);
-  }
+      // Transfers on the same obscurance (importance and vao-slope at N = 16): W against the walk.
+      for (const char* method : {"importance", "vao-slope"})
+        for (const char* transfer : {"obscurance", "interreflection", "multibounce"}) {
+          Config c = base;
+          c.ao.method = kAoMethods.parse(method);
+          c.ao.samples = 16;
+          c.ao.transfer = kAoTransfers.parse(transfer);
+          Renderer renderer(c, scene, scene.bounds);
+          const compositor::Image image =
+              renderer.render({0, 0, c.image.width, c.image.height}).image;
+          const std::vector<bool> mask = surfaceMask(image);
+          double sum = 0.0;
+          for (const char* ch : {"R", "G", "B"})
+            sum += std::pow(oiioRmse(image, (std::string("transfer.") + ch).c_str(), reference,
+                                     (std::string("transfer.") + ch).c_str(), mask),
+                            2);
+          char line[256];
+          std::snprintf(line, sizeof line, "| %s | %g | %s | %s | %.4f |", name.c_str(),
+                        base.ao.radius, method, transfer, std::sqrt(sum / 3.0));
+          transferLines.push_back(line);
+        }
+      double rays = 0.0;
+      const int raysChannel = reference.channelIndex("rays");
+      for (int y = 0; y < reference.height(); ++y)
+        for (int x = 0; x < reference.width(); ++x) rays += reference.at(x, y, raysChannel);
+      std::printf("| %s | %g | reference: %d×%d, %.0f rays/px, %.1f s |||||||||||\n", name.c_str(),
+                  base.ao.radius, base.image.width, base.image.height,
+                  rays / (static_cast<double>(reference.width()) * reference.height()),
+                  referenceSeconds);
+    }
   std::printf(
-      "\n| scene | method (N = 16) | transfer | RMSE of T vs walk reference |\n"
-      "|---|---|---|---|\n");
+      "\n| scene | R | method (N = 16) | transfer | RMSE of T vs walk reference |\n"
+      "|---|---|---|---|---|\n");
   for (const auto& l : transferLines) std::printf("%s\n", l.c_str());
 
   // CSV and the plot.
   {
     std::ofstream csv(out + "/ao_quality.csv");
-    csv << "scene,setting,method,samples,fetches,ms,rmse_ao,rmse_volume,ssim_ao,noise\n";
+    csv << "scene,radius,setting,method,samples,fetches,ms,rmse_ao,p99_ao,mean_error_ao,"
+           "rmse_volume,ssim_ao,noise\n";
     for (const Row& r : rows)
-      csv << r.scene << ',' << r.setting << ',' << r.method << ',' << r.samples << ',' << r.fetches
-          << ',' << r.ms << ',' << r.rmseAo << ',' << r.rmseVolume << ',' << r.ssimAo << ','
-          << r.noise << '\n';
+      csv << r.scene << ',' << r.radius << ',' << r.setting << ',' << r.method << ',' << r.samples
+          << ',' << r.fetches << ',' << r.ms << ',' << r.rmseAo << ',' << r.p99Ao << ','
+          << r.meanErrorAo << ',' << r.rmseVolume << ',' << r.ssimAo << ',' << r.noise << '\n';
   }
   {
     std::ofstream gp(out + "/ao_quality.gp");
-    gp << "set terminal pngcairo size 1500,1800 font ',10'\nset output '" << out
+    // A row per scene (its first R), the raw estimators with one and with two depth layers.
+    gp << "set terminal pngcairo size 1200," << 300 * scenes.size() << " font ',9'\nset output '"
+       << out
        << "/ao_quality.png'\nset datafile separator ','\nset logscale x 2\nset key top right\n"
           "set xlabel 'texel fetches per pixel'\nset ylabel 'RMSE against the Embree obscurance'\n"
-          "set multiplot layout 4,3\n";
-    for (const Setting& setting : kSettings)
-      for (const auto& [name, path] : scenes) {
-        gp << "set title '" << name << ", " << setting.name << "'\nplot ";
+          "set multiplot layout "
+       << scenes.size() << ",2\n";
+    for (const auto& [name, path] : scenes)
+      for (const char* setting : {"raw", "raw+layer2"}) {
+        double radius = 0.0;
+        for (const Row& r : rows)
+          if (r.scene == name) {
+            radius = r.radius;
+            break;
+          }
+        gp << "set title '" << name << ", R = " << radius << ", " << setting << "'\nplot ";
         bool first = true;
         for (const char* m : methods) {
           gp << (first ? "" : ", ") << "'" << out << "/ao_quality.csv' using "
-             << "(strcol(1) eq '" << name << "' && strcol(2) eq '" << setting.name
-             << "' && strcol(3) eq '" << m << "' ? $5 : NaN):7 with linespoints title '" << m
-             << "'";
+             << "(strcol(1) eq '" << name << "' && abs($2 - " << radius
+             << ") < 1e-6 && strcol(3) eq '" << setting << "' && strcol(4) eq '" << m
+             << "' ? $6 : NaN):8 with linespoints title '" << m << "'";
           first = false;
         }
         gp << "\n";

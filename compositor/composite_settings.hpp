@@ -21,16 +21,25 @@ inline constexpr EnumTable<Strategy, 4> kStrategies{"compositing strategy",
 // `latency` seconds plus its bytes over `bandwidth` (bytes a second), compositing a received byte
 // `compute` seconds. The defaults are this project's development machine (shared-memory Open MPI,
 // bench/README.md); bench/platforms/ gives them for the simulated clusters (docs/scale.md).
+// The config's compositor.latency, .bandwidth, .compute, .torus, .ranks_per_node and
+// .loopback_bandwidth set them (configs/README.md).
 struct CostModel {
   double latency = 50e-6;
+  static constexpr Range kLatencyRange{0, 1};
   double bandwidth = 5e9;
+  static constexpr Range kBandwidthRange{0, 1e15, true};
   double compute = 0.5e-9;
+  static constexpr Range kComputeRange{0, 1e-3};
   // A torus (compositor/torus_cost.hpp): nodes along each dimension, the first varying fastest;
   // empty: every rank a link of its own. Ranks a node (rank r on node r / ranksPerNode) and the
-  // bandwidth of a node's messages to itself.
+  // bandwidth of a node's messages to itself. The torus's nodes × ranksPerNode must hold the
+  // ranks (planComposite says so otherwise).
   std::vector<int> torus;
+  static constexpr Range kTorusRange{1, 1 << 16};
   int ranksPerNode = 1;
+  static constexpr Range kRanksPerNodeRange{1, 1 << 16};
   double loopbackBandwidth = 1e9;
+  static constexpr Range kLoopbackBandwidthRange{0, 1e15, true};
 };
 
 struct CompositeSettings {

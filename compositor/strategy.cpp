@@ -89,6 +89,15 @@ double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model)
 
 Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes) {
   CL_CHECK_GE(ranks, 1);
+  if (!settings.model.torus.empty()) {
+    double nodes = 1.0;
+    for (int n : settings.model.torus) nodes *= n;
+    if (nodes * settings.model.ranksPerNode < ranks)
+      throw InputError("compositor.torus: " + std::to_string(static_cast<long long>(nodes)) +
+                       " nodes × " + std::to_string(settings.model.ranksPerNode) +
+                       " ranks a node (compositor.ranks_per_node) hold fewer than the " +
+                       std::to_string(ranks) + " ranks");
+  }
   auto directSend = [&] { return Plan{Strategy::kDirectSend, 0, {ranks}}; };
   auto binarySwap = [&] {
     int pow2 = 1;

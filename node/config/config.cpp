@@ -317,6 +317,17 @@ Config parseConfig(const std::string& text, const std::string& file,
     c.compositor.radixFactors.push_back(static_cast<int>(k));
   c.compositor.compress = r.boolean("compositor.compress", c.compositor.compress);
   c.compositor.sharedMemory = r.boolean("compositor.shared_memory", c.compositor.sharedMemory);
+  compositor::CostModel& model = c.compositor.model;
+  model.latency = r.real("compositor.latency", model.latency, compositor::CostModel::kLatencyRange);
+  model.bandwidth =
+      r.real("compositor.bandwidth", model.bandwidth, compositor::CostModel::kBandwidthRange);
+  model.compute = r.real("compositor.compute", model.compute, compositor::CostModel::kComputeRange);
+  for (std::int64_t n : r.integers("compositor.torus", {}, compositor::CostModel::kTorusRange))
+    model.torus.push_back(static_cast<int>(n));
+  model.ranksPerNode = static_cast<int>(r.integer("compositor.ranks_per_node", model.ranksPerNode,
+                                                  compositor::CostModel::kRanksPerNodeRange));
+  model.loopbackBandwidth = r.real("compositor.loopback_bandwidth", model.loopbackBandwidth,
+                                   compositor::CostModel::kLoopbackBandwidthRange);
   c.ao = readAo(r);
   c.fog = readFog(r);
 

@@ -178,4 +178,9 @@ foreach(n 1 2)
     ONCE NO_FILES ${out} ${pngout} ${CLI_OUT}/bad_n${n}.0000.exr)
 endforeach()
 
+# A torus (the cost model's, compositor.torus) that does not hold the ranks.
+clusterlight_cli_test(cli.bad_torus.n2 RANKS 2 EXPECT_EXIT 2 MAX_SECONDS 10
+  ARGS render --mode bricks --set compositor.torus=[1] -o ${CLI_OUT}/bad_torus.exr
+  EXPECT_STDERR "compositor.torus: 1 nodes × 1 ranks a node .* fewer than the 2 ranks" ONCE
+  NO_FILES ${CLI_OUT}/bad_torus.exr ${CLI_OUT}/bad_torus.png)
 set_property(TEST cli.bad_mode.n2 cli.bad_strategy.n2 APPEND PROPERTY LABELS quick)

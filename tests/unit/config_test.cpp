@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "compositor/strategy.hpp"
 #include "core/errors.hpp"
 #include "node/config/config.hpp"
 
@@ -168,6 +169,43 @@ TEST(Config, ModeIsValidated) {
   EXPECT_NE(
       errorOf("[compositor]\nradix_factors = [2, 0]\n").find("compositor.radix_factors: element 1"),
       std::string::npos);
+}
+
+TEST(Config, CostModelKeys) {
+  // The defaults are the development machine's; a cluster's α, β, γ and its torus from the config.
+  const Config d = parseConfig("", "d.toml");
+  EXPECT_TRUE(d.compositor.model.torus.empty());
+  EXPECT_EQ(d.compositor.model.ranksPerNode, 1);
+  const Config c = parseConfig(
+      "[compositor]\nlatency = 2e-6\nbandwidth = 425e6\ncompute = 2e-9\ntorus = [8, 8, 16]\n"
+      "ranks_per_node = 4\nloopback_bandwidth = 3.4e9\n",
+      "c.toml");
+  const compositor::CostModel& m = c.compositor.model;
+  EXPECT_DOUBLE_EQ(m.latency, 2e-6);
+  EXPECT_DOUBLE_EQ(m.bandwidth, 425e6);
+  EXPECT_DOUBLE_EQ(m.compute, 2e-9);
+  EXPECT_EQ(m.torus, (std::vector<int>{8, 8, 16}));
+  EXPECT_EQ(m.ranksPerNode, 4);
+  EXPECT_DOUBLE_EQ(m.loopbackBandwidth, 3.4e9);
+  EXPECT_NE(errorOf("[compositor]\nbandwidth = 0\n").find("compositor.bandwidth"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[compositor]\ntorus = [4, 0]\n").find("compositor.torus: element 1"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[compositor]\nranks_per_node = 0\n").find("compositor.ranks_per_node"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[compositor]\nlatency = -1\n").find("compositor.latency"), std::string::npos);
+  // The torus must hold the ranks: planned for 64 ranks on 2 × 2 × 4 nodes of 4, and refused for
+  // 65, naming the key.
+  EXPECT_NO_THROW((void)compositor::planComposite(
+      64, {compositor::Strategy::kAuto, {}, true, true, {0, 1e9, 0, {2, 2, 4}, 4, 1e9}}, 1 << 20));
+  try {
+    (void)compositor::planComposite(
+        65, {compositor::Strategy::kAuto, {}, true, true, {0, 1e9, 0, {2, 2, 4}, 4, 1e9}}, 1 << 20);
+    ADD_FAILURE() << "65 ranks on 64 places";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("compositor.torus: 16 nodes"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
