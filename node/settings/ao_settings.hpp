@@ -56,8 +56,10 @@ struct AoSettings {
   static constexpr Range kBiasRange{0, 0.5};
   // A second depth layer: the nearest surface seen from behind (its shading normal facing away
   // from the eye) — where the first layer's object ends. The containment tests then take what lies
-  // between the two layers as solid, however deep (docs/ao.md).
-  bool secondLayer = false;
+  // between the two layers as solid, however deep, and a surface with nothing seen from behind
+  // it as R thick along its normal (docs/ao.md). On by default: lower error on 9 of the fidelity
+  // suite's 10 scenes for about 16 % more time in the G-buffer and ambient passes.
+  bool secondLayer = true;
 
   [[nodiscard]] int reachPixels(int imageHeight) const {
     return static_cast<int>(maxScreenFraction * static_cast<float>(imageHeight) + 0.5f);

@@ -51,30 +51,40 @@ vec3 rayThrough(vec2 w) {
 // compared with the plane's depth half a texel away, and an open plane reads as occluded at
 // grazing angles. Two fetches (depth, normal) per sample. Kept within 25 % of d, where the
 // tangent plane would be extrapolated across a silhouette.
-float surfaceDepth(vec2 w, ivec2 t, float d) {
+float surfaceDepth(vec2 w, ivec2 t, float d, out float slope) {
   vec3 m = viewNormal(t);
   float denominator = dot(m, rayThrough(w));
+  // How fast the ray goes behind the tangent plane, along its normal, per unit of view depth.
+  slope = max(-denominator, 1e-4);
   if (abs(denominator) < 1e-4) return d;
   float at = dot(m, viewPosition(t, d)) / denominator;
   return at > 0.0 ? clamp(at, 0.75 * d, 1.25 * d) : d;
 }
 
-// Where the solid whose surface texel t shows (at view depth `front` along the sample's ray) is
-// known to end, in view depth: with the second layer, the nearest surface seen from behind (+inf
-// where there is none: nothing behind the first layer faces away, as under an open floor);
-// without it, or where the first layer is itself seen from behind, nothing is known past `front`.
-float solidEnd(ivec2 t, float front) {
-  if (ao.layers.x == 0) return front;
-  float b = texelFetch(viewDepthBack, t, 0).r;
-  if (b <= 0.0) return 1e30;
-  return max(b, front);
+float surfaceDepth(vec2 w, ivec2 t, float d) {
+  float slope;
+  return surfaceDepth(w, t, d, slope);
 }
 
-// Thesis 2.1's containment test: is view-space point q in front of the depth buffer? With a range
-// check (a thickness heuristic, as XeGTAO's): the depth buffer says nothing of what lies behind a
-// surface, and taking all of it as solid darkens everything behind a foreground object; surfaces
-// are taken to be at most R thick, so a sample more than R behind the surface it projects onto
-// counts as free — unless the second layer says the solid goes deeper.
+// Where, along the ray through window position w, the solid whose surface texel t shows (met at
+// view depth `front`) ends, in view depth — the containment tests' thickness.
+//  - One layer: the depth buffer says nothing of what lies behind a surface, and taking all of it
+//    as solid darkens everything behind a foreground object: surfaces are taken to be at most R
+//    thick along the view axis (a range check, as XeGTAO's) — a thickness that depends on the
+//    view angle, too thin where a floor is seen at a grazing angle.
+//  - Two layers: where the second layer shows a surface seen from behind at that texel, the solid
+//    ends there — the object's own extent, whatever the view. Where it shows none (an open floor,
+//    a one-sided card) or the first layer is itself seen from behind, the surface is taken as R
+//    thick along its normal — `slope` converts that to view depth — not along the view axis.
+float solidEnd(ivec2 t, float front, float slope) {
+  if (ao.layers.x == 0) return front + radius;
+  float b = texelFetch(viewDepthBack, t, 0).r;
+  if (b > front) return b;
+  return front + radius / slope;
+}
+
+// Thesis 2.1's containment test: is view-space point q outside the solid the depth buffer shows?
+// In front of the surface it projects onto (within the bias), or behind its solid (solidEnd).
 bool isFree(vec3 q) {
   if (q.z >= 0.0) return true;
   ivec2 t;
@@ -82,9 +92,9 @@ bool isFree(vec3 q) {
   if (!readable(w, t)) return true;
   float d = texelFetch(viewDepth, t, 0).r;
   if (d <= 0.0) return true;
-  float front = surfaceDepth(w, t, d);
-  if (-q.z <= front + bias) return true;
-  return -q.z - front > radius && -q.z >= solidEnd(t, front);
+  float slope;
+  float front = surfaceDepth(w, t, d, slope);
+  return -q.z <= front + bias || -q.z > solidEnd(t, front, slope);
 }
 
 // The same for the line through view-space (xy, ·) parallel to the view axis: its view depth
@@ -181,11 +191,13 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
       freeSum += L;
       continue;
     }
-    d = surfaceDepth(w, t, d);
-    float end = solidEnd(t, d);
-    // The range check of the containment test: surfaces are at most R thick, so a chord that
-    // starts more than R behind the surface is free — but for the solid the second layer shows.
-    if (front - d <= R) end = 1e30;
+    float slope;
+    d = surfaceDepth(w, t, d, slope);
+    // The solid the texel shows, as the containment test's (solidEnd). With one layer, a chord
+    // that starts within R behind the surface is occluded to its end, one that starts further
+    // behind is free.
+    float end = solidEnd(t, d, slope);
+    if (ao.layers.x == 0) end = front - d > R ? d : 1e30;
     // Free: the chord in front of the solid and behind it.
     float solid0 = clamp(d + bias, front, back), solid1 = clamp(end, solid0, back);
     freeSum += (solid0 * solid0 * solid0 - cubeFront) + (back * back * back - solid1 * solid1 * solid1);

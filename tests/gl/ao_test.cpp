@@ -70,9 +70,13 @@ TEST(Ambient, OpenPlaneIsUnoccludedForEveryMethod) {
   // Open plane: nothing within R, obscurance must be 1. Every method meets each texel's tangent
   // plane at the sample's exact position, so it gives 1 at every pixel (GTAO too: its slices are
   // normalised by their unoccluded arcs).
+  // With the second layer too (nothing behind the plane faces away: R thick along its normal).
   for (const char* method : kMethods)
-    for (bool raw : {true, false}) {
-      const Config config = withAo(kOpenPlane, method, 16, raw);
+    for (int mode = 0; mode < 3; ++mode) {
+      const bool raw = mode != 1, layers = mode == 2;
+      if (layers && (std::string(method) == "vao" || std::string(method) == "gtao")) continue;
+      Config config = withAo(kOpenPlane, method, 16, raw);
+      config.ao.secondLayer = layers;
       const compositor::Image image = testing::renderConfig(config);
       const int ao = image.channelIndex("ao");
       double sum = 0.0, lowest = 1.0;
@@ -85,8 +89,8 @@ TEST(Ambient, OpenPlaneIsUnoccludedForEveryMethod) {
           ++n;
         }
       ASSERT_GT(n, 4000);
-      std::printf("open plane, %s (%s): mean O %.6f, lowest %.6f over %d pixels\n", method,
-                  raw ? "raw" : "pipeline", sum / n, lowest, n);
+      std::printf("open plane, %s (%s%s): mean O %.6f, lowest %.6f over %d pixels\n", method,
+                  raw ? "raw" : "pipeline", layers ? ", two layers" : "", sum / n, lowest, n);
       EXPECT_GE(sum / n, 0.9999) << method;
       EXPECT_GE(lowest, 0.999) << method;
     }
