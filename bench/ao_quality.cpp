@@ -9,9 +9,11 @@
 // transfers (obscurance, interreflection, multibounce) against the interreflection reference.
 // Writes OUT/ao_quality.csv and, with gnuplot, OUT/ao_quality.png (error against fetches).
 // Each setting once with one depth layer and once with two (ao.second_layer).
-//   build/bench/ao_quality [OUT folder] [scale] [scenes] [R factors]
+//   build/bench/ao_quality [OUT folder] [scale] [scenes] [R factors] [p]
 //   scale < 1 shrinks the images, for a quick run; scenes: comma-separated names (default all);
-//   R factors: comma-separated multiples of each scene's ao.radius (default 1).
+//   R factors: comma-separated multiples of each scene's ao.radius (default 1); p: the falloff
+//   exponent for every scene (default each scene's; 16 makes μ nearly a step, the cosine-weighted
+//   binary visibility within R that GTAO estimates).
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
@@ -155,7 +157,8 @@ int main(int argc, char** argv) {
   const char* methods[] = {"uniform", "importance", "vao", "vao-slope", "gtao"};
   std::vector<Row> rows;
   std::printf(
-      "| scene | R | setting | method | N | fetches/px | AO ms | RMSE vs O_ref | p99 |error| | "
+      "| scene | R | setting | method | N | fetches/px | AO ms | RMSE vs O_ref | p99 of abs. error "
+      "| "
       "mean error | RMSE vs V_ref | SSIM vs O_ref | noise (RMSE vs N=256) |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> transferLines;
@@ -165,6 +168,7 @@ int main(int argc, char** argv) {
       base.image.width = std::max(16, static_cast<int>(base.image.width * scale));
       base.image.height = std::max(16, static_cast<int>(base.image.height * scale));
       base.ao.radius *= static_cast<float>(factor);
+      if (argc > 5) base.ao.falloffExponent = static_cast<float>(std::atof(argv[5]));
       const Scene scene = buildScene(base);
       // Ground truth from the G-buffer every method sees.
       compositor::Image reference;
@@ -285,7 +289,8 @@ int main(int argc, char** argv) {
     // A row per scene (its first R), the raw estimators with one and with two depth layers.
     gp << "set terminal pngcairo size 1200," << 300 * scenes.size() << " font ',9'\nset output '"
        << out
-       << "/ao_quality.png'\nset datafile separator ','\nset logscale x 2\nset key top right\n"
+       << "/ao_quality.png'\nset termoption noenhanced\nset datafile separator ','\n"
+          "set logscale x 2\nset key top right\n"
           "set xlabel 'texel fetches per pixel'\nset ylabel 'RMSE against the Embree obscurance'\n"
           "set multiplot layout "
        << scenes.size() << ",2\n";

@@ -64,16 +64,22 @@ for scene, r in scenes:
           f"| {' / '.join(f'{x:.4f}' for x in pv)} | {'yes' if falls(pv) else 'no'} |")
 
 print()
-print("| scene | R | 2.1 importance < uniform (raw N=4/8/16, O_ref) | holds | 2.2 vao-slope < vao "
-      "(raw N=16, V_ref) | holds | 2.3 interreflection < obscurance (importance N=16, T) | holds |")
-print("|---|---|---|---|---|---|---|---|")
+print("| scene | R | 2.1 importance < uniform, raw N=4/8/16 vs O_ref: one layer | holds | two layers "
+      "| holds | 2.2 vao-slope < vao, raw N=16 vs V_ref: one layer | two layers | holds (both) "
+      "| 2.3 interreflection < obscurance (importance N=16, T) | holds |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for scene, r in scenes:
-    imp = [get(scene, r, "raw", "importance", n) for n in (4, 8, 16)]
-    uni = [get(scene, r, "raw", "uniform", n) for n in (4, 8, 16)]
-    h21 = all(i < u for i, u in zip(imp, uni))
-    vs, vc = get(scene, r, "raw", "vao-slope", 16, "rmseV"), get(scene, r, "raw", "vao", 16, "rmseV")
+    cells = []
+    for setting in ("raw", "raw+layer2"):
+        imp = [get(scene, r, setting, "importance", n) for n in (4, 8, 16)]
+        uni = [get(scene, r, setting, "uniform", n) for n in (4, 8, 16)]
+        cells.append((" / ".join(f"{i:.4f}<{u:.4f}" for i, u in zip(imp, uni)),
+                      all(i < u for i, u in zip(imp, uni))))
+    vc = get(scene, r, "raw", "vao", 16, "rmseV")
+    vs1, vs2 = (get(scene, r, st, "vao-slope", 16, "rmseV") for st in ("raw", "raw+layer2"))
     ti = transfers.get((scene, r, "importance", "interreflection"), float("nan"))
     to = transfers.get((scene, r, "importance", "obscurance"), float("nan"))
-    print(f"| {scene} | {r:g} | {' / '.join(f'{i:.4f}<{u:.4f}' for i, u in zip(imp, uni))} "
-          f"| {'yes' if h21 else 'no'} | {vs:.4f} < {vc:.4f} | {'yes' if vs < vc else 'no'} "
+    print(f"| {scene} | {r:g} | {cells[0][0]} | {'yes' if cells[0][1] else 'no'} | {cells[1][0]} "
+          f"| {'yes' if cells[1][1] else 'no'} | {vs1:.4f} < {vc:.4f} | {vs2:.4f} < {vc:.4f} "
+          f"| {'yes' if vs1 < vc and vs2 < vc else ('one layer only' if vs1 < vc else ('two layers only' if vs2 < vc else 'no'))} "
           f"| {ti:.4f} < {to:.4f} | {'yes' if ti < to else 'no'} |")

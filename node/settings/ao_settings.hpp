@@ -57,8 +57,9 @@ struct AoSettings {
   // A second depth layer: the nearest surface seen from behind (its shading normal facing away
   // from the eye) — where the first layer's object ends. The containment tests then take what lies
   // between the two layers as solid, however deep, and a surface with nothing seen from behind
-  // it as R thick along its normal (docs/ao.md). On by default: lower error on 9 of the fidelity
-  // suite's 10 scenes for about 16 % more time in the G-buffer and ambient passes.
+  // it as R thick along its normal (docs/ao.md). On by default: with the other defaults, lower
+  // error on 9 of the fidelity suite's 10 scenes at their own R, for about 16 % more time in the
+  // G-buffer and ambient passes.
   bool secondLayer = true;
 
   [[nodiscard]] int reachPixels(int imageHeight) const {
