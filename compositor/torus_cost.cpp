@@ -1,13 +1,20 @@
 #include "compositor/torus_cost.hpp"
 
 #include <algorithm>
-#include <map>
 #include <utility>
+
+#include "core/check.hpp"
 
 namespace cl::compositor {
 
-std::vector<std::tuple<int, int, int>> torusRoute(const std::vector<int>& torus, int a, int b) {
-  std::vector<std::tuple<int, int, int>> hops;
+namespace {
+
+// Calls hop(node, dimension, +1/−1) for each directed link a message from node a to node b
+// crosses, in order: dimension order, the first dimension first, each towards the nearer side as
+// SimGrid's TorusZone decides it from the source's coordinate (ties to the right but for one case
+// of its test, kept as it is).
+template <class Hop>
+void walkRoute(const std::vector<int>& torus, int a, int b, Hop&& hop) {
   int current = a;
   while (current != b) {
     int product = 1;
@@ -15,11 +22,10 @@ std::vector<std::tuple<int, int, int>> torusRoute(const std::vector<int>& torus,
       const int size = torus[j];
       const int here = (current / product) % size, there = (b / product) % size;
       if (here != there) {
-        // The direction from the source's coordinate, as SimGrid decides it.
         const int mine = (a / product) % size;
         const bool right = (there > mine && there <= mine + size / 2) ||
                            (mine > size / 2 && (mine + size / 2) % size >= there);
-        hops.emplace_back(current, static_cast<int>(j), right ? 1 : -1);
+        hop(current, static_cast<int>(j), right ? 1 : -1);
         if (right)
           current = here == size - 1 ? current + product - product * size : current + product;
         else
@@ -29,47 +35,69 @@ std::vector<std::tuple<int, int, int>> torusRoute(const std::vector<int>& torus,
       product *= size;
     }
   }
+}
+
+}  // namespace
+
+std::vector<std::tuple<int, int, int>> torusRoute(const std::vector<int>& torus, int a, int b) {
+  std::vector<std::tuple<int, int, int>> hops;
+  walkRoute(torus, a, b, [&](int node, int dim, int dir) { hops.emplace_back(node, dim, dir); });
   return hops;
 }
 
 double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const CostModel& m) {
   const int cores = std::max(m.ranksPerNode, 1);
+  const int dims = static_cast<int>(m.torus.size());
+  long long nodes = 1;
+  for (int n : m.torus) nodes *= n;
+  CL_CHECK_LE((static_cast<long long>(ranks) + cores - 1) / cores, nodes);
   double total = 0.0, b = static_cast<double>(bytes);
   const int pow2 = ranks - plan.fold;
-  // One round: messages (from, to) of `piece` bytes each, `perRank` of them from a rank.
-  auto round = [&](const std::vector<std::pair<int, int>>& messages, double piece, int perRank) {
-    std::map<std::tuple<int, int, int>, double> links;
+  // Bytes on each directed link (node, dimension, direction), and per destination node the
+  // messages from the source node at hand: the ranks' messages are routed once per node pair
+  // (direct send at thousands of ranks is millions of messages but far fewer node pairs).
+  std::vector<double> links(static_cast<std::size_t>(nodes) * dims * 2);
+  std::vector<int> toNode(static_cast<std::size_t>(nodes), 0);
+  std::vector<int> touched;
+  // One round: ranks [first, end) each send `perRank` pieces of `piece` bytes, to the ranks
+  // destinations(r, emit) names.
+  auto round = [&](int first, int end, double piece, int perRank, const auto& destinations) {
+    std::fill(links.begin(), links.end(), 0.0);
     bool local = false;
-    for (const auto& [from, to] : messages) {
-      const int a = from / cores, c = to / cores;
-      if (a == c) {
-        local = true;
-        continue;
+    for (int a = first / cores; a * cores < end; ++a) {
+      for (int r = std::max(a * cores, first); r < std::min((a + 1) * cores, end); ++r)
+        destinations(r, [&](int to) {
+          const int c = to / cores;
+          if (c == a) {
+            local = true;
+          } else if (toNode[c]++ == 0) {
+            touched.push_back(c);
+          }
+        });
+      for (int c : touched) {
+        const double load = toNode[c] * piece;
+        walkRoute(m.torus, a, c, [&](int node, int dim, int dir) {
+          links[(static_cast<std::size_t>(node) * dims + dim) * 2 + (dir > 0 ? 1 : 0)] += load;
+        });
+        toNode[c] = 0;
       }
-      for (const auto& hop : torusRoute(m.torus, a, c)) links[hop] += piece;
+      touched.clear();
     }
-    double link = 0.0;
-    for (const auto& [key, load] : links) link = std::max(link, load);
+    const double link = links.empty() ? 0.0 : *std::max_element(links.begin(), links.end());
     total += perRank * m.latency +
              std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
              perRank * piece * m.compute;
   };
-  if (plan.fold > 0) {
-    std::vector<std::pair<int, int>> messages;
-    for (int r = pow2; r < ranks; ++r) messages.emplace_back(r, r - pow2);
-    round(messages, b, 1);
-  }
+  if (plan.fold > 0) round(pow2, ranks, b, 1, [&](int r, const auto& emit) { emit(r - pow2); });
   int stride = 1;
   for (int k : plan.factors) {
     if (k <= 1) continue;
     const double piece = b / k;
-    std::vector<std::pair<int, int>> messages;
-    for (int r = 0; r < pow2; ++r) {
+    round(0, pow2, piece, k - 1, [&](int r, const auto& emit) {
       const int digit = (r / stride) % k;
       for (int d = 0; d < k; ++d)
-        if (d != digit) messages.emplace_back(r, r + (d - digit) * stride);
-    }
-    round(messages, piece, k - 1);
+        if (d != digit) emit(r + (d - digit) * stride);
+    });
     b = piece;
     stride *= k;
   }

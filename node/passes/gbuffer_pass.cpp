@@ -39,48 +39,36 @@ namespace {
 constexpr GLint kBackLayerLocation = 0;  // gbuffer.frag's backLayer
 }  // namespace
 
-void GBufferPass::render(const GpuScene& scene, const Region& glRegion) {
-  const GLuint fb = framebuffer_.id();
+void GBufferPass::draw(const GpuScene& scene, const Region& glRegion, bool backLayer) {
+  const GLuint fb = backLayer ? backFramebuffer_.id() : framebuffer_.id();
   glBindFramebuffer(GL_FRAMEBUFFER, fb);
   glViewport(0, 0, width_, height_);
   glEnable(GL_SCISSOR_TEST);
   glScissor(glRegion.x, glRegion.y, glRegion.width, glRegion.height);
-  glDisable(GL_CULL_FACE);  // thin occluders are two-sided
+  // Thin occluders are two-sided; the second layer's facing is the shading normal's, not the
+  // winding's.
+  glDisable(GL_CULL_FACE);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   const float zero[4] = {0, 0, 0, 0};
   const float one = 1.0f;
-  for (int i = 0; i < 3; ++i) glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);
+  for (int i = 0; i < (backLayer ? 1 : 3); ++i) glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);
   glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
   program_.use();
-  glUniform1i(kBackLayerLocation, 0);
+  glUniform1i(kBackLayerLocation, backLayer ? 1 : 0);
   scene.draw();
   glDisable(GL_SCISSOR_TEST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  gl::checkGl("G-buffer pass");
+  gl::checkGl(backLayer ? "G-buffer second layer" : "G-buffer pass");
+}
+
+void GBufferPass::render(const GpuScene& scene, const Region& glRegion) {
+  draw(scene, glRegion, false);
 }
 
 void GBufferPass::renderBackLayer(const GpuScene& scene, const Region& glRegion) {
-  const GLuint fb = backFramebuffer_.id();
-  glBindFramebuffer(GL_FRAMEBUFFER, fb);
-  glViewport(0, 0, width_, height_);
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(glRegion.x, glRegion.y, glRegion.width, glRegion.height);
-  glDisable(GL_CULL_FACE);  // facing is the shading normal's, not the winding's
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  const float zero[4] = {0, 0, 0, 0};
-  const float one = 1.0f;
-  glClearNamedFramebufferfv(fb, GL_COLOR, 0, zero);
-  glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
-  program_.use();
-  glUniform1i(kBackLayerLocation, 1);
-  scene.draw();
-  glDisable(GL_SCISSOR_TEST);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  gl::checkGl("G-buffer second layer");
+  draw(scene, glRegion, true);
 }
 
 }  // namespace cl

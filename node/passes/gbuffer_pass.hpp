@@ -28,6 +28,9 @@ class GBufferPass {
   [[nodiscard]] GLuint backDepth() const { return backDepth_.id(); }
 
  private:
+  // The geometry into the G-buffer's targets, or with `backLayer` into the second layer's.
+  void draw(const GpuScene& scene, const Region& glRegion, bool backLayer);
+
   int width_, height_;
   gl::Texture viewDepth_, normal_, albedo_, depthBuffer_, backDepth_;
   gl::Framebuffer framebuffer_, backFramebuffer_;

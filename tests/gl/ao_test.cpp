@@ -25,11 +25,14 @@ namespace {
 
 const char* const kMethods[] = {"uniform", "importance", "vao", "vao-slope", "gtao"};
 
-Config withAo(const std::string& toml, const std::string& method, int samples, bool raw) {
-  return parseConfig(toml, "ao_test.toml",
-                     {"ao.method=\"" + method + "\"", "ao.samples=" + std::to_string(samples),
-                      raw ? "ao.interleave=1" : "ao.interleave=4", raw ? "ao.blur=0" : "ao.blur=2",
-                      "ao.max_screen_radius=0.5"});
+Config withAo(const std::string& toml, const std::string& method, int samples, bool raw,
+              std::vector<std::string> overrides = {}) {
+  for (std::string o :
+       {"ao.method=\"" + method + "\"", "ao.samples=" + std::to_string(samples),
+        std::string(raw ? "ao.interleave=1" : "ao.interleave=4"),
+        std::string(raw ? "ao.blur=0" : "ao.blur=2"), std::string("ao.max_screen_radius=0.5")})
+    overrides.push_back(std::move(o));
+  return parseConfig(toml, "ao_test.toml", overrides);
 }
 
 // World position of pixel (x, y) from its view depth.
@@ -249,28 +252,6 @@ TEST(Ambient, ConcaveEdgeGivesTheValueItsGeometryFixes) {
   EXPECT_LT(std::abs(v.bias), 0.002);
 }
 
-// The same edge, the camera low and far: the floor at the crease seen at about 6°.
-constexpr const char* kGrazingEdge = R"(
-  [image]
-  width = 200
-  height = 120
-  [camera]
-  position = [8.0, 0.85, 0.0]
-  look_at = [0.0, 0.5, 0.0]
-  fov_y = 40.0
-  [ao]
-  radius = 1.0
-  falloff_exponent = 0.5
-  [[object]]
-  type = "plane"
-  width = 40.0
-  depth = 40.0
-  [[object]]
-  type = "box"
-  size = [2.0, 6.0, 40.0]
-  translate = [-1.0, 3.0, 0.0]
-)";
-
 TEST(Ambient, SecondLayerHoldsTheWallAboveAGrazingFloor) {
   // The same edge, its wall: a wall point h above the floor has the floor point's O(h). The
   // floor is seen at a grazing angle (about 13° here), so a sample below it projects onto a floor
@@ -287,7 +268,10 @@ TEST(Ambient, SecondLayerHoldsTheWallAboveAGrazingFloor) {
     };
     EdgeError wall[2], floor[2];
     for (int layer = 0; layer < 2; ++layer) {
-      Config config = withAo(kGrazingEdge, method, 256, true);
+      // The concave edge's scene, the camera low and far: the floor at the crease seen at 6°.
+      Config config = withAo(kConcaveEdge, method, 256, true,
+                             {"camera.position=[8.0, 0.85, 0.0]", "camera.look_at=[0.0, 0.5, 0.0]",
+                              "camera.fov_y=40.0"});
       config.ao.secondLayer = layer == 1;
       const compositor::Image image = testing::renderConfig(config);
       wall[layer] = edgeError(config, image, "ao", expected, EdgeFace::kWall);

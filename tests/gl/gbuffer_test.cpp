@@ -1,10 +1,13 @@
 // The G-buffer against geometry: the view depth of a known plane, pixel by pixel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "node/config/config.hpp"
+#include "node/render/renderer.hpp"
+#include "node/scene/scene.hpp"
 #include "tests/gl/gl_environment.hpp"
 #include "tests/gl/render_helpers.hpp"
 
@@ -81,6 +84,57 @@ TEST(GBuffer, FacingPlaneHasConstantDepth) {
       EXPECT_NEAR(image.at(x, y, image.channelIndex("Z")), 7.0f, 7.0f * 1e-6f);
       EXPECT_NEAR(image.at(x, y, image.channelIndex("normal.Z")), 1.0f, 1e-3f);
     }
+}
+
+TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
+  // A box 2 m deep whose front face is 4 m before the camera, in front of a wall 10 m away (a
+  // one-sided plane facing the camera): on the pixels that see the box the second layer is where
+  // the pixel's ray leaves it — its far face at view depth 6, or a side face near the edges — and
+  // on the wall's nothing (+inf): nothing behind the wall faces away.
+  const Config config = parseConfig(R"(
+    [image]
+    width = 40
+    height = 30
+    [camera]
+    position = [0.0, 0.0, 0.0]
+    look_at = [0.0, 0.0, -1.0]
+    fov_y = 40.0
+    [[object]]
+    type = "box"
+    size = [2.0, 2.0, 2.0]
+    translate = [0.0, 0.0, -5.0]
+    [[object]]
+    type = "plane"
+    width = 100.0
+    depth = 100.0
+    rotate = [90.0, 0.0, 0.0]
+    translate = [0.0, 0.0, -10.0]
+  )",
+                                    "box.toml");
+  const Scene scene = buildScene(config);
+  Renderer renderer(config, scene, scene.bounds);
+  const compositor::Fragment front = renderer.renderGBufferFragment();
+  const compositor::Fragment back = renderer.renderBackLayerFragment();
+  ASSERT_EQ(back.layout(), backLayerLayout());
+  int box = 0, wall = 0;
+  for (int y = 0; y < back.height(); ++y)
+    for (int x = 0; x < back.width(); ++x) {
+      const float z = front.get(x, y, 0), b = back.get(x, y, 0);
+      if (std::abs(z - 4.0f) < 1e-3f) {
+        // The ray at view depth t is t·r (r.z = −1): it leaves |x| ≤ 1, |y| ≤ 1 or z ≥ −6 first.
+        const glm::dvec3 r = testing::pixelRay(config, x, y);
+        const double exit = std::min(
+            {6.0, 1.0 / std::max(std::abs(r.x), 1e-9), 1.0 / std::max(std::abs(r.y), 1e-9)});
+        EXPECT_NEAR(b, exit, exit * 1e-5) << x << ", " << y;
+        ++box;
+      } else {
+        EXPECT_NEAR(z, 10.0f, 1e-4f) << x << ", " << y;
+        EXPECT_TRUE(std::isinf(b)) << x << ", " << y << ": " << b;
+        ++wall;
+      }
+    }
+  EXPECT_GT(box, 100);
+  EXPECT_GT(wall, 100);
 }
 
 }  // namespace

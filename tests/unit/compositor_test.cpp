@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "compositor/depth_select.hpp"
@@ -190,6 +192,69 @@ TEST(Plans, TorusRoutesAndLinkSharing) {
   const Plan chosen = planComposite(16, settings, 4096);
   EXPECT_EQ(chosen.strategy, Strategy::kRadixK);
   EXPECT_EQ(chosen.factors, (std::vector<int>{4, 4}));
+}
+
+// The link-sharing model routes once per node pair; the same time as routing every rank's message
+// (the busiest link of each round, summed with α and γ), on tori of 1–3 dimensions, with several
+// ranks a node, folds and every kind of plan.
+TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
+  auto byMessage = [](const Plan& plan, int ranks, double b, const CostModel& m) {
+    const int cores = m.ranksPerNode, pow2 = ranks - plan.fold;
+    double total = 0.0;
+    auto round = [&](const std::vector<std::pair<int, int>>& messages, double piece, int perRank) {
+      std::map<std::tuple<int, int, int>, double> links;
+      bool local = false;
+      for (const auto& [from, to] : messages) {
+        if (from / cores == to / cores) {
+          local = true;
+          continue;
+        }
+        for (const auto& hop : torusRoute(m.torus, from / cores, to / cores)) links[hop] += piece;
+      }
+      double link = 0.0;
+      for (const auto& [key, load] : links) link = std::max(link, load);
+      total += perRank * m.latency +
+               std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
+               perRank * piece * m.compute;
+    };
+    if (plan.fold > 0) {
+      std::vector<std::pair<int, int>> messages;
+      for (int r = pow2; r < ranks; ++r) messages.emplace_back(r, r - pow2);
+      round(messages, b, 1);
+    }
+    int stride = 1;
+    for (int k : plan.factors) {
+      if (k <= 1) continue;
+      std::vector<std::pair<int, int>> messages;
+      for (int r = 0; r < pow2; ++r)
+        for (int d = 0; d < k; ++d)
+          if (d != (r / stride) % k) messages.emplace_back(r, r + (d - (r / stride) % k) * stride);
+      b /= k;
+      round(messages, b, k - 1);
+      stride *= k;
+    }
+    return total;
+  };
+  CostModel m;
+  m.latency = 2e-6, m.bandwidth = 425e6, m.compute = 0.4e-9, m.loopbackBandwidth = 3.4e9;
+  for (const auto& [torus, cores] :
+       {std::pair{std::vector<int>{5}, 1}, {{4, 3}, 2}, {{2, 3, 4}, 4}, {{4, 4, 2}, 1}})
+    for (int ranks : {6, 12, 24, 32}) {
+      int nodes = 1;
+      for (int n : torus) nodes *= n;
+      if (ranks > nodes * cores) continue;
+      m.torus = torus, m.ranksPerNode = cores;
+      CompositeSettings settings;
+      settings.model = m;
+      for (Strategy s :
+           {Strategy::kDirectSend, Strategy::kBinarySwap, Strategy::kRadixK, Strategy::kAuto}) {
+        settings.strategy = s;
+        const Plan plan = planComposite(ranks, settings, 48 << 20);
+        const double expected = byMessage(plan, ranks, 48 << 20, m);
+        EXPECT_NEAR(torusModelSeconds(plan, ranks, 48 << 20, m), expected, 1e-9 * expected)
+            << static_cast<int>(plan.strategy) << " on " << ranks << " ranks";
+      }
+    }
 }
 
 // Dealt round-robin, the blocks cover every pixel once; each rank's blocks sit at distinct places
