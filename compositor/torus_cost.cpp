@@ -88,6 +88,33 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
              std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
              perRank * piece * m.compute;
   };
+  // Direct send over a job that fills the torus: every node sends to every node, ranksPerNode²
+  // messages a pair. Dimension-order routing crosses dimension j at the destination's coordinates
+  // before j and the source's after it, so a link's load is the product of the other dimensions'
+  // sizes times the number of coordinate pairs on its own ring whose route crosses it — the same
+  // loads as routing every pair, in O(Σ size³) instead of O(nodes² · hops).
+  if (plan.fold == 0 && plan.factors.size() == 1 && plan.factors[0] == ranks && ranks > 1 &&
+      static_cast<long long>(ranks) == nodes * cores) {
+    const double piece = b / ranks;
+    double busiest = 0.0;
+    for (int j = 0; j < dims; ++j) {
+      const int size = m.torus[j];
+      const std::vector<int> alone{size};
+      std::vector<double> ring(static_cast<std::size_t>(size) * 2, 0.0);
+      for (int from = 0; from < size; ++from)
+        for (int to = 0; to < size; ++to)
+          walkRoute(alone, from, to, [&](int node, int, int dir) {
+            ring[static_cast<std::size_t>(node) * 2 + (dir > 0 ? 1 : 0)] += 1.0;
+          });
+      const auto others = static_cast<double>(nodes / size);
+      for (double crossings : ring) busiest = std::max(busiest, others * crossings);
+    }
+    const double link = busiest * cores * cores * piece;
+    const int perRank = ranks - 1;
+    return perRank * m.latency +
+           std::max(link / m.bandwidth, cores > 1 ? piece / m.loopbackBandwidth : 0.0) +
+           perRank * piece * m.compute;
+  }
   if (plan.fold > 0) round(pow2, ranks, b, 1, [&](int r, const auto& emit) { emit(r - pow2); });
   int stride = 1;
   for (int k : plan.factors) {

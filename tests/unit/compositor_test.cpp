@@ -194,9 +194,9 @@ TEST(Plans, TorusRoutesAndLinkSharing) {
   EXPECT_EQ(chosen.factors, (std::vector<int>{4, 4}));
 }
 
-// The link-sharing model routes once per node pair; the same time as routing every rank's message
-// (the busiest link of each round, summed with α and γ), on tori of 1–3 dimensions, with several
-// ranks a node, folds and every kind of plan.
+// The link-sharing model routes once per node pair (direct send over a full torus: ring by ring);
+// the same time as routing every rank's message (the busiest link of each round, summed with α
+// and γ), on tori of 1–3 dimensions, full and not, several ranks a node, folds, every plan kind.
 TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
   auto byMessage = [](const Plan& plan, int ranks, double b, const CostModel& m) {
     const int cores = m.ranksPerNode, pow2 = ranks - plan.fold;
@@ -239,7 +239,7 @@ TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
   m.latency = 2e-6, m.bandwidth = 425e6, m.compute = 0.4e-9, m.loopbackBandwidth = 3.4e9;
   for (const auto& [torus, cores] :
        {std::pair{std::vector<int>{5}, 1}, {{4, 3}, 2}, {{2, 3, 4}, 4}, {{4, 4, 2}, 1}})
-    for (int ranks : {6, 12, 24, 32}) {
+    for (int ranks : {6, 12, 24, 32, 96}) {
       int nodes = 1;
       for (int n : torus) nodes *= n;
       if (ranks > nodes * cores) continue;
