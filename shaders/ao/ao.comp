@@ -200,7 +200,8 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     if (ao.layers.x == 0) end = front - d > R ? d : 1e30;
     // Free: the chord in front of the solid and behind it.
     float solid0 = clamp(d + bias, front, back), solid1 = clamp(end, solid0, back);
-    freeSum += (solid0 * solid0 * solid0 - cubeFront) + (back * back * back - solid1 * solid1 * solid1);
+    freeSum += (solid0 * solid0 * solid0 - cubeFront) +
+               (back * back * back - solid1 * solid1 * solid1);
 #endif
   }
   float fraction = chordSum > 0.0 ? freeSum / chordSum : 1.0;
