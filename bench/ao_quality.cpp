@@ -189,13 +189,11 @@ int main(int argc, char** argv) {
         for (const char* method : methods) {
           Config c = base;
           c.ao.method = kAoMethods.parse(method);
+          c.ao.secondLayer = setting.secondLayer;
           // vao and gtao do not read the second layer: their rows would repeat.
-          if (setting.secondLayer &&
-              (c.ao.method == AoMethod::kVao || c.ao.method == AoMethod::kGtao))
-            continue;
+          if (setting.secondLayer && !c.ao.readsSecondLayer()) continue;
           c.ao.interleave = setting.interleave;
           c.ao.blurRadius = setting.blur;
-          c.ao.secondLayer = setting.secondLayer;
           // The method's own limit (N = 256): RMSE against it is the noise at N, the rest bias.
           c.ao.samples = 256;
           compositor::Image converged;

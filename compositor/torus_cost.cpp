@@ -59,11 +59,17 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
   std::vector<double> links(static_cast<std::size_t>(nodes) * dims * 2);
   std::vector<int> toNode(static_cast<std::size_t>(nodes), 0);
   std::vector<int> touched;
-  // One round: ranks [first, end) each send `perRank` pieces of `piece` bytes, to the ranks
-  // destinations(r, emit) names.
-  auto round = [&](int first, int end, double piece, int perRank, const auto& destinations) {
+  // A round's time: α per message a rank sends, the busiest link's bytes (or a piece over the
+  // loopback), γ per byte a rank receives.
+  auto addRound = [&](double link, bool local, double piece, int perRank) {
+    total += perRank * m.latency +
+             std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
+             perRank * piece * m.compute;
+  };
+  // The busiest link of a round: ranks [first, end) each send pieces of `piece` bytes to the ranks
+  // destinations(r, emit) names; sets `local` if some stay on their node.
+  auto busiestLink = [&](int first, int end, double piece, bool& local, const auto& destinations) {
     std::fill(links.begin(), links.end(), 0.0);
-    bool local = false;
     for (int a = first / cores; a * cores < end; ++a) {
       for (int r = std::max(a * cores, first); r < std::min((a + 1) * cores, end); ++r)
         destinations(r, [&](int to) {
@@ -83,19 +89,15 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
       }
       touched.clear();
     }
-    const double link = links.empty() ? 0.0 : *std::max_element(links.begin(), links.end());
-    total += perRank * m.latency +
-             std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
-             perRank * piece * m.compute;
+    return links.empty() ? 0.0 : *std::max_element(links.begin(), links.end());
   };
-  // Direct send over a job that fills the torus: every node sends to every node, ranksPerNode²
-  // messages a pair. Dimension-order routing crosses dimension j at the destination's coordinates
-  // before j and the source's after it, so a link's load is the product of the other dimensions'
-  // sizes times the number of coordinate pairs on its own ring whose route crosses it — the same
-  // loads as routing every pair, in O(Σ size³) instead of O(nodes² · hops).
-  if (plan.fold == 0 && plan.factors.size() == 1 && plan.factors[0] == ranks && ranks > 1 &&
-      static_cast<long long>(ranks) == nodes * cores) {
-    const double piece = b / ranks;
+  // The same for a round in which every rank of a job that fills the torus sends to every other
+  // (direct send): every node to every node, ranksPerNode² messages a pair. Dimension-order routing
+  // crosses dimension j at the destination's coordinates before j and the source's after it, so a
+  // link's load is the product of the other dimensions' sizes times the number of coordinate
+  // pairs on its own ring whose route crosses it — the same loads as routing every pair, in
+  // O(Σ size³) instead of O(nodes² · hops).
+  auto busiestAllToAll = [&](double piece) {
     double busiest = 0.0;
     for (int j = 0; j < dims; ++j) {
       const int size = m.torus[j];
@@ -109,22 +111,31 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
       const auto others = static_cast<double>(nodes / size);
       for (double crossings : ring) busiest = std::max(busiest, others * crossings);
     }
-    const double link = busiest * cores * cores * piece;
-    const int perRank = ranks - 1;
-    return perRank * m.latency +
-           std::max(link / m.bandwidth, cores > 1 ? piece / m.loopbackBandwidth : 0.0) +
-           perRank * piece * m.compute;
+    return busiest * cores * cores * piece;
+  };
+  if (plan.fold > 0) {
+    bool local = false;
+    const double link =
+        busiestLink(pow2, ranks, b, local, [&](int r, const auto& emit) { emit(r - pow2); });
+    addRound(link, local, b, 1);
   }
-  if (plan.fold > 0) round(pow2, ranks, b, 1, [&](int r, const auto& emit) { emit(r - pow2); });
   int stride = 1;
   for (int k : plan.factors) {
     if (k <= 1) continue;
     const double piece = b / k;
-    round(0, pow2, piece, k - 1, [&](int r, const auto& emit) {
-      const int digit = (r / stride) % k;
-      for (int d = 0; d < k; ++d)
-        if (d != digit) emit(r + (d - digit) * stride);
-    });
+    bool local = false;
+    double link = 0.0;
+    if (k == ranks && static_cast<long long>(ranks) == nodes * cores) {
+      link = busiestAllToAll(piece);
+      local = cores > 1;
+    } else {
+      link = busiestLink(0, pow2, piece, local, [&](int r, const auto& emit) {
+        const int digit = (r / stride) % k;
+        for (int d = 0; d < k; ++d)
+          if (d != digit) emit(r + (d - digit) * stride);
+      });
+    }
+    addRound(link, local, piece, k - 1);
     b = piece;
     stride *= k;
   }

@@ -9,7 +9,7 @@ AoBlock aoBlock(const AoSettings& s, int imageHeight) {
   b.shape = glm::vec4(s.radius, s.falloffExponent, s.bias,
                       static_cast<float>(s.reachPixels(imageHeight)));
   b.counts = glm::ivec4(s.samples, s.interleave, s.blurRadius, static_cast<int>(s.method));
-  b.layers = glm::ivec4(s.secondLayer ? 1 : 0, 0, 0, 0);
+  b.layers = glm::ivec4(s.readsSecondLayer() ? 1 : 0, 0, 0, 0);
   return b;
 }
 
@@ -28,7 +28,7 @@ int aoFetchesPerPixel(const AoSettings& s) {
   } else {
     fetches += 2 * s.samples;
     // The second layer's depth, read where a sample lies beyond R behind the first.
-    if (s.secondLayer && s.method != AoMethod::kVao) fetches += s.samples;
+    if (s.readsSecondLayer()) fetches += s.samples;
   }
   if (s.blurRadius > 0) {
     const int taps = (2 * s.blurRadius + 1) * (2 * s.blurRadius + 1);

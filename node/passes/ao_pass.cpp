@@ -30,7 +30,7 @@ void AoPass::render(const AoInputs& in, const Region& glRegion) {
   glBindBufferBase(GL_UNIFORM_BUFFER, kAoParamsBinding, params_.id());
   glBindTextureUnit(0, in.viewDepth);
   glBindTextureUnit(1, in.normal);
-  if (settings_.secondLayer) glBindTextureUnit(2, in.backDepth);
+  if (settings_.readsSecondLayer()) glBindTextureUnit(2, in.backDepth);
   // The blur reads the raw obscurance up to its radius around the region.
   glBindImageTexture(0, raw_.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
   ao_.dispatchOver(glRegion.grownWithin(settings_.blurRadius, width_, height_));

@@ -12,7 +12,7 @@ namespace cl {
 
 struct AoInputs {
   GLuint viewDepth, normal;
-  GLuint backDepth = 0;  // the second depth layer (read with settings.secondLayer)
+  GLuint backDepth = 0;  // the second depth layer (read where settings.readsSecondLayer())
 };
 
 class AoPass {

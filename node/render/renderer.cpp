@@ -80,6 +80,23 @@ float glDepthOf(float frameDepth) {
   return std::isinf(frameDepth) ? 0.0f : frameDepth;
 }
 
+// The bounding box of the pixels a read-back found drawn (what a rank's fragment holds: the
+// compositor skips the rest).
+class DrawnBounds {
+ public:
+  DrawnBounds(int width, int height) : x0_(width), y0_(height) {}
+  void add(int x, int y) {
+    x0_ = std::min(x0_, x), x1_ = std::max(x1_, x);
+    y0_ = std::min(y0_, y), y1_ = std::max(y1_, y);
+  }
+  [[nodiscard]] Region region() const {
+    return x1_ < 0 ? Region{} : Region{x0_, y0_, x1_ - x0_ + 1, y1_ - y0_ + 1};
+  }
+
+ private:
+  int x0_, y0_, x1_ = -1, y1_ = -1;
+};
+
 // No medium: L = 0, T = 1 (the colour unchanged, the AOVs set).
 constexpr float kNoMedium[3] = {0.0f, 0.0f, 0.0f};
 
@@ -270,18 +287,15 @@ compositor::Fragment Renderer::renderBackLayerFragment() {
   gbuffer_.renderBackLayer(scene_, toGl(full));
   compositor::Fragment out(width_, height_, backLayerLayout(), fragmentMemory_);
   const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), 1};
-  int x0 = width_, y0 = height_, x1 = -1, y1 = -1;
+  DrawnBounds drawn(width_, height_);
   reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
     forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
       const float depth = planes[0][i];
       *reinterpret_cast<float*>(out.pixel(x, y)) = frameDepth(depth);
-      if (depth > 0.0f) {
-        x0 = std::min(x0, x), x1 = std::max(x1, x);
-        y0 = std::min(y0, y), y1 = std::max(y1, y);
-      }
+      if (depth > 0.0f) drawn.add(x, y);
     });
   });
-  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  out.setActiveBounds(drawn.region());
   return out;
 }
 
@@ -291,7 +305,7 @@ compositor::Fragment Renderer::readGBuffer(const Region& region) {
   const gl::ReadRequest requests[] = {{gbuffer_.viewDepth(), glRegion, 1},
                                       {gbuffer_.normal(), glRegion, 4},
                                       {gbuffer_.albedo(), glRegion, 4}};
-  int x0 = region.width, y0 = region.height, x1 = -1, y1 = -1;
+  DrawnBounds drawn(region.width, region.height);
   reader_.read(requests, [&](std::span<const std::span<const float>> planes) {
     forEachPixelFromGl(region.width, region.height, [&](int y, int x, std::size_t i) {
       auto* px = reinterpret_cast<float*>(out.pixel(x, y));
@@ -299,14 +313,10 @@ compositor::Fragment Renderer::readGBuffer(const Region& region) {
       px[channels::kGbufferDepth.offset] = frameDepth(depth);  // nothing drawn: the identity
       copyPlane(px, channels::kGbufferNormal, planes[1], i, 4);
       copyPlane(px, channels::kGbufferAlbedo, planes[2], i, 4);
-      if (depth > 0.0f) {
-        x0 = std::min(x0, x), x1 = std::max(x1, x);
-        y0 = std::min(y0, y), y1 = std::max(y1, y);
-      }
+      if (depth > 0.0f) drawn.add(x, y);
     });
   });
-  // What this rank drew: the compositor skips the rest.
-  out.setActiveBounds(x1 < 0 ? Region{} : Region{x0, y0, x1 - x0 + 1, y1 - y0 + 1});
+  out.setActiveBounds(drawn.region());
   return out;
 }
 

@@ -89,8 +89,9 @@ class Renderer {
   void uploadShadowMap(std::span<const float> depths) { shadow_.upload(depths); }
   // This rank's geometry over the whole frame, read back as a fragment of gbufferLayout().
   [[nodiscard]] compositor::Fragment renderGBufferFragment();
-  // Whether the ambient pass reads a second depth layer (ao.second_layer).
-  [[nodiscard]] bool hasSecondLayer() const { return ao_.settings().secondLayer; }
+  // Whether the ambient pass reads a second depth layer (ao.second_layer, a method that uses it):
+  // only then is it drawn and, in brick mode, composited.
+  [[nodiscard]] bool hasSecondLayer() const { return ao_.settings().readsSecondLayer(); }
   // This rank's geometry's second depth layer over the whole frame (node/passes/gbuffer_pass.hpp)
   // as a fragment of backLayerLayout(), with its active bounds: joined by the depth operator.
   [[nodiscard]] compositor::Fragment renderBackLayerFragment();

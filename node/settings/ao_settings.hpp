@@ -62,6 +62,13 @@ struct AoSettings {
   // G-buffer and ambient passes.
   bool secondLayer = true;
 
+  // Whether the pass reads the second layer: on, and a method with containment tests (uniform,
+  // importance, vao-slope); vao and gtao do not, and off draws nothing.
+  [[nodiscard]] bool readsSecondLayer() const {
+    return secondLayer && (method == AoMethod::kUniform || method == AoMethod::kImportance ||
+                           method == AoMethod::kVaoSlope);
+  }
+
   [[nodiscard]] int reachPixels(int imageHeight) const {
     return static_cast<int>(maxScreenFraction * static_cast<float>(imageHeight) + 0.5f);
   }
