@@ -68,7 +68,7 @@ def main():
         for label, ranks, rounds in detail:
             print(f"\n## {label} ranks, per round (paths sent / bytes sent / trace ms / exchange ms "
                   "per rank)\n")
-            print("| round | camera samples | " + " | ".join(f"rank {r['rank']}" for r in ranks) + " |")
+            print("| round | camera jobs by rank | " + " | ".join(f"rank {r['rank']}" for r in ranks) + " |")
             print("|---|---|" + "---|" * len(ranks))
             for k in range(rounds):
                 cells = []
@@ -76,8 +76,8 @@ def main():
                     x = r["forwarding"]["per_round"][k]
                     cells.append(f"{x['paths_sent']} / {x['bytes_sent']} / {x['trace_ms']:.0f} / "
                                  f"{x['exchange_ms']:.0f}")
-                samples = ranks[0]["forwarding"]["per_round"][k]["camera_samples"]
-                print(f"| {k} | {samples} | " + " | ".join(cells) + " |")
+                units = "/".join(str(r["forwarding"]["per_round"][k]["camera_units"]) for r in ranks)
+                print(f"| {k} | {units} | " + " | ".join(cells) + " |")
             print("\nblocks: " + ", ".join(
                 f"rank {r['rank']} {r['volume']['block_voxels']} voxels "
                 f"({'×'.join(map(str, r['volume']['block_size']))})" for r in ranks))

@@ -39,14 +39,15 @@ void Progress::volumeSamples(int done, int total) {
                elapsed, left);
 }
 
-void Progress::forwardRound(int round, int launched, int total, std::uint64_t inFlight) {
+void Progress::forwardRound(int round, std::uint64_t launched, std::uint64_t total,
+                            std::uint64_t inFlight) {
   if (!enabled_) return;
   const auto now = Clock::now();
   if (round == 0) volumeStart_ = now, volumeLast_ = 0.0;
   const double elapsed = std::chrono::duration<double>(now - volumeStart_).count();
   if (sinceFrame() < kQuietSeconds || elapsed - volumeLast_ < kQuietSeconds) return;
   volumeLast_ = elapsed;
-  spdlog::info("volume: round {}, {}/{} samples per pixel launched, {} paths in flight, {:.1f} s",
+  spdlog::info("volume: round {}, {}/{} camera jobs launched, {} paths in flight, {:.1f} s",
                round + 1, launched, total, inFlight, elapsed);
 }
 

@@ -16,7 +16,7 @@ class Progress {
   void passDone(const std::string& name);
   void volumeSamples(int done, int total);
   // Brick mode's forwarding: after each round (a line at most every 2 s, as volumeSamples).
-  void forwardRound(int round, int launched, int total, std::uint64_t inFlight);
+  void forwardRound(int round, std::uint64_t launched, std::uint64_t total, std::uint64_t inFlight);
   void frameDone();
 
  private:

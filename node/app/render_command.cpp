@@ -270,7 +270,8 @@ std::vector<FrameRecord> renderSequence(const mpi::Communicator& world,
     job.renderer->setCamera(current.camera);
     progress.frameStarted(f, frames);
     const auto frameStart = std::chrono::steady_clock::now();
-    const ForwardProgress rounds = [&](int round, int launched, int total, std::uint64_t flying) {
+    const ForwardProgress rounds = [&](int round, std::uint64_t launched, std::uint64_t total,
+                                       std::uint64_t flying) {
       if (job.isRoot) progress.forwardRound(round, launched, total, flying);
     };
     FrameResult frame = job.bricks

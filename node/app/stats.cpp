@@ -103,7 +103,9 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
     const ForwardStats& f = frame.forward;
     nlohmann::ordered_json rounds = nlohmann::ordered_json::array();
     for (const ForwardRound& r : f.rounds)
-      rounds.push_back({{"camera_samples", r.cameraSamples},
+      rounds.push_back({{"camera_units", r.cameraUnits},
+                        {"camera_pixel_samples", r.cameraPixelSamples},
+                        {"budget_ms", r.budgetMs},
                         {"paths_sent", r.pathsSent},
                         {"bytes_sent", r.bytesSent},
                         {"paths_received", r.pathsReceived},
@@ -111,13 +113,15 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
                         {"paths_kept", r.pathsKept},
                         {"record_bytes_sent", r.recordBytesSent},
                         {"in_flight", r.inFlight},
+                        {"incoming_ms", r.incomingMs},
                         {"trace_ms", r.traceMs},
                         {"exchange_ms", r.exchangeMs}});
     auto kinds = [](const std::array<std::uint64_t, kPathKinds>& v) {
       return nlohmann::ordered_json{{"path", v[0]}, {"transmittance", v[1]}, {"shadow", v[2]}};
     };
     out["forwarding"] = {{"rounds", f.rounds.size()},
-                         {"samples_per_round", f.samplesPerRound},
+                         {"samples_per_batch", f.samplesPerBatch},
+                         {"camera_units", f.cameraUnits},
                          {"bytes_per_path", sizeof(ForwardedPath)},
                          {"launched", kinds(f.counters.launched)},
                          {"ended_here", kinds(f.counters.ended)},

@@ -1,6 +1,7 @@
 #include "node/frame/forward_rounds.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstring>
 
@@ -40,9 +41,9 @@ std::vector<T> exchangeByRank(const mpi::Communicator& comm,
 
 }  // namespace
 
-int forwardSamplesPerRound(int width, int height, int samples) {
+int forwardSamplesPerBatch(int width, int height, int samples) {
   const long long pixels = std::max(1LL, static_cast<long long>(width) * height);
-  // A row of the batch's items must fit the outgoing queue (ForwardPass::traceCamera).
+  // A row of the batch's items must fit the outgoing queue (ForwardPass::cameraRows).
   const long long row = static_cast<long long>(std::max(width, 1)) * ForwardPass::kOutputLimit;
   return static_cast<int>(std::clamp<long long>(
       std::min((1LL << 23) / pixels, ForwardPass::kCapacity / row), 1, samples));
@@ -77,23 +78,61 @@ compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& rend
   };
   const int total = renderer.volumeSamples();
   stats = {};
-  stats.samplesPerRound = forwardSamplesPerRound(width, height, total);
+  stats.samplesPerBatch = forwardSamplesPerBatch(width, height, total);
+  // The camera work in units of one job: each batch of samples over bands of rows.
+  struct CameraUnit {
+    int first, samples, y0, rows;
+  };
+  // A batch's bands are launched in bit-reversed order, spread over the frame: a unit's cost
+  // depends on how much of the volume its rows see, and the running mean of the units' times is
+  // the pacing's estimate of the next one's.
+  std::vector<CameraUnit> units;
+  for (int s = 0; s < total; s += stats.samplesPerBatch) {
+    const int n = std::min(stats.samplesPerBatch, total - s);
+    const int rows = renderer.forwardCameraRows(n);
+    const int bands = (height + rows - 1) / rows;
+    int bits = 0;
+    while ((1 << bits) < bands) ++bits;
+    for (int i = 0; i < (1 << bits); ++i) {
+      int band = 0;
+      for (int b = 0; b < bits; ++b) band |= ((i >> b) & 1) << (bits - 1 - b);
+      if (band < bands) units.push_back({s, n, band * rows, std::min(rows, height - band * rows)});
+    }
+  }
+  stats.cameraUnits = static_cast<int>(units.size());
+  const double unitsPerBatch =
+      static_cast<double>(units.size()) /
+      static_cast<double>((total + stats.samplesPerBatch - 1) / stats.samplesPerBatch);
+  std::size_t next = 0;
+  // Measured on this rank: a camera unit's mean time, an incoming path's (the last round's).
+  double unitMs = 0.0, pathMs = 0.0;
+  int unitsTimed = 0;
+  double budgetMs = 0.0;  // round 0: one unit each, nothing known yet
   std::vector<ForwardedPath> inbox;
   PathsByRank out;
-  int launched = 0;
+  std::uint64_t launchedUnits = 0;
   for (int round = 0;; ++round) {
     ForwardRound r;
-    auto start = std::chrono::steady_clock::now();
+    r.budgetMs = budgetMs;
+    const auto start = std::chrono::steady_clock::now();
     out.assign(static_cast<std::size_t>(ranks), {});
-    renderer.forwardIncoming(inbox, out);
-    if (launched < total) {
-      r.cameraSamples = std::min(stats.samplesPerRound, total - launched);
-      renderer.forwardCamera(launched, r.cameraSamples, out);
-      launched += r.cameraSamples;
+    if (!inbox.empty()) {
+      renderer.forwardIncoming(inbox, out);
+      r.incomingMs = msSince(start);
+      pathMs = r.incomingMs / static_cast<double>(inbox.size());
+    }
+    // Camera units: one at least (while any is left), more while the budget has room for one.
+    while (next < units.size() && (r.cameraUnits == 0 || msSince(start) + unitMs <= budgetMs)) {
+      const CameraUnit& u = units[next++];
+      const auto unitStart = std::chrono::steady_clock::now();
+      renderer.forwardCamera(u.first, u.samples, u.y0, u.rows, out);
+      unitMs += (msSince(unitStart) - unitMs) / ++unitsTimed;
+      ++r.cameraUnits;
+      r.cameraPixelSamples += static_cast<std::uint64_t>(u.rows) * width * u.samples;
     }
     r.traceMs = msSince(start);
 
-    start = std::chrono::steady_clock::now();
+    const auto exchangeStart = std::chrono::steady_clock::now();
     // The paths that arrived, then those suspended here.
     inbox = exchangeByRank(comm, out, r.bytesSent);
     r.pathsReceived = inbox.size();
@@ -109,11 +148,24 @@ compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& rend
       addRecords(byOwner[rank]);
       addRecords(exchangeByRank(comm, byOwner, r.recordBytesSent));
     }
-    r.inFlight = comm.allreduce(static_cast<std::uint64_t>(inbox.size()), mpi::ReduceOp::kSum);
-    r.exchangeMs = msSince(start);
+    // The next round's budget: the longest round a rank predicts for itself, or the share of the
+    // camera work left that spreads it over the paced rounds — at most a batch's units, so that a
+    // long render's rounds (and the paths a round sends) stay bounded — whichever is longer.
+    const double left = static_cast<double>(units.size() - next) * unitMs;
+    std::array<double, 2> longest = {
+        static_cast<double>(inbox.size()) * pathMs + (next < units.size() ? unitMs : 0.0),
+        std::min(left / std::max(1, kPacedRounds - 1 - round), unitsPerBatch * unitMs)};
+    comm.allreduce(std::span<double>(longest), mpi::ReduceOp::kMax);
+    budgetMs = std::max(longest[0], longest[1]);
+    std::array<std::uint64_t, 2> counts = {inbox.size(), static_cast<std::uint64_t>(r.cameraUnits)};
+    comm.allreduce(std::span<std::uint64_t>(counts), mpi::ReduceOp::kSum);
+    r.inFlight = counts[0];
+    launchedUnits += counts[1];
+    r.exchangeMs = msSince(exchangeStart);
     stats.rounds.push_back(r);
-    if (progress) progress(round, launched, total, r.inFlight);
-    if (r.inFlight == 0 && launched >= total) break;
+    const std::uint64_t allUnits = static_cast<std::uint64_t>(units.size()) * ranks;
+    if (progress) progress(round, launchedUnits, allUnits, r.inFlight);
+    if (r.inFlight == 0 && launchedUnits == allUnits) break;
   }
   stats.counters = renderer.forwardCounters();
   counters = renderer.volumeCounters();

@@ -94,15 +94,18 @@ void ForwardPass::clear(bool records) {
   counters_ = {};
 }
 
-void ForwardPass::traceCamera(const VolumeInputs& in, int first, int count, PathsByRank& out) {
-  // An invocation a pixel, its `count` samples in turn: rows a dispatch so that every item's
-  // outputs fit the queue.
+int ForwardPass::cameraRows(int count) const {
+  // An invocation a pixel, its `count` samples in turn.
   const std::uint64_t perRow = static_cast<std::uint64_t>(width_) * count * kOutputLimit;
   CL_CHECK_LE(perRow, static_cast<std::uint64_t>(kCapacity));
-  const int rows = static_cast<int>(kCapacity / perRow);
-  for (int y = 0; y < height_; y += rows)
-    dispatch(in, 0, static_cast<std::uint32_t>(y),
-             static_cast<std::uint32_t>(std::min(rows, height_ - y)), first, count, out);
+  return static_cast<int>(kCapacity / perRow);
+}
+
+void ForwardPass::traceCamera(const VolumeInputs& in, int first, int count, int y0, int rows,
+                              PathsByRank& out) {
+  CL_CHECK(rows >= 1 && rows <= cameraRows(count) && y0 >= 0 && y0 + rows <= height_);
+  dispatch(in, 0, static_cast<std::uint32_t>(y0), static_cast<std::uint32_t>(rows), first, count,
+           out);
 }
 
 void ForwardPass::traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,

@@ -62,9 +62,14 @@ class ForwardPass {
   void clear(bool records = false);
   // The deposit records of the jobs since the last call.
   [[nodiscard]] std::vector<DepositRecord> takeRecords() { return std::exchange(records_, {}); }
-  // Camera samples [first, first + count) of every pixel whose ray enters the volume in this
-  // brick, clipped at `in.viewDepth`; paths that leave the brick are appended to `out`.
-  void traceCamera(const VolumeInputs& in, int first, int count, PathsByRank& out);
+  // Rows of pixels one camera job traces at `count` samples a pixel: every item's outputs fit
+  // the outgoing queue.
+  [[nodiscard]] int cameraRows(int count) const;
+  // Camera samples [first, first + count) of every pixel of rows [y0, y0 + rows) (GL rows, at most
+  // cameraRows(count) of them) whose ray enters the volume in this brick, clipped at
+  // `in.viewDepth`; paths that leave the brick are appended to `out`.
+  void traceCamera(const VolumeInputs& in, int first, int count, int y0, int rows,
+                   PathsByRank& out);
   // The paths in `paths`, received from other ranks (or suspended here).
   void traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,
                      PathsByRank& out);
@@ -79,7 +84,7 @@ class ForwardPass {
   static constexpr int kOutputLimit = 4;
   static constexpr int kCapacity = 1 << 20;
   // Incoming paths an invocation traces (its counts and deposits added once).
-  static constexpr int kPathsPerInvocation = 4;
+  static constexpr int kPathsPerInvocation = 16;
 
  private:
   // One dispatch of `invocations` invocations of `job` (0 camera, 1 incoming) from pixel or path

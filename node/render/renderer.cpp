@@ -440,9 +440,10 @@ void Renderer::beginForwarding(const decomp::KdTree& tree, int rank,
   uploadViewDepth(viewDepth);
 }
 
-void Renderer::forwardCamera(int firstSample, int samples, PathsByRank& out) {
+void Renderer::forwardCamera(int firstSample, int samples, int y0, int rows, PathsByRank& out) {
   bindConstants();
-  forward_->traceCamera({gbuffer_.viewDepth(), shadow_.depthTexture()}, firstSample, samples, out);
+  forward_->traceCamera({gbuffer_.viewDepth(), shadow_.depthTexture()}, firstSample, samples, y0,
+                        rows, out);
 }
 
 void Renderer::forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank& out) {

@@ -119,12 +119,14 @@ class Renderer {
   // Brick mode's multiple scattering by path forwarding (node/frame/forward_rounds.hpp drives
   // the rounds): beginForwarding clips the camera rays at `viewDepth` (as renderVolumeFragment)
   // and clears the accumulation — the pass is made on the first call, for `tree` and `rank`;
-  // forwardCamera and forwardIncoming trace a job; forwardedFragment reads the accumulation.
+  // forwardCamera (rows of pixels, at most forwardCameraRows) and forwardIncoming trace a job;
+  // forwardedFragment reads the accumulation.
   void beginForwarding(const decomp::KdTree& tree, int rank, std::span<const float> viewDepth,
                        bool records = false);
   // With records: the deposit records of the jobs since the last call.
   [[nodiscard]] std::vector<DepositRecord> takeForwardRecords() { return forward_->takeRecords(); }
-  void forwardCamera(int firstSample, int samples, PathsByRank& out);
+  [[nodiscard]] int forwardCameraRows(int samples) const { return forward_->cameraRows(samples); }
+  void forwardCamera(int firstSample, int samples, int y0, int rows, PathsByRank& out);
   void forwardIncoming(std::span<const ForwardedPath> paths, PathsByRank& out);
   [[nodiscard]] compositor::Fragment forwardedFragment() const;
   [[nodiscard]] const ForwardCounters& forwardCounters() const { return forward_->counters(); }

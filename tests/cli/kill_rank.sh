@@ -11,6 +11,8 @@ rm -f "$out.exr" "$out.png" "$out.log"
 "$mpiexec" -n 2 "$exe" render --mode "$mode" --set volume.samples=65536 -o "$out.exr" >"$out.log" 2>&1 &
 job=$!
 
+# Rank 0's volume progress line: samples per pixel (tile mode), camera jobs per round (bricks).
+progress="samples per pixel|camera jobs launched"
 # Rank 1: the clusterlight process whose environment says so (Open MPI sets OMPI_COMM_WORLD_RANK).
 rank1=""
 for _ in $(seq 1 300); do
@@ -20,10 +22,10 @@ for _ in $(seq 1 300); do
     fi
   done
   # Rendering: rank 0 has logged its volume progress (the scene is loaded, GL is up).
-  [[ -n $rank1 ]] && grep -q "samples per pixel" "$out.log" && break
+  [[ -n $rank1 ]] && grep -Eq "$progress" "$out.log" && break
   sleep 0.1
 done
-if [[ -z $rank1 ]] || ! grep -q "samples per pixel" "$out.log"; then
+if [[ -z $rank1 ]] || ! grep -Eq "$progress" "$out.log"; then
   echo "FAIL: rank 1 not found rendering"; cat "$out.log"; kill -9 $job; exit 1
 fi
 kill -9 "$rank1"
