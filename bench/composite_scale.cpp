@@ -1,12 +1,15 @@
 // bench/composite_scale: the compositor at a rank count, for simulated clusters (scripts/simulate,
 // docs/scale.md) and for real runs alike. Each rank composites one RGBA16F + Z fragment (12 bytes
-// a pixel) with the depth operator — dense, or covering a square of 10 % of the frame at a place
-// of its own — by the strategies asked for, and rank 0 prints one table row per case: the time
-// (the slowest rank's, by MPI_Wtime: under SMPI the simulated clock), the bytes a rank sent (most
-// and mean), the cost model's prediction with the α, β, γ given and its error, and, with --check,
-// whether the gathered composite equals the serial one bit for bit.
+// a pixel) with the depth operator — dense; covering a square of 10 % of the frame at a place of
+// its own; or, like volume rendering's subimages, covering the footprint of its kd-tree brick of
+// a cube seen obliquely that fills the frame's height — by the strategies asked for, and rank 0
+// prints one table row per case: the time (the slowest rank's, by MPI_Wtime: under SMPI the
+// simulated clock), the bytes a rank sent (most and mean), the cost model's prediction with the
+// α, β, γ given and its error (for images that are not dense, the model that follows the ranks'
+// active rectangles: compositor/bounds_cost.hpp), and, with --check, whether the gathered
+// composite equals the serial one bit for bit.
 //
-//   composite_scale [--megapixels M,M..] [--coverage dense|sparse|both] [--strategies S,S..]
+//   composite_scale [--megapixels M,M..] [--coverage C,C..|both] [--strategies S,S..]
 //                   [--compress on|off|both] [--repetitions R] [--model ALPHA,BETA[,GAMMA]]
 //                   [--torus DIMS...,CORES,LOOPBACK_BYTES_PER_S] (the link-sharing model too)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
@@ -14,11 +17,12 @@
 // The model's γ, unless given, is measured at start: rank 0 composites 32 MB behind 32 MB of its
 // own memory (heap, never shared) three times, by the clock above (so under SMPI at the platform's
 // speed). A strategy is direct-send, binary-swap, radix-k (the automatic factors), radix-k:AxBx..
-// or auto.
+// or auto. A coverage is dense, sparse (the 10 % square) or bricks; both is dense,sparse.
 // --shared-buffers: the run's buffers are SMPI shared allocations (one physical block for all
 // simulated ranks): only rank 0 fills its fragment, and the compositing loops are sampled
 // (mpi/simulation.hpp). Times hold, pixel values do not: --check is refused with it.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -29,6 +33,7 @@
 #include <vector>
 
 #include "bench/measure.hpp"
+#include "compositor/bounds_cost.hpp"
 #include "compositor/strategy.hpp"
 #include "compositor/torus_cost.hpp"
 #include "core/errors.hpp"
@@ -42,9 +47,15 @@ namespace {
 using namespace cl;
 using compositor::ChannelType;
 
+enum class Coverage { kDense, kSparse, kBricks };
+
+const char* coverageName(Coverage c) {
+  return c == Coverage::kDense ? "dense" : (c == Coverage::kSparse ? "10 %" : "bricks");
+}
+
 struct Options {
   std::vector<double> megapixels{4};
-  std::vector<bool> sparse{false};
+  std::vector<Coverage> coverage{Coverage::kDense};
   std::vector<std::string> strategies{"direct-send", "binary-swap", "radix-k"};
   std::vector<bool> compress{true};
   int repetitions = 3;
@@ -93,7 +104,15 @@ Options parse(int argc, char** argv) {
       o.megapixels.clear();
       for (const std::string& m : split(value(), ',')) o.megapixels.push_back(number(m, a.c_str()));
     } else if (a == "--coverage") {
-      o.sparse = choice(value(), "dense", "sparse", "--coverage");
+      o.coverage.clear();
+      for (const std::string& c : split(value(), ',')) {
+        if (c == "dense" || c == "both") o.coverage.push_back(Coverage::kDense);
+        if (c == "sparse" || c == "both") o.coverage.push_back(Coverage::kSparse);
+        if (c == "bricks") o.coverage.push_back(Coverage::kBricks);
+        if (c != "dense" && c != "sparse" && c != "both" && c != "bricks")
+          throw InputError("composite_scale: --coverage is dense, sparse, bricks or both, not '" +
+                           c + "'");
+      }
     } else if (a == "--strategies") {
       o.strategies = split(value(), ',');
     } else if (a == "--compress") {
@@ -181,14 +200,76 @@ Region squareOf(int rank, int w, int h) {
           static_cast<int>(unit(hash(rank, 2, 0)) * (h - side)), side, side};
 }
 
+// Rank `rank`'s brick of the unit cube split into `ranks` bricks as the renderer's kd-tree splits
+// a uniform medium (decomp/kd_tree.hpp: ⌊n/2⌋ of n bricks to the left of a plane across the
+// longest axis, the first on ties, at the left's share of the extent; bricks numbered left subtree
+// first), seen by an orthographic camera turned 30° about the vertical and tilted 20° down, the
+// whole cube's projection fitting the frame's height: the bounding rectangle of the brick's eight
+// projected corners. Ranks of one subtree are neighbours in the cube, so their footprints overlap
+// or touch, as a volume renderer's bricks do.
+Region footprintOf(int rank, int ranks, int w, int h) {
+  std::array<double, 3> lo{0, 0, 0}, hi{1, 1, 1};
+  for (int n = ranks, r = rank; n > 1;) {
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    const int left = n / 2;
+    const double split = lo[axis] + (hi[axis] - lo[axis]) * left / n;
+    if (r < left) {
+      hi[axis] = split, n = left;
+    } else {
+      lo[axis] = split, r -= left, n -= left;
+    }
+  }
+  const double yaw = 30.0 * M_PI / 180.0, pitch = 20.0 * M_PI / 180.0;
+  auto project = [&](double x, double y, double z) {
+    x -= 0.5, y -= 0.5, z -= 0.5;
+    const double u = std::cos(yaw) * x + std::sin(yaw) * z;
+    const double depth = -std::sin(yaw) * x + std::cos(yaw) * z;
+    const double v = std::cos(pitch) * y - std::sin(pitch) * depth;
+    return std::array<double, 2>{u, v};
+  };
+  auto box = [&](const std::array<double, 3>& l, const std::array<double, 3>& top, double& u0,
+                 double& u1, double& v0, double& v1) {
+    u0 = v0 = 1e30, u1 = v1 = -1e30;
+    for (int c = 0; c < 8; ++c) {
+      const auto [u, v] =
+          project(c & 1 ? top[0] : l[0], c & 2 ? top[1] : l[1], c & 4 ? top[2] : l[2]);
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+  };
+  double cu0, cu1, cv0, cv1, u0, u1, v0, v1;
+  box({0, 0, 0}, {1, 1, 1}, cu0, cu1, cv0, cv1);
+  box(lo, hi, u0, u1, v0, v1);
+  const double scale = h / (cv1 - cv0);  // pixels a unit
+  const double left = 0.5 * (w - scale * (cu1 - cu0));
+  const int x0 = std::clamp(static_cast<int>(std::floor(left + (u0 - cu0) * scale)), 0, w);
+  const int x1 = std::clamp(static_cast<int>(std::ceil(left + (u1 - cu0) * scale)), 0, w);
+  const int y0 = std::clamp(static_cast<int>(std::floor((cv1 - v1) * scale)), 0, h);
+  const int y1 = std::clamp(static_cast<int>(std::ceil((cv1 - v0) * scale)), 0, h);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+Region coveredBy(int rank, int ranks, int w, int h, Coverage coverage) {
+  switch (coverage) {
+    case Coverage::kSparse:
+      return squareOf(rank, w, h);
+    case Coverage::kBricks:
+      return footprintOf(rank, ranks, w, h);
+    default:
+      return {0, 0, w, h};
+  }
+}
+
 // Rank `rank`'s fragment. `fill` false: storage only (shared buffers other ranks filled).
-compositor::Fragment fragmentOf(int rank, int w, int h, bool sparse, bool fill, bool everywhere) {
+compositor::Fragment fragmentOf(int rank, int ranks, int w, int h, Coverage coverage, bool fill,
+                                bool everywhere) {
   compositor::ByteBuffer storage(static_cast<std::size_t>(w) * h * layout().pixelBytes());
   compositor::Fragment f(w, h, layout(), std::move(storage));
-  const Region square = sparse ? squareOf(rank, w, h) : Region{0, 0, w, h};
+  const Region covered = coveredBy(rank, ranks, w, h, coverage);
   if (fill) {
     compositor::fillIdentity(layout(), f.bytes().data(), f.pixelCount());
-    const Region painted = everywhere ? Region{0, 0, w, h} : square;
+    const Region painted = everywhere ? Region{0, 0, w, h} : covered;
     for (int y = painted.y; y < painted.y + painted.height; ++y)
       for (int x = painted.x; x < painted.x + painted.width; ++x) {
         std::byte* p = f.pixel(x, y);
@@ -198,15 +279,15 @@ compositor::Fragment fragmentOf(int rank, int w, int h, bool sparse, bool fill, 
         layout().set(p, 4, 1.0f + 100.0f * unit(r));
       }
   }
-  if (sparse) f.setActiveBounds(square);
+  if (coverage != Coverage::kDense) f.setActiveBounds(covered);
   return f;
 }
 
 // The serial composite of every rank's fragment (rank order front to back), on rank 0.
-compositor::Fragment serialComposite(int ranks, int w, int h, bool sparse) {
-  compositor::Fragment acc = fragmentOf(0, w, h, sparse, true, false);
+compositor::Fragment serialComposite(int ranks, int w, int h, Coverage coverage) {
+  compositor::Fragment acc = fragmentOf(0, ranks, w, h, coverage, true, false);
   for (int r = 1; r < ranks; ++r) {
-    const compositor::Fragment back = fragmentOf(r, w, h, sparse, true, false);
+    const compositor::Fragment back = fragmentOf(r, ranks, w, h, coverage, true, false);
     compositor::compositeBehind(compositor::Operator::kDepthNearest, layout(), acc.bytes().data(),
                                 back.bytes().data(), acc.pixelCount());
   }
@@ -240,7 +321,7 @@ struct Row {
 };
 
 Row runCase(const mpi::Communicator& world, const Options& o, const std::string& strategy,
-            bool compress, double mp, bool sparse) {
+            bool compress, double mp, Coverage coverage) {
   const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
   const int h = static_cast<int>(std::lround(mp * 1e6 / w));
   const compositor::CompositeSettings settings = settingsFor(strategy, o, compress);
@@ -249,8 +330,8 @@ Row runCase(const mpi::Communicator& world, const Options& o, const std::string&
   // square holds pixels), and no copies; else each rank its own fragment, copied afresh each time
   // (composite() takes its fragment over).
   const compositor::Fragment mine = !o.sharedBuffers || me == 0
-                                        ? fragmentOf(me, w, h, sparse, true, o.sharedBuffers)
-                                        : fragmentOf(me, w, h, sparse, false, false);
+                                        ? fragmentOf(me, N, w, h, coverage, true, o.sharedBuffers)
+                                        : fragmentOf(me, N, w, h, coverage, false, false);
   Row row;
   std::vector<double> ms;
   for (int r = 0; r < o.repetitions; ++r) {
@@ -273,7 +354,7 @@ Row runCase(const mpi::Communicator& world, const Options& o, const std::string&
       const compositor::Fragment frame = compositor::gatherComposite(world, result, w, h, 0);
       int equal = 1;
       if (me == 0) {
-        const compositor::Fragment serial = serialComposite(N, w, h, sparse);
+        const compositor::Fragment serial = serialComposite(N, w, h, coverage);
         equal =
             std::memcmp(serial.bytes().data(), frame.bytes().data(), serial.bytes().size()) == 0;
       }
@@ -316,16 +397,16 @@ int main(int argc, char** argv) {
   }
   struct TorusRow {
     double megapixels;
-    bool sparse;
+    Coverage coverage;
     std::string plan;
     double ms, model, torus;
   };
   std::vector<TorusRow> torusRows;
   for (double mp : o.megapixels)
-    for (bool sparse : o.sparse)
+    for (Coverage coverage : o.coverage)
       for (const std::string& strategy : o.strategies)
         for (bool compress : o.compress) {
-          const Row row = runCase(world, o, strategy, compress, mp, sparse);
+          const Row row = runCase(world, o, strategy, compress, mp, coverage);
           if (world.rank() != 0) continue;
           const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
           const int h = static_cast<int>(std::lround(mp * 1e6 / w));
@@ -347,13 +428,21 @@ int main(int argc, char** argv) {
           // model with link sharing in a second one.
           compositor::CostModel plain = cost;
           plain.torus.clear();
-          const double model = compositor::modelSeconds(plan, bytes, plain) * 1e3;
+          // Dense: the plain model; else the model that follows every rank's active rectangle.
+          double model = compositor::modelSeconds(plan, bytes, plain) * 1e3;
+          if (coverage != Coverage::kDense) {
+            std::vector<Region> rects;
+            for (int r = 0; r < N; ++r) rects.push_back(coveredBy(r, N, w, h, coverage));
+            model = compositor::boundsModelSeconds(plan, w, h, layout().pixelBytes(), rects,
+                                                   compress, plain) *
+                    1e3;
+          }
           if (!cost.torus.empty())
-            torusRows.push_back({mp, sparse, strategy == "auto" ? "auto: " + row.plan : row.plan,
+            torusRows.push_back({mp, coverage, strategy == "auto" ? "auto: " + row.plan : row.plan,
                                  row.ms, model, compositor::modelSeconds(plan, bytes, cost) * 1e3});
           std::printf(
               "| %s | %d | %g | %s | %s | %s | %.3f | %.2f | %.2f | %.3f | %+.0f %% | %s |\n",
-              o.label.c_str(), N, mp, sparse ? "10 %" : "dense",
+              o.label.c_str(), N, mp, coverageName(coverage),
               (strategy == "auto" ? "auto: " + row.plan : row.plan).c_str(),
               compress ? "on" : "off", row.ms, row.sentMax / 1e6, row.sentMean / 1e6, model,
               row.ms > 0 ? (model / row.ms - 1.0) * 100.0 : 0.0,
@@ -367,9 +456,8 @@ int main(int argc, char** argv) {
         "error |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for (const TorusRow& r : torusRows)
       std::printf("| %s | %d | %g | %s | %s | %.3f | %.3f | %+.0f %% | %.3f | %+.0f %% |\n",
-                  o.label.c_str(), N, r.megapixels, r.sparse ? "10 %" : "dense", r.plan.c_str(),
-                  r.ms, r.model, (r.model / r.ms - 1.0) * 100.0, r.torus,
-                  (r.torus / r.ms - 1.0) * 100.0);
+                  o.label.c_str(), N, r.megapixels, coverageName(r.coverage), r.plan.c_str(), r.ms,
+                  r.model, (r.model / r.ms - 1.0) * 100.0, r.torus, (r.torus / r.ms - 1.0) * 100.0);
   }
   if (world.rank() == 0)
     for (const auto& [kernel, seconds] : mpi::chargedKernels())

@@ -57,15 +57,6 @@ std::string describe(const Plan& p) {
   return s.str();
 }
 
-Region boundingBox(const Region& a, const Region& b) {
-  if (a.empty()) return b.empty() ? Region{0, 0, 0, 0} : b;
-  if (b.empty()) return a;
-  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
-  const int x1 = std::max(a.x + a.width, b.x + b.width),
-            y1 = std::max(a.y + a.height, b.y + b.height);
-  return {x0, y0, x1 - x0, y1 - y0};
-}
-
 }  // namespace
 
 double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model) {
@@ -238,6 +229,12 @@ void compositeRaw(const Rounds& c, bool inFront, std::byte* acc, const std::byte
 void foldPiece(Rounds& c, bool inFront, std::byte* acc, int r0, int r1,
                std::span<const std::byte> bytes, const ReceivedPiece& piece) {
   const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * c.width;
+  if (!piece.raw && mpi::approximating()) {
+    // Charged as the raw kernel over the piece's active pixels (its run table is in the buffer's
+    // private part; the pixels, in shared memory, are not read).
+    compositeRaw(c, inFront, acc, acc, activePixels(bytes));
+    return;
+  }
   if (!piece.raw) {
     if (inFront)
       compositeEncodedInFront(c.op, c.layout, acc, pixels, bytes);
@@ -283,8 +280,8 @@ bool foldRound(Rounds& c, Band& band, const Plan& plan, const std::vector<int>& 
                                         static_cast<std::size_t>(c.height) * c.rowBytes, tag);
   foldPiece(c, false, band.data, 0, c.height, got[0].bytes, got[0]);
   c.transport.doneReading({rankAt[v + 1]}, got, tag);
-  band.active = allWithHeader(got) ? boundingBox(band.active, got[0].active)
-                                   : Region{0, 0, c.width, c.height};
+  band.active =
+      allWithHeader(got) ? band.active.joined(got[0].active) : Region{0, 0, c.width, c.height};
   w = v / 2;
   return true;
 }
@@ -351,7 +348,7 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
   // The band's active rectangle: the bounding box of every contribution's.
   Region box = activeIn(band, m0, m1);
   if (!box.empty()) box.y += m0;
-  for (const ReceivedPiece& p : got) box = boundingBox(box, p.active);
+  for (const ReceivedPiece& p : got) box = box.joined(p.active);
   next.active = allWithHeader(got) ? box : Region{0, m0, c.width, m1 - m0};
   next.data = acc;
   band = std::move(next);

@@ -1,9 +1,14 @@
 #include "compositor/transport.hpp"
 
 #include <algorithm>
+#include <functional>
+#include <memory>
+#include <string>
 
+#include "compositor/fragment.hpp"
 #include "compositor/run_length.hpp"
 #include "core/check.hpp"
+#include "mpi/simulation.hpp"
 
 namespace cl::compositor {
 
@@ -12,6 +17,24 @@ namespace {
 // A piece is sent encoded only where its encoding takes at most this share of its raw bytes: past
 // that, encoding (a copy of the active pixels on the sender) costs more than the bytes it saves.
 constexpr double kEncodedShare = 2.0 / 3.0;
+
+// The encoder's cost over `pixels` active pixels, measured on a row of active pixels.
+void chargeEncoding(const PixelLayout& layout, std::size_t pixels) {
+  mpi::chargeCompute("encode:" + std::to_string(layout.pixelBytes()), pixels,
+                     [&layout](std::size_t n) -> std::function<void()> {
+                       auto rows = std::make_shared<Fragment>(static_cast<int>(n), 1, layout);
+                       if (layout.depth() >= 0)
+                         for (std::size_t i = 0; i < n; ++i)
+                           rows->set(static_cast<int>(i), 0, layout.depth(),
+                                     1.0f + static_cast<float>(i % 1000));
+                       auto out = std::make_shared<ByteBuffer>();
+                       return [&layout, rows, out, n] {
+                         out->clear();
+                         encodeActiveRows(layout, rows->bytes().data(), static_cast<int>(n), 1,
+                                          {0, 0, static_cast<int>(n), 1}, *out);
+                       };
+                     });
+}
 
 }  // namespace
 
@@ -52,9 +75,15 @@ Transport::Outgoing Transport::payload(const Band& b, int r0, int r1) {
   const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes_;
   if (!compress_) return {{first, bytes}, true};
   ByteBuffer encoded;
-  if (!encodeActiveRowsWithin(layout_, first, width_, r1 - r0, activeIn(b, r0, r1),
-                              static_cast<std::size_t>(bytes * kEncodedShare), encoded))
-    return {{first, bytes}, true};
+  const Region active = activeIn(b, r0, r1);
+  const bool fits =
+      encodeActiveRowsWithin(layout_, first, width_, r1 - r0, active,
+                             static_cast<std::size_t>(bytes * kEncodedShare), encoded);
+  // A simulation that approximates runs the encoder (its output is what is sent) but does not
+  // time it on shared buffers: it is charged instead, per pixel of the active rectangle scanned.
+  if (mpi::approximating())
+    chargeEncoding(layout_, static_cast<std::size_t>(active.width) * active.height);
+  if (!fits) return {{first, bytes}, true};
   outgoing_.push_back(std::move(encoded));
   return {outgoing_.back(), false};
 }

@@ -34,6 +34,15 @@ struct Region {
     const int y1 = y + height < o.y + o.height ? y + height : o.y + o.height;
     return {x0, y0, x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0};
   }
+  // The bounding box of both (an empty one counts for nothing).
+  [[nodiscard]] Region joined(const Region& o) const {
+    if (empty()) return o.empty() ? Region{0, 0, 0, 0} : o;
+    if (o.empty()) return *this;
+    const int x0 = x < o.x ? x : o.x, y0 = y < o.y ? y : o.y;
+    const int x1 = x + width > o.x + o.width ? x + width : o.x + o.width;
+    const int y1 = y + height > o.y + o.height ? y + height : o.y + o.height;
+    return {x0, y0, x1 - x0, y1 - y0};
+  }
   friend bool operator==(const Region&, const Region&) = default;
 };
 

@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "compositor/bounds_cost.hpp"
 #include "compositor/depth_select.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
@@ -289,6 +290,54 @@ TEST(BlockInterleave, BlocksCoverTheFrameOnce) {
         EXPECT_EQ(total, plan.blockCount());
         for (int c : covered) EXPECT_EQ(c, 1) << w << "x" << h << ", " << ranks << " ranks";
       }
+}
+
+// The model with active bounds: dense images reproduce the plain model (raw pieces by message),
+// and the link-sharing one on a torus;
+// compressed, a rank whose square is its band's only content sends just that square; pairs whose
+// squares coincide keep their band's box through the rounds.
+TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
+  CostModel m;
+  m.latency = 1e-6, m.bandwidth = 1e9, m.compute = 1e-10;
+  const int W = 64, H = 64;
+  const std::size_t px = 12, bytes = static_cast<std::size_t>(W) * H * px;
+  for (const Plan& plan :
+       {Plan{Strategy::kBinarySwap, 0, {2, 2, 2}}, Plan{Strategy::kRadixK, 0, {4, 2}},
+        Plan{Strategy::kDirectSend, 0, {8}}, Plan{Strategy::kBinarySwap, 2, {2, 2}}}) {
+    int ranks = plan.fold;
+    int product = 1;
+    for (int k : plan.factors) product *= k;
+    ranks += product;
+    const std::vector<Region> dense(static_cast<std::size_t>(ranks), Region{0, 0, W, H});
+    EXPECT_NEAR(boundsModelSeconds(plan, W, H, px, dense, false, m), modelSeconds(plan, bytes, m),
+                1e-12)
+        << "fold " << plan.fold << ", " << plan.factors.size() << " rounds";
+  }
+  // Dense on a torus: the link-sharing model's time (16 ranks, four a node, on 2×2 nodes).
+  CostModel torus = m;
+  torus.torus = {2, 2};
+  torus.ranksPerNode = 4;
+  torus.loopbackBandwidth = 4e9;
+  const std::vector<Region> dense16(16, Region{0, 0, W, H});
+  for (const Plan& plan : {Plan{Strategy::kBinarySwap, 0, {2, 2, 2, 2}},
+                           Plan{Strategy::kRadixK, 0, {4, 4}}, Plan{Strategy::kRadixK, 0, {8, 2}}})
+    EXPECT_NEAR(boundsModelSeconds(plan, W, H, px, dense16, false, torus),
+                modelSeconds(plan, bytes, torus), 1e-12)
+        << plan.factors.size() << " rounds";
+  // Two ranks, binary swap, compressed: rank 0's square in the top half, rank 1's nothing. Rank 0
+  // sends rows 32–63 (nothing active: the header and one run) and receives rank 1's top half
+  // (empty); the round is rank 0's α + 12 bytes / β.
+  const Plan two{Strategy::kBinarySwap, 0, {2}};
+  const std::vector<Region> squares{{8, 8, 16, 16}, {0, 0, 0, 0}};
+  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, squares, true, m), 1e-6 + 12.0 / 1e9, 1e-15);
+  // Rank 1's square in the top half too: rank 1 sends it (16 rows: 4 + 8·17 + 16·16·12 bytes) and
+  // rank 0 composites it (γ a byte); rank 0 scans nothing of its bottom half.
+  const std::vector<Region> both{{8, 8, 16, 16}, {8, 8, 16, 16}};
+  const double piece = 4.0 + 8.0 * 17 + 16.0 * 16 * 12;
+  EXPECT_NEAR(
+      boundsModelSeconds(two, W, H, px, both, true, m),
+      1e-6 + std::max(12.0 / 1e9 + 16.0 * 16 * 12 * 1e-10, piece / 1e9 + 16.0 * 16 * 12 * 1e-10),
+      1e-15);
 }
 
 }  // namespace

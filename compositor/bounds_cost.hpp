@@ -1,0 +1,29 @@
+#pragma once
+// The α-β-γ model of compositor/strategy.hpp for images that are not dense: every rank's active
+// rectangle followed through a plan's fold and rounds as the compositor follows it (a band's
+// active rectangle is the bounding box of its contributions' within its rows; without compression
+// a piece is whole rows and its band becomes all active). A piece costs what the transport sends:
+// compressed, the run-length encoding of its active rectangle, taken as fully active (4 bytes, 8 a
+// run — a run a row, or one for rectangles as wide as the frame — and the pixels), or its raw rows
+// where the encoding would pass 2/3 of them (compositor/transport.cpp); received pieces cost γ a
+// byte composited inside their active rectangles, and a rank's encoding γ a byte scanned. A round
+// lasts (k − 1)·α + the busiest rank's bytes composited and encoded · γ, + the time its messages
+// take on the links: each rank's bytes sent over its own link at β, or, where the model names a
+// torus, the busiest torus link's bytes at β (routed as compositor/torus_cost.hpp routes them) or
+// the largest piece over a node's loopback.
+#include <cstddef>
+#include <span>
+
+#include "compositor/composite_settings.hpp"
+#include "compositor/strategy.hpp"
+#include "core/region.hpp"
+
+namespace cl::compositor {
+
+// Seconds for `plan` on `width` × `height` frames of `pixelBytes` a pixel, the ranks' active
+// rectangles given in the front-to-back order (one a rank of the plan).
+[[nodiscard]] double boundsModelSeconds(const Plan& plan, int width, int height,
+                                        std::size_t pixelBytes, std::span<const Region> active,
+                                        bool compress, const CostModel& model);
+
+}  // namespace cl::compositor
