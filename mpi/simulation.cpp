@@ -68,14 +68,16 @@ void chargeCompute(std::string_view kernel, std::size_t units,
     approximatingNow = false;
     {
       const std::function<void()> run = prepare(kCalibrationUnits);
-      std::array<double, 3> t{};
-      for (double& s : t) {
+      // The fastest of five: the kernel's own cost, least disturbed by whatever else this
+      // machine runs (the median of three was 2–4 times the quiet figure with a second
+      // simulation on the other core).
+      double fastest = 1e30;
+      for (int r = 0; r < 5; ++r) {
         const double t0 = realSeconds();
         run();
-        s = realSeconds() - t0;
+        fastest = std::min(fastest, realSeconds() - t0);
       }
-      std::sort(t.begin(), t.end());
-      at->second = t[1] / static_cast<double>(kCalibrationUnits);
+      at->second = fastest / static_cast<double>(kCalibrationUnits);
     }
     approximatingNow = true;
   }

@@ -10,7 +10,7 @@
 //    not copy those parts;
 //  - a compositing kernel over `units` items does not run: it is charged units × its time per item
 //    on this machine, measured once per kernel for the whole simulation by running the same
-//    kernel on kCalibrationUnits items of private memory (three runs, the median), with SMPI's
+//    kernel on kCalibrationUnits items of private memory (the fastest of five runs), with SMPI's
 //    accounting suspended. Not measured in place: on shared buffers the kernels ran up to 50 times
 //    slower than on a rank's own memory (docs/scale.md), which a real rank never sees.
 // Times hold, pixel values do not. Elsewhere (real MPI, or approximation off) buffers are the
