@@ -13,11 +13,14 @@
 //                   [--compress on|off|both] [--repetitions R] [--model ALPHA,BETA[,GAMMA]]
 //                   [--torus DIMS...,CORES,LOOPBACK_BYTES_PER_S] (the link-sharing model too)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
+//                   [--model-ranks N] (the models alone for N ranks; --model with GAMMA wanted)
 //
-// The model's γ, unless given, is measured at start: rank 0 composites 32 MB behind 32 MB of its
-// own memory (heap, never shared) three times, by the clock above (so under SMPI at the platform's
-// speed). A strategy is direct-send, binary-swap, radix-k (the automatic factors), radix-k:AxBx..
-// or auto. A coverage is dense, sparse (the 10 % square) or bricks; both is dense,sparse.
+// ENCODE: seconds a byte the encoder scans (the model with active bounds; γ if not given; in an
+// approximating simulation the charged encoder's). The model's γ, unless given, is measured at
+// start: rank 0 composites 32 MB behind 32 MB of its own memory (heap, never shared) three times,
+// by the clock above (so under SMPI at the platform's speed). A strategy is direct-send,
+// binary-swap, radix-k (the automatic factors), radix-k:AxBx.. or auto. A coverage is dense, sparse
+// (the 10 % square) or bricks; both is dense,sparse.
 // --shared-buffers: the run's buffers are SMPI shared allocations (one physical block for all
 // simulated ranks): only rank 0 fills its fragment, and the compositing loops are sampled
 // (mpi/simulation.hpp). Times hold, pixel values do not: --check is refused with it.
@@ -61,6 +64,7 @@ struct Options {
   int repetitions = 3;
   compositor::CostModel model;
   bool measureGamma = true;
+  int modelRanks = 0;  // > 0: the models alone, for that many ranks (nothing composited)
   double speedRatio = 1.0;
   bool check = false;
   bool sharedBuffers = false;
@@ -121,12 +125,15 @@ Options parse(int argc, char** argv) {
       o.repetitions = static_cast<int>(number(value(), "--repetitions"));
     } else if (a == "--model") {
       const std::vector<std::string> p = split(value(), ',');
-      if (p.size() != 2 && p.size() != 3)
-        throw InputError("composite_scale: --model wants ALPHA,BETA[,GAMMA]");
+      if (p.size() < 2 || p.size() > 4)
+        throw InputError("composite_scale: --model wants ALPHA,BETA[,GAMMA[,ENCODE]]");
       o.model.latency = number(p[0], "--model");
       o.model.bandwidth = number(p[1], "--model");
       o.measureGamma = p.size() == 2;
       if (!o.measureGamma) o.model.compute = number(p[2], "--model");
+      if (p.size() == 4) o.model.encode = number(p[3], "--model");
+    } else if (a == "--model-ranks") {
+      o.modelRanks = static_cast<int>(number(value(), "--model-ranks"));
     } else if (a == "--check") {
       o.check = true;
     } else if (a == "--shared-buffers") {
@@ -147,10 +154,22 @@ Options parse(int argc, char** argv) {
       throw InputError("composite_scale: unknown argument " + a + " (see the file's header)");
     }
   }
+  if (o.modelRanks > 0 && o.measureGamma)
+    throw InputError("composite_scale: --model-ranks wants --model ALPHA,BETA,GAMMA[,ENCODE]");
   if (o.check && o.sharedBuffers)
     throw InputError(
         "composite_scale: --check compares pixels, which --shared-buffers does not keep");
   return o;
+}
+
+// A plan as the compositor's stats name it ("radix-k 4x4", "binary-swap fold 1 + 2x2").
+std::string planName(const compositor::Plan& p) {
+  std::string out(compositor::kStrategies.name(p.strategy));
+  if (p.fold > 0) out += " fold " + std::to_string(p.fold) + " +";
+  out += ' ';
+  for (std::size_t i = 0; i < p.factors.size(); ++i)
+    out += (i ? "x" : "") + std::to_string(p.factors[i]);
+  return out;
 }
 
 compositor::CompositeSettings settingsFor(const std::string& name, const Options& o,
@@ -383,13 +402,13 @@ int main(int argc, char** argv) {
     const double gamma = world.rank() == 0 ? measureGamma() / o.speedRatio : 0.0;
     o.model.compute = world.allreduce(gamma, mpi::ReduceOp::kMax);
   }
-  const int N = world.size();
+  const int N = o.modelRanks > 0 ? o.modelRanks : world.size();
   if (world.rank() == 0) {
     std::printf(
-        "composite_scale: %d ranks%s, depth operator, RGBA16F + Z (12 B/pixel), median of %d; "
+        "composite_scale: %d ranks%s%s, depth operator, RGBA16F + Z (12 B/pixel), median of %d; "
         "model alpha %.3g s, beta %.3g B/s, gamma %.3g s/B\n\n",
-        N, mpi::simulated() ? " (simulated)" : "", o.repetitions, o.model.latency,
-        o.model.bandwidth, o.model.compute);
+        N, mpi::simulated() ? " (simulated)" : "", o.modelRanks > 0 ? " (the models alone)" : "",
+        o.repetitions, o.model.latency, o.model.bandwidth, o.model.compute);
     std::printf(
         "| platform | ranks | MP | coverage | strategy | compress | ms | MB sent/rank max | "
         "MB sent/rank mean | model ms | model error | serial check |\n"
@@ -406,23 +425,31 @@ int main(int argc, char** argv) {
     for (Coverage coverage : o.coverage)
       for (const std::string& strategy : o.strategies)
         for (bool compress : o.compress) {
-          const Row row = runCase(world, o, strategy, compress, mp, coverage);
-          if (world.rank() != 0) continue;
           const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
           const int h = static_cast<int>(std::lround(mp * 1e6 / w));
           const std::size_t bytes = static_cast<std::size_t>(w) * h * layout().pixelBytes();
           const compositor::Plan plan =
               compositor::planComposite(N, settingsFor(strategy, o, compress), bytes);
+          Row row;
+          if (o.modelRanks > 0)
+            row.plan = planName(plan);
+          else
+            row = runCase(world, o, strategy, compress, mp, coverage);
+          if (world.rank() != 0) continue;
           // With charged kernels (a simulation that approximates), γ is what they were charged:
-          // the mean of the depth kernels' measured costs, scaled to the simulated host.
+          // the mean of the depth kernels' measured costs, scaled to the simulated host (and the
+          // encoder's, for the model with active bounds).
           compositor::CostModel cost = o.model;
           if (o.measureGamma) {
             double sum = 0.0;
             int n = 0;
-            for (const auto& [kernel, seconds] : mpi::chargedKernels())
-              if (kernel.rfind("depth:", 0) == 0) sum += seconds, ++n;
-            if (n > 0)
-              cost.compute = sum / n / static_cast<double>(layout().pixelBytes()) / o.speedRatio;
+            for (const auto& [kernel, seconds] : mpi::chargedKernels()) {
+              const double perByte =
+                  seconds / static_cast<double>(layout().pixelBytes()) / o.speedRatio;
+              if (kernel.rfind("depth:", 0) == 0) sum += perByte, ++n;
+              if (kernel.rfind("encode:", 0) == 0) cost.encode = perByte;
+            }
+            if (n > 0) cost.compute = sum / n;
           }
           // The plain model in the main table; on a torus (--torus: what `auto` planned with) the
           // model with link sharing in a second one.
@@ -430,16 +457,22 @@ int main(int argc, char** argv) {
           plain.torus.clear();
           // Dense: the plain model; else the model that follows every rank's active rectangle.
           double model = compositor::modelSeconds(plan, bytes, plain) * 1e3;
+          double torusModel =
+              cost.torus.empty() ? 0.0 : compositor::modelSeconds(plan, bytes, cost) * 1e3;
           if (coverage != Coverage::kDense) {
             std::vector<Region> rects;
             for (int r = 0; r < N; ++r) rects.push_back(coveredBy(r, N, w, h, coverage));
-            model = compositor::boundsModelSeconds(plan, w, h, layout().pixelBytes(), rects,
-                                                   compress, plain) *
-                    1e3;
+            auto bounds = [&](const compositor::CostModel& m) {
+              return compositor::boundsModelSeconds(plan, w, h, layout().pixelBytes(), rects,
+                                                    compress, m) *
+                     1e3;
+            };
+            model = bounds(plain);
+            if (!cost.torus.empty()) torusModel = bounds(cost);
           }
           if (!cost.torus.empty())
             torusRows.push_back({mp, coverage, strategy == "auto" ? "auto: " + row.plan : row.plan,
-                                 row.ms, model, compositor::modelSeconds(plan, bytes, cost) * 1e3});
+                                 row.ms, model, torusModel});
           std::printf(
               "| %s | %d | %g | %s | %s | %s | %.3f | %.2f | %.2f | %.3f | %+.0f %% | %s |\n",
               o.label.c_str(), N, mp, coverageName(coverage),
@@ -457,7 +490,8 @@ int main(int argc, char** argv) {
     for (const TorusRow& r : torusRows)
       std::printf("| %s | %d | %g | %s | %s | %.3f | %.3f | %+.0f %% | %.3f | %+.0f %% |\n",
                   o.label.c_str(), N, r.megapixels, coverageName(r.coverage), r.plan.c_str(), r.ms,
-                  r.model, (r.model / r.ms - 1.0) * 100.0, r.torus, (r.torus / r.ms - 1.0) * 100.0);
+                  r.model, r.ms > 0 ? (r.model / r.ms - 1.0) * 100.0 : 0.0, r.torus,
+                  r.ms > 0 ? (r.torus / r.ms - 1.0) * 100.0 : 0.0);
   }
   if (world.rank() == 0)
     for (const auto& [kernel, seconds] : mpi::chargedKernels())

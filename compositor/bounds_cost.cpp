@@ -100,6 +100,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   const int P = plan.fold + product;
   CL_CHECK_EQ(static_cast<int>(active.size()), P);
   const double alpha = model.latency, gamma = model.compute;
+  const double encode = model.encode > 0.0 ? model.encode : gamma;
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = {0, height, active[u].intersected({0, 0, width, height})};
   double total = 0.0;
@@ -111,7 +112,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     if (u < 2 * plan.fold && u % 2 == 1) continue;
     if (u < 2 * plan.fold) {
       const Piece p = pieceOf(bands[u + 1], 0, height, width, pixelBytes, compress);
-      foldTime = std::max(foldTime, alpha + (p.composited + p.scanned) * gamma);
+      foldTime = std::max(foldTime, alpha + p.composited * gamma + p.scanned * encode);
       foldLinks.messages.emplace_back(u + 1, u, p.bytes);
       bands[u].active = compress ? bands[u].active.joined(p.active) : Region{0, 0, width, height};
     }
@@ -136,7 +137,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
         return std::pair<int, int>{b.y0 + static_cast<int>(n * j / k),
                                    b.y0 + static_cast<int>(n * (j + 1) / k)};
       };
-      double work = 0.0;
+      double work = 0.0;  // seconds of compositing and encoding
       const auto [m0, m1] = part(mine, digit);
       Region box = within(mine, m0, m1);
       for (int j = 0; j < k; ++j) {
@@ -145,15 +146,15 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
         const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
         const int partner = survivors[w + (j - digit) * stride];
         links.messages.emplace_back(survivors[w], partner, out.bytes);
-        work += out.scanned;
+        work += out.scanned * encode;
         // What partner j sends this rank: its rows of my part (the group's bands are the same
         // rows).
         const ModelBand& theirs = bands[partner];
         const Piece in = pieceOf(theirs, m0, m1, width, pixelBytes, compress);
-        work += in.composited;
+        work += in.composited * gamma;
         box = box.joined(in.active);
       }
-      round = std::max(round, (k - 1) * alpha + work * gamma);
+      round = std::max(round, (k - 1) * alpha + work);
       next[survivors[w]] = {m0, m1, compress ? box : Region{0, m0, width, m1 - m0}};
     }
     bands = std::move(next);

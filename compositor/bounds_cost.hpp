@@ -6,8 +6,9 @@
 // compressed, the run-length encoding of its active rectangle, taken as fully active (4 bytes, 8 a
 // run — a run a row, or one for rectangles as wide as the frame — and the pixels), or its raw rows
 // where the encoding would pass 2/3 of them (compositor/transport.cpp); received pieces cost γ a
-// byte composited inside their active rectangles, and a rank's encoding γ a byte scanned. A round
-// lasts (k − 1)·α + the busiest rank's bytes composited and encoded · γ, + the time its messages
+// byte composited inside their active rectangles, and a rank's encoding model.encode a byte scanned
+// (γ where that is 0). A round lasts (k − 1)·α + the busiest rank's compositing and encoding, + the
+// time its messages
 // take on the links: each rank's bytes sent over its own link at β, or, where the model names a
 // torus, the busiest torus link's bytes at β (routed as compositor/torus_cost.hpp routes them) or
 // the largest piece over a node's loopback.

@@ -40,6 +40,8 @@ struct CostModel {
   static constexpr Range kRanksPerNodeRange{1, 1 << 16};
   double loopbackBandwidth = 1e9;
   static constexpr Range kLoopbackBandwidthRange{0, 1e15, true};
+  // Seconds a byte the run-length encoder scans (compositor/bounds_cost.hpp); 0: `compute`.
+  double encode = 0.0;
 };
 
 struct CompositeSettings {
