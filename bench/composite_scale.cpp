@@ -162,16 +162,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// A plan as the compositor's stats name it ("radix-k 4x4", "binary-swap fold 1 + 2x2").
-std::string planName(const compositor::Plan& p) {
-  std::string out(compositor::kStrategies.name(p.strategy));
-  if (p.fold > 0) out += " fold " + std::to_string(p.fold) + " +";
-  out += ' ';
-  for (std::size_t i = 0; i < p.factors.size(); ++i)
-    out += (i ? "x" : "") + std::to_string(p.factors[i]);
-  return out;
-}
-
 compositor::CompositeSettings settingsFor(const std::string& name, const Options& o,
                                           bool compress) {
   compositor::CompositeSettings s;
@@ -432,7 +422,7 @@ int main(int argc, char** argv) {
               compositor::planComposite(N, settingsFor(strategy, o, compress), bytes);
           Row row;
           if (o.modelRanks > 0)
-            row.plan = planName(plan);
+            row.plan = compositor::describe(plan);
           else
             row = runCase(world, o, strategy, compress, mp, coverage);
           if (world.rank() != 0) continue;

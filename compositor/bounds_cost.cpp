@@ -132,17 +132,12 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     for (int w = 0; w < W; ++w) {
       const int digit = (w / stride) % k;
       const ModelBand& mine = bands[survivors[w]];
-      auto part = [&](const ModelBand& b, int j) {
-        const long n = b.y1 - b.y0;
-        return std::pair<int, int>{b.y0 + static_cast<int>(n * j / k),
-                                   b.y0 + static_cast<int>(n * (j + 1) / k)};
-      };
       double work = 0.0;  // seconds of compositing and encoding
-      const auto [m0, m1] = part(mine, digit);
+      const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
       Region box = within(mine, m0, m1);
       for (int j = 0; j < k; ++j) {
         if (j == digit) continue;
-        const auto [r0, r1] = part(mine, j);
+        const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
         const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
         const int partner = survivors[w + (j - digit) * stride];
         links.messages.emplace_back(survivors[w], partner, out.bytes);

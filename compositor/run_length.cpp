@@ -186,13 +186,10 @@ bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, in
   return true;
 }
 
-std::size_t activePixels(std::span<const std::byte> encoded) {
-  if (encoded.size() < 4) throw InternalError("run-length data: truncated header");
-  const std::uint32_t runs = take(encoded, 0);
-  if (encoded.size() < 4 + 8 * static_cast<std::size_t>(runs))
-    throw InternalError("run-length data: truncated run table");
+std::size_t activePixels(const PixelLayout& layout, std::span<const std::byte> encoded,
+                         std::size_t count) {
   std::size_t active = 0;
-  for (std::uint32_t r = 0; r < runs; ++r) active += take(encoded, 8 + 8 * r);
+  walk(layout, encoded, count, [&](std::size_t, std::size_t n, const std::byte*) { active += n; });
   return active;
 }
 

@@ -30,8 +30,10 @@ void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int widt
                                           int width, int height, const Region& active,
                                           std::size_t limit, ByteBuffer& out);
 
-// The active pixels an encoding holds (the sum of its active runs; its run table only is read).
-[[nodiscard]] std::size_t activePixels(std::span<const std::byte> encoded);
+// The active pixels an encoding of `count` pixels holds (the sum of its active runs; only its run
+// table is read). Same checks as decode.
+[[nodiscard]] std::size_t activePixels(const PixelLayout& layout,
+                                       std::span<const std::byte> encoded, std::size_t count);
 
 // Writes the `count` decoded pixels to dst (inactive ones as the identity). Throws InternalError
 // for an encoding that does not describe exactly `count` pixels.

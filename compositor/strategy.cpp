@@ -1,7 +1,5 @@
 #include "compositor/strategy.hpp"
 
-#include "compositor/torus_cost.hpp"
-
 #include <algorithm>
 #include <cstring>
 #include <functional>
@@ -23,12 +21,6 @@ namespace cl::compositor {
 
 namespace {
 
-// Rows [y0, y1) split k ways: part j.
-std::pair<int, int> partRows(int y0, int y1, int k, int j) {
-  const long n = y1 - y0;
-  return {y0 + static_cast<int>(n * j / k), y0 + static_cast<int>(n * (j + 1) / k)};
-}
-
 std::vector<int> smallFactors(int n) {
   std::vector<int> primes;
   for (int p = 2; p * p <= n; ++p)
@@ -48,6 +40,13 @@ std::vector<int> smallFactors(int n) {
   return out;
 }
 
+}  // namespace
+
+std::pair<int, int> partRows(int y0, int y1, int k, int j) {
+  const long n = y1 - y0;
+  return {y0 + static_cast<int>(n * j / k), y0 + static_cast<int>(n * (j + 1) / k)};
+}
+
 std::string describe(const Plan& p) {
   std::ostringstream s;
   s << kStrategies.name(p.strategy);
@@ -56,8 +55,6 @@ std::string describe(const Plan& p) {
   for (std::size_t i = 0; i < p.factors.size(); ++i) s << (i ? "x" : "") << p.factors[i];
   return s.str();
 }
-
-}  // namespace
 
 double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model) {
   if (!model.torus.empty()) {
@@ -232,7 +229,7 @@ void foldPiece(Rounds& c, bool inFront, std::byte* acc, int r0, int r1,
   if (!piece.raw && mpi::approximating()) {
     // Charged as the raw kernel over the piece's active pixels (its run table is in the buffer's
     // private part; the pixels, in shared memory, are not read).
-    compositeRaw(c, inFront, acc, acc, activePixels(bytes));
+    compositeRaw(c, inFront, acc, acc, activePixels(c.layout, bytes, pixels));
     return;
   }
   if (!piece.raw) {

@@ -12,6 +12,7 @@
 // rank ends owning one band (possibly empty), which later passes use or `gatherComposite` joins.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compositor/composite_settings.hpp"
@@ -28,6 +29,12 @@ struct Plan {
   int fold = 0;
   std::vector<int> factors;
 };
+
+// Rows [y0, y1) split k ways: part j (a round's pieces of a band).
+[[nodiscard]] std::pair<int, int> partRows(int y0, int y1, int k, int j);
+
+// A plan as the stats name it: "radix-k 4x2", "binary-swap fold 1 + 2x2".
+[[nodiscard]] std::string describe(const Plan& p);
 
 // The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α (the model's
 // latency) plus its bytes over β (its bandwidth), and compositing a received byte γ (its compute).
