@@ -1,6 +1,8 @@
 # The only library that includes <mpi.h>: environment, communicator, error policy, request sets,
-# the node's shared-memory window, the shared work counter, the clock and what a simulation samples.
+# non-blocking arrivals, the node's shared-memory window, the shared work counter, the clock and
+# what a simulation samples.
 add_library(clusterlight_mpi STATIC
+  arrival.cpp
   clock.cpp
   communicator.cpp
   environment.cpp

@@ -112,6 +112,7 @@ class Communicator {
   struct Impl;  // defined in mpi/communicator_impl.hpp, where <mpi.h> is
 
  private:
+  friend class Arrival;
   friend class RequestSet;
   friend class WorkCounter;
   friend class SharedWindow;

@@ -179,6 +179,9 @@ void createRenderer(const mpi::Communicator& world, RenderJob& job) {
   mpi::collectively(world, [&] {
     job.renderer = std::make_unique<Renderer>(config, job.drawn(), job.scene.bounds,
                                               job.volume ? &*job.volume : nullptr);
+    // Brick mode's path forwarding: its programs and buffers, as tile mode's volume pass's.
+    if (job.bricks && job.volume && config.volume.brickScattering == BrickScattering::kForward)
+      job.renderer->prepareForwarding(job.tree, world.rank());
     // Post-processing on the gathered frame, on the root (node/passes/post_pass.hpp says why).
     if (job.isRoot)
       job.post =

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/check.hpp"
+#include "mpi/arrival.hpp"
 #include "node/render/channels.hpp"
 
 namespace cl {
@@ -38,6 +39,9 @@ std::vector<T> exchangeByRank(const mpi::Communicator& comm,
   if (!got.empty()) std::memcpy(out.data(), got.data(), got.size());
   return out;
 }
+
+// How long a rank that arrives tests the others' arrival before it launches another unit.
+constexpr double kArrivalTestMs = 0.5;
 
 }  // namespace
 
@@ -121,18 +125,29 @@ compositor::Fragment forwardVolume(const mpi::Communicator& comm, Renderer& rend
       r.incomingMs = msSince(start);
       pathMs = r.incomingMs / static_cast<double>(inbox.size());
     }
-    // Camera units: one at least (while any is left), more while the budget has room for one.
-    while (next < units.size() && (r.cameraUnits == 0 || msSince(start) + unitMs <= budgetMs)) {
+    const auto launchUnit = [&] {
       const CameraUnit& u = units[next++];
       const auto unitStart = std::chrono::steady_clock::now();
       renderer.forwardCamera(u.first, u.samples, u.y0, u.rows, out);
       unitMs += (msSince(unitStart) - unitMs) / ++unitsTimed;
       ++r.cameraUnits;
       r.cameraPixelSamples += static_cast<std::uint64_t>(u.rows) * width * u.samples;
-    }
+    };
+    // Camera units: one at least (while any is left), more while the budget has room for one;
+    // then, until every rank is through its budget, one more at a time instead of waiting (the
+    // round's busiest rank never waits for one that predicted less than it took).
+    while (next < units.size() && (r.cameraUnits == 0 || msSince(start) + unitMs <= budgetMs))
+      launchUnit();
+    mpi::Arrival arrived(comm);
+    // (The barrier completes as the ranks test it: a rank that arrives last sees it done within
+    // a few tests, so it tests for a moment before it takes another unit.)
+    const auto arrival = std::chrono::steady_clock::now();
+    while (next < units.size() && !arrived.done())
+      if (msSince(arrival) > kArrivalTestMs) launchUnit();
     r.traceMs = msSince(start);
 
     const auto exchangeStart = std::chrono::steady_clock::now();
+    arrived.wait();
     // The paths that arrived, then those suspended here.
     inbox = exchangeByRank(comm, out, r.bytesSent);
     r.pathsReceived = inbox.size();

@@ -27,6 +27,20 @@ enum Counter {
 // Deposit records a dispatch at most: one an item.
 constexpr int kRecordCapacity = ForwardPass::kCapacity / ForwardPass::kOutputLimit;
 
+// forward.comp's FORWARD_WORK for each kind of incoming path: a kind-0 path steps and sends
+// shadow rays (1 | 4), a camera segment (2) and a shadow ray (4) are traced alone, a camera path
+// with its segment (kind 3) needs both (1 | 2 | 4); camera jobs take everything (15).
+constexpr std::array<int, 4> kKindWork = {5, 2, 4, 7};
+
+gl::Defines withWork(gl::Defines defines, int work) {
+  defines.emplace_back("FORWARD_WORK", std::to_string(work));
+  return defines;
+}
+
+std::uint32_t kindOf(const ForwardedPath& p) {
+  return (p.words[10] >> 16) & 3u;
+}
+
 struct GpuNode {
   std::int32_t axis;
   float split;
@@ -44,7 +58,7 @@ ForwardCounters& ForwardCounters::operator+=(const ForwardCounters& o) {
 ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, int rank,
                          const Bounds& whole, int width, int height)
     : volume_(volume),
-      program_(gl::Program::compute("volume/forward.comp", volume.defines())),
+      program_(gl::Program::compute("volume/forward.comp", withWork(volume.defines(), 15))),
       nodes_(gl::Buffer::create()),
       outgoing_(gl::Buffer::create()),
       outgoingRank_(gl::Buffer::create()),
@@ -57,6 +71,9 @@ ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, in
       width_(width),
       height_(height) {
   CL_CHECK(rank >= 0 && rank < ranks_);
+  for (int work : kKindWork)
+    kindPrograms_.push_back(
+        gl::Program::compute("volume/forward.comp", withWork(volume.defines(), work)));
   std::vector<GpuNode> nodes;
   for (const decomp::KdTree::Node& n : tree.nodes())
     nodes.push_back(n.axis < 0 ? GpuNode{-1, 0.0f, n.brick, -1}
@@ -104,8 +121,8 @@ int ForwardPass::cameraRows(int count) const {
 void ForwardPass::traceCamera(const VolumeInputs& in, int first, int count, int y0, int rows,
                               PathsByRank& out) {
   CL_CHECK(rows >= 1 && rows <= cameraRows(count) && y0 >= 0 && y0 + rows <= height_);
-  dispatch(in, 0, static_cast<std::uint32_t>(y0), static_cast<std::uint32_t>(rows), first, count,
-           out);
+  dispatch(program_, in, 0, static_cast<std::uint32_t>(y0), static_cast<std::uint32_t>(rows), first,
+           count, out);
 }
 
 void ForwardPass::traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,
@@ -122,27 +139,34 @@ void ForwardPass::traceIncoming(const VolumeInputs& in, std::span<const Forwarde
   // llvmpipe a divergent branch costs both sides; mixed kinds cost every kind's code).
   sorted_.assign(paths.begin(), paths.end());
   const auto key = [](const ForwardedPath& p) {
-    return (static_cast<std::uint64_t>((p.words[10] >> 16) & 3u) << 32) | p.words[9];
+    return (static_cast<std::uint64_t>(kindOf(p)) << 32) | p.words[9];
   };
   std::stable_sort(sorted_.begin(), sorted_.end(),
                    [&](const ForwardedPath& a, const ForwardedPath& b) { return key(a) < key(b); });
   glNamedBufferSubData(incoming_.id(), 0, static_cast<GLsizeiptr>(sorted_.size() * 48),
                        sorted_.data());
+  // Each kind's run of the queue by its own build of the kernel, in chunks whose outputs fit.
   const std::size_t chunk = kCapacity / kOutputLimit;
-  for (std::size_t i = 0; i < paths.size(); i += chunk) {
-    const std::size_t n = std::min(chunk, paths.size() - i);
-    dispatch(in, 1, static_cast<std::uint32_t>(i),
-             static_cast<std::uint32_t>((n + kPathsPerInvocation - 1) / kPathsPerInvocation),
-             static_cast<int>(i + n), kPathsPerInvocation, out);
+  for (std::size_t begin = 0; begin < sorted_.size();) {
+    const std::uint32_t kind = kindOf(sorted_[begin]);
+    std::size_t end = begin;
+    while (end < sorted_.size() && kindOf(sorted_[end]) == kind) ++end;
+    for (std::size_t i = begin; i < end; i += chunk) {
+      const std::size_t n = std::min(chunk, end - i);
+      dispatch(kindPrograms_[kind], in, 1, static_cast<std::uint32_t>(i),
+               static_cast<std::uint32_t>((n + kPathsPerInvocation - 1) / kPathsPerInvocation),
+               static_cast<int>(i + n), kPathsPerInvocation, out);
+    }
+    begin = end;
   }
 }
 
-void ForwardPass::dispatch(const VolumeInputs& in, int job, std::uint32_t first,
-                           std::uint32_t invocations, int limitX, int perInvocation,
-                           PathsByRank& out) {
+void ForwardPass::dispatch(const gl::Program& program, const VolumeInputs& in, int job,
+                           std::uint32_t first, std::uint32_t invocations, int limitX,
+                           int perInvocation, PathsByRank& out) {
   out.resize(static_cast<std::size_t>(ranks_));
   volume_.bind();
-  program_.use();
+  program.use();
   glBindTextureUnit(0, in.viewDepth);
   glBindTextureUnit(3, in.shadowMap);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, nodes_.id());

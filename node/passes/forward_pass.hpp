@@ -38,7 +38,8 @@ static_assert(sizeof(DepositRecord) == 20);
 // Outgoing paths by destination rank (a rank's own entry: paths suspended to its next round).
 using PathsByRank = std::vector<std::vector<ForwardedPath>>;
 
-// Path kinds: the camera's (or a scattered) path, the camera segment's transmittance, a shadow ray.
+// Path kinds: the camera's (or a scattered) path, the camera segment's transmittance, a shadow ray
+// (counted apart; a record of forward.comp's kind 3 carries a camera path with its segment).
 inline constexpr int kPathKinds = 3;
 
 struct ForwardCounters {
@@ -89,11 +90,14 @@ class ForwardPass {
  private:
   // One dispatch of `invocations` invocations of `job` (0 camera, 1 incoming) from pixel or path
   // `first`; limitX: the batch's first sample, or the incoming chunk's end.
-  void dispatch(const VolumeInputs& in, int job, std::uint32_t first, std::uint32_t invocations,
-                int limitX, int perInvocation, PathsByRank& out);
+  void dispatch(const gl::Program& program, const VolumeInputs& in, int job, std::uint32_t first,
+                std::uint32_t invocations, int limitX, int perInvocation, PathsByRank& out);
 
   const GpuVolume& volume_;
+  // The kernel with all its code (camera jobs), and built for each kind of incoming path (index:
+  // the kind in forward.comp, 0–3) with only the code that kind needs.
   gl::Program program_;
+  std::vector<gl::Program> kindPrograms_;
   gl::Buffer nodes_, incoming_, outgoing_, outgoingRank_, deposits_, counterBuffer_;
   gl::Buffer recordSums_, recordPixels_;
   bool recordMode_ = false;

@@ -428,12 +428,16 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
   return out;
 }
 
-void Renderer::beginForwarding(const decomp::KdTree& tree, int rank,
-                               std::span<const float> viewDepth, bool records) {
+void Renderer::prepareForwarding(const decomp::KdTree& tree, int rank) {
   CL_CHECK(volume_ != nullptr);
   if (!forward_)
     forward_ =
         std::make_unique<ForwardPass>(volume_->volume(), tree, rank, volumeWhole_, width_, height_);
+}
+
+void Renderer::beginForwarding(const decomp::KdTree& tree, int rank,
+                               std::span<const float> viewDepth, bool records) {
+  prepareForwarding(tree, rank);
   volume_->volume().clearCounters();
   forward_->clear(records);
   bindConstants();

@@ -118,9 +118,11 @@ class Renderer {
                                                           VolumeCounters& counters);
   // Brick mode's multiple scattering by path forwarding (node/frame/forward_rounds.hpp drives
   // the rounds): beginForwarding clips the camera rays at `viewDepth` (as renderVolumeFragment)
-  // and clears the accumulation — the pass is made on the first call, for `tree` and `rank`;
+  // and clears the accumulation — the pass is made by prepareForwarding (its programs and
+  // buffers, once for all frames: the job's set-up calls it) or else on the first call;
   // forwardCamera (rows of pixels, at most forwardCameraRows) and forwardIncoming trace a job;
   // forwardedFragment reads the accumulation.
+  void prepareForwarding(const decomp::KdTree& tree, int rank);
   void beginForwarding(const decomp::KdTree& tree, int rank, std::span<const float> viewDepth,
                        bool records = false);
   // With records: the deposit records of the jobs since the last call.

@@ -14,6 +14,8 @@
 //  2 a shadow ray to the sun: its contribution (throughput × sun × phase × the surfaces' shadow
 //    map at the collision) times SHADOW_TRANSMITTANCE in each brick, deposited where it leaves
 //    the volume.
+// A camera path that crosses a brick without a collision leaves it with its segment, at the same
+// point: the two travel as one record (kind 3) and are traced on as kinds 0 and 1.
 // Job 0 makes the camera paths of a batch of samples for every pixel whose ray enters the volume
 // in this brick (the composited depth clips them); job 1 traces an incoming queue. Deposits are
 // added in 64-bit fixed point (2⁻²⁴), so their sum is exact and does not depend on the order.
@@ -65,6 +67,18 @@ layout(location = 2) uniform vec4 wholeLo;
 layout(location = 3) uniform vec4 wholeHi;
 
 const uint kCamera = 0u, kTransmittance = 1u, kShadow = 2u;
+// What this build of the kernel traces (FORWARD_WORK, bits): 1 kind-0 paths, 2 camera segments,
+// 4 shadow rays, 8 camera jobs. On llvmpipe a branch no lane takes still runs (masked), so the
+// host traces each kind of incoming path with a build that holds only the code that kind needs.
+#ifndef FORWARD_WORK
+#define FORWARD_WORK 15
+#endif
+const bool kTracesPaths = (FORWARD_WORK & 1) != 0, kTracesSegments = (FORWARD_WORK & 2) != 0;
+const bool kTracesShadows = (FORWARD_WORK & 4) != 0, kCameraJobs = (FORWARD_WORK & 8) != 0;
+// Kind 3 travels only between bricks: a camera path that crossed this brick without a collision
+// together with its segment (both leave where the ray does): throughput 1, so `weight` carries
+// the segment's T (x) and its random stream's counter (y, as a float: exact below 2²⁴).
+const uint kCameraAndSegment = 3u;
 
 struct Path {
   vec3 pos;
@@ -147,12 +161,9 @@ void send(Path p, int rank) {
 
 void ended(Path p) {
   // Constant indices: a dynamically indexed local array would live in memory on llvmpipe.
-  if (p.kind == kCamera)
-    ++endedBy[0];
-  else if (p.kind == kTransmittance)
-    ++endedBy[1];
-  else
-    ++endedBy[2];
+  if (p.kind == kCamera || p.kind == kCameraAndSegment) ++endedBy[0];
+  if (p.kind == kTransmittance || p.kind == kCameraAndSegment) ++endedBy[1];
+  if (p.kind == kShadow) ++endedBy[2];
 }
 
 // Adds v to channel c of a pixel's 64-bit fixed-point sum (two's complement, 24 fraction bits).
@@ -268,7 +279,7 @@ void leave(Path p, float t, bool suspended) {
     return;
   }
   if (rank == -2) ++nLost;
-  if (p.kind == kTransmittance)
+  if (p.kind == kTransmittance || p.kind == kCameraAndSegment)
     depositAt(vec4(0.0, 0.0, 0.0, 1.0 - p.weight.x));
   else if (p.kind == kShadow)
     depositAt(vec4(p.weight, 0.0));
@@ -368,7 +379,7 @@ int stepPath(inout Path p, inout Rng rng, out Path shadow, out bool hasShadow, o
 }
 
 void main() {
-  bool camera = job.x == 0;
+  bool camera = kCameraJobs && job.x == 0;
   uint first, items;
   vec3 entry, dir;
   float remaining;
@@ -424,35 +435,61 @@ void main() {
     } else {
       Path p = unpackPath(first + i);
       if (p.hops >= 2u) ++nDeep;
-      hasPath = p.kind == kCamera;
-      hasSegment = p.kind == kTransmittance;
-      hasShadow = p.kind == kShadow;
+      bool both = p.kind == kCameraAndSegment;
+      hasPath = kTracesPaths && (p.kind == kCamera || both);
+      hasSegment = kTracesSegments && (p.kind == kTransmittance || both);
+      hasShadow = kTracesShadows && p.kind == kShadow;
       path = p;
       ray = p;
-    }
-    // What leaves the brick (at most one a step: a path that leaves sent no shadow ray).
-    Path leaving = ray;
-    float outT = 0.0;
-    bool hasOut = false, suspend = false;
-    if (hasSegment) hasOut = traceTransmittance(leaving, outT) == kLeaves;
-    Rng rng = streamOf(path);
-    for (int guard = 0; guard < 1000000 && (hasPath || hasShadow || hasOut); ++guard) {
-      if (hasOut) {
-        leave(leaving, outT, suspend);
-        hasOut = suspend = false;
+      if (both) {
+        path.kind = kCamera;
+        path.weight = vec3(1.0);
+        ray.kind = kTransmittance;
+        ray.weight = vec3(p.weight.x, 0.0, 0.0);
+        ray.draws = uint(p.weight.y);
       }
-      if (hasPath) {
+    }
+    // The segment, traced first; if it leaves the brick, it goes with the path's first step's
+    // output: together as one kind-3 path if the path leaves too, else alone (the step's shadow
+    // ray waits for the next iteration). An iteration traces a step of the path or its shadow
+    // ray and ends with at most one leave (a path that leaves sent no shadow ray).
+    Path segment = ray;
+    float segmentT = 0.0;
+    bool segmentOut = false;
+    if (kTracesSegments && hasSegment)
+      segmentOut = traceTransmittance(segment, segmentT) == kLeaves;
+    Rng rng = streamOf(path);
+    for (int guard = 0; guard < 1000000 && (hasPath || hasShadow || segmentOut); ++guard) {
+      Path leaving = path;
+      float outT = 0.0;
+      bool hasOut = false, suspend = false;
+      // (With the segment out, a step that could be suspended, or a counter the float cannot
+      // carry, waits: the two then leave apart.)
+      bool together = !segmentOut || (outputs < uint(limits.z) && segment.draws < 16777216u);
+      if (kTracesPaths && hasPath && !hasShadow && together) {
         int status = stepPath(path, rng, ray, hasShadow, outT);
         hasPath = status == kGoesOn;
         hasOut = status >= kLeaves;
         suspend = status == kSuspend;
-        if (hasOut) leaving = path;
+        leaving = path;
       }
-      if (hasShadow) {
+      if (kTracesShadows && hasShadow && !segmentOut) {
         hasOut = traceShadow(ray, outT) == kLeaves;
         if (hasOut) leaving = ray;
         hasShadow = false;
       }
+      if (segmentOut) {
+        if (hasOut) {
+          leaving.kind = kCameraAndSegment;
+          leaving.weight = vec3(segment.weight.x, float(segment.draws), 0.0);
+        } else {
+          leaving = segment;
+          outT = segmentT;
+          hasOut = true;
+        }
+        segmentOut = false;
+      }
+      if (hasOut) leave(leaving, outT, suspend);
     }
     endItem(path.pixel);
   }
