@@ -20,10 +20,12 @@ Arrival::Arrival(const Communicator& comm) : impl_(new Impl) {
 }
 
 Arrival::~Arrival() {
+  // Never blocks (an exception may be on its way out while another rank never arrives): a barrier
+  // has no buffer to keep alive, so its request can be let go unfinished.
   if (impl_->complete) return;
   int finalized = 0;
   MPI_Finalized(&finalized);
-  if (!finalized) MPI_Wait(&impl_->request, MPI_STATUS_IGNORE);
+  if (!finalized) MPI_Request_free(&impl_->request);
 }
 
 bool Arrival::done() {

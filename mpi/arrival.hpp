@@ -11,7 +11,7 @@ class Arrival {
  public:
   // This rank arrives (a collective: every rank of `comm` makes one in the same order).
   explicit Arrival(const Communicator& comm);
-  ~Arrival();  // waits for the others if they have not all arrived
+  ~Arrival();  // lets an unfinished barrier go (never blocks)
   Arrival(const Arrival&) = delete;
   Arrival& operator=(const Arrival&) = delete;
 

@@ -62,6 +62,7 @@ gtest_discover_tests(gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240 ENVIRO
 # --- MPI tests: the same gtest binary under mpirun at several rank counts --------------------------
 add_executable(mpi_tests
   mpi/mpi_main.cpp
+  mpi/arrival_test.cpp
   mpi/block_interleave_test.cpp
   mpi/composite_test.cpp
   mpi/error_policy_test.cpp
@@ -79,7 +80,7 @@ function(clusterlight_mpi_test name ranks filter timeout)
                                           ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
 endfunction()
 foreach(n 1 2 3 4)
-  clusterlight_mpi_test(mpi.error_policy.n${n} ${n} "ErrorPolicy.*:Communicator.*" 60)
+  clusterlight_mpi_test(mpi.error_policy.n${n} ${n} "ErrorPolicy.*:Communicator.*:Arrival.*" 60)
   clusterlight_mpi_test(mpi.gather.n${n} ${n} "Gather.*" 60)
   clusterlight_mpi_test(mpi.block_interleave.n${n} ${n} "BlockInterleave.*" 60)
   clusterlight_mpi_test(mpi.frame_memory.n${n} ${n} "SharedWindow.*:FrameMemory.*" 60)
