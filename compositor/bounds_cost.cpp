@@ -91,6 +91,8 @@ struct Links {
   }
 };
 
+constexpr std::size_t kMaxModelPieces = std::size_t{1} << 20;
+
 }  // namespace
 
 double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
@@ -157,6 +159,33 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     stride *= k;
   }
   return total;
+}
+
+Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width, int height,
+                         std::size_t pixelBytes, std::span<const Region> active) {
+  CL_CHECK_EQ(active.size(), static_cast<std::size_t>(ranks));
+  const std::size_t bytes = static_cast<std::size_t>(width) * height * pixelBytes;
+  if (settings.strategy != Strategy::kAuto) return planComposite(ranks, settings, bytes);
+  (void)planComposite(ranks, settings, bytes);  // the settings' checks (the torus's size)
+  const auto cost = [&](const Plan& p) {
+    return boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
+                              settings.model);
+  };
+  // The model prices every piece of a plan: a candidate of more pieces than kMaxModelPieces
+  // (2²⁰: direct send past 1024 ranks, N² of them; radix-k past about 16K) is left out, as its
+  // evaluation (about 10 ns a piece) would cost more than compositing.
+  const auto pieces = [&](const Plan& p) {
+    std::size_t n = 0;
+    for (int k : p.factors) n += static_cast<std::size_t>(std::max(k - 1, 0)) * ranks;
+    return n;
+  };
+  const std::vector<Plan> candidates = autoCandidates(ranks);
+  Plan best = candidates.front();
+  double bestSeconds = cost(best);
+  for (const Plan& p : candidates)
+    if (pieces(p) <= kMaxModelPieces)
+      if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;
+  return best;
 }
 
 }  // namespace cl::compositor

@@ -27,4 +27,10 @@ namespace cl::compositor {
                                         std::size_t pixelBytes, std::span<const Region> active,
                                         bool compress, const CostModel& model);
 
+// planComposite for images with these active rectangles (front-to-back order): kAuto takes the
+// cheapest of autoCandidates by boundsModelSeconds; other strategies are planComposite's.
+[[nodiscard]] Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width,
+                                       int height, std::size_t pixelBytes,
+                                       std::span<const Region> active);
+
 }  // namespace cl::compositor

@@ -1,6 +1,7 @@
 #include "compositor/strategy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "compositor/bounds_cost.hpp"
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
 #include "compositor/tags.hpp"
@@ -75,6 +77,33 @@ double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model)
   return t;
 }
 
+namespace {
+
+Plan binarySwapPlan(int ranks) {
+  int pow2 = 1;
+  while (pow2 * 2 <= ranks) pow2 *= 2;
+  Plan p{Strategy::kBinarySwap, ranks - pow2, {}};
+  for (int n = pow2; n > 1; n /= 2) p.factors.push_back(2);
+  if (p.factors.empty()) p.factors.push_back(1);
+  return p;
+}
+
+}  // namespace
+
+std::vector<Plan> autoCandidates(int ranks) {
+  CL_CHECK_GE(ranks, 1);
+  // Radix-k with factors of at most 8, and with factors of 4 (groups of four ranks: a node of
+  // four cores composites its round over its loopback).
+  std::vector<int> fours;
+  int rest = ranks;
+  while (rest % 4 == 0 && rest > 1) fours.push_back(4), rest /= 4;
+  for (int f : smallFactors(rest))
+    if (f > 1) fours.push_back(f);
+  if (fours.empty()) fours.push_back(1);
+  return {binarySwapPlan(ranks), Plan{Strategy::kDirectSend, 0, {ranks}},
+          Plan{Strategy::kRadixK, 0, smallFactors(ranks)}, Plan{Strategy::kRadixK, 0, fours}};
+}
+
 Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes) {
   CL_CHECK_GE(ranks, 1);
   if (!settings.model.torus.empty()) {
@@ -86,15 +115,6 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
                        " ranks a node (compositor.ranks_per_node) hold fewer than the " +
                        std::to_string(ranks) + " ranks");
   }
-  auto directSend = [&] { return Plan{Strategy::kDirectSend, 0, {ranks}}; };
-  auto binarySwap = [&] {
-    int pow2 = 1;
-    while (pow2 * 2 <= ranks) pow2 *= 2;
-    Plan p{Strategy::kBinarySwap, ranks - pow2, {}};
-    for (int n = pow2; n > 1; n /= 2) p.factors.push_back(2);
-    if (p.factors.empty()) p.factors.push_back(1);
-    return p;
-  };
   auto radixK = [&] {
     Plan p{Strategy::kRadixK, 0,
            settings.radixFactors.empty() ? smallFactors(ranks) : settings.radixFactors};
@@ -109,25 +129,18 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
   };
   switch (settings.strategy) {
     case Strategy::kDirectSend:
-      return directSend();
+      return Plan{Strategy::kDirectSend, 0, {ranks}};
     case Strategy::kBinarySwap:
-      return binarySwap();
+      return binarySwapPlan(ranks);
     case Strategy::kRadixK:
       return radixK();
     case Strategy::kAuto:
       break;
   }
-  // Radix-k with factors of at most 8, and with factors of 4 (groups of four ranks: a node of
-  // four cores composites its round over its loopback).
-  std::vector<int> fours;
-  int rest = ranks;
-  while (rest % 4 == 0 && rest > 1) fours.push_back(4), rest /= 4;
-  for (int f : smallFactors(rest))
-    if (f > 1) fours.push_back(f);
-  if (fours.empty()) fours.push_back(1);
-  Plan best = binarySwap();
-  for (const Plan& p : {directSend(), Plan{Strategy::kRadixK, 0, smallFactors(ranks)},
-                        Plan{Strategy::kRadixK, 0, fours}})
+  // The first of the cheapest (ties keep binary swap).
+  const std::vector<Plan> candidates = autoCandidates(ranks);
+  Plan best = candidates.front();
+  for (const Plan& p : candidates)
     if (modelSeconds(p, bytes, settings.model) < modelSeconds(best, bytes, settings.model))
       best = p;
   return best;
@@ -363,6 +376,32 @@ std::vector<int> ranksInOrder(const std::vector<int>& order, int P) {
   return order;
 }
 
+namespace {
+
+// The plan: kAuto's by the dense model where every rank's image is dense (one all-reduce of one
+// int asks), else by the model that follows every rank's active rectangle (an all-gather of
+// them, 16 bytes a rank, taken in the composite's front-to-back order).
+Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, const Fragment& mine,
+             const std::vector<int>& rankAt) {
+  const int P = comm.size(), W = mine.width(), H = mine.height();
+  const std::size_t pixelBytes = mine.layout().pixelBytes();
+  const Region full{0, 0, W, H}, active = mine.activeBounds();
+  const bool dense = active.x == 0 && active.y == 0 && active.width == W && active.height == H;
+  if (settings.strategy != Strategy::kAuto || P == 1 ||
+      comm.allreduce(dense ? 0 : 1, mpi::ReduceOp::kMax) == 0)
+    return planComposite(P, settings, full.area() * pixelBytes);
+  const std::array<std::int32_t, 4> mineBox = {active.x, active.y, active.width, active.height};
+  const std::vector<std::int32_t> boxes = comm.allgather(std::span<const std::int32_t>(mineBox));
+  std::vector<Region> inOrder(static_cast<std::size_t>(P));
+  for (int u = 0; u < P; ++u) {
+    const std::int32_t* b = &boxes[4 * static_cast<std::size_t>(rankAt[u])];
+    inOrder[u] = {b[0], b[1], b[2], b[3]};
+  }
+  return planForActiveBounds(P, settings, W, H, pixelBytes, inOrder);
+}
+
+}  // namespace
+
 Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Operator op,
                              const std::vector<int>& order, const CompositeSettings& settings) {
   const mpi::Communicator& comm = given.isolated();
@@ -374,7 +413,7 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   const std::vector<int> rankAt = ranksInOrder(order, P);
   const int v =
       static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
-  const Plan plan = planComposite(P, settings, mine.pixelCount() * layout.pixelBytes());
+  const Plan plan = planFor(comm, settings, mine, rankAt);
 
   // The band works in mine's storage from the start: no copy, and the empty parts stay untouched.
   Band band{0, H, mine.activeBounds(), {}, nullptr};

@@ -43,8 +43,13 @@ struct Plan {
 // (compositor/torus_cost.hpp).
 [[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model);
 
-// The plan for N ranks. kAuto: the cheapest by the model among direct send, binary swap and
-// radix-k with factors ≤ 8. Throws InputError if radix-k factors don't multiply to N.
+// The plans kAuto chooses among for N ranks: binary swap (first: it wins ties), direct send,
+// radix-k with factors ≤ 8, radix-k with factors of 4.
+[[nodiscard]] std::vector<Plan> autoCandidates(int ranks);
+
+// The plan for N ranks. kAuto: the cheapest of autoCandidates by the model for dense images of
+// `bytes` (compositor/bounds_cost.hpp's planForActiveBounds for images that are not). Throws
+// InputError if radix-k factors don't multiply to N.
 [[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes);
 
 struct CompositeStats {

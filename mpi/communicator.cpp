@@ -215,6 +215,13 @@ std::vector<std::vector<std::byte>> Communicator::gather(std::span<const std::by
   return out;
 }
 
+void Communicator::allgatherRaw(const void* mine, std::size_t bytes, void* all) const {
+  const Impl& c = impl();
+  const int count = toInt(bytes, "MPI_Allgather");
+  check(MPI_Allgather(mine, count, MPI_BYTE, all, count, MPI_BYTE, c.comm), "MPI_Allgather");
+  c.bytesSent += bytes;
+}
+
 std::vector<std::string> Communicator::gather(const std::string& text, int root) const {
   auto blocks = gather(std::as_bytes(std::span(text.data(), text.size())), root);
   std::vector<std::string> out;

@@ -89,6 +89,15 @@ class Communicator {
   [[nodiscard]] std::vector<std::vector<std::byte>> gather(std::span<const std::byte> block,
                                                            int root) const;
   [[nodiscard]] std::vector<std::string> gather(const std::string& text, int root) const;
+  // Every rank contributes `mine` (the same count on every rank); every rank receives all of
+  // them in rank order (one MPI_Allgather).
+  template <class T>
+  [[nodiscard]] std::vector<T> allgather(std::span<const T> mine) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<T> all(mine.size() * static_cast<std::size_t>(size()));
+    allgatherRaw(mine.data(), mine.size() * sizeof(T), all.data());
+    return all;
+  }
 
   // All-to-all of elements of `elementBytes` bytes: `data` holds counts[d] elements for each rank
   // d in rank order; returns what every rank sent this one, in source order, with `received[s]`
@@ -121,6 +130,7 @@ class Communicator {
   void recvRaw(void* data, std::size_t bytes, int source, int tag) const;
   void allreduceRaw(void* data, std::size_t count, detail::Type type, ReduceOp op) const;
   void broadcastRaw(void* data, std::size_t bytes, int root) const;
+  void allgatherRaw(const void* mine, std::size_t bytes, void* all) const;
   const Impl& impl() const;
 
   std::shared_ptr<Impl> impl_;

@@ -15,7 +15,7 @@ job=$!
 progress="samples per pixel|camera jobs launched"
 # Rank 1: the clusterlight process whose environment says so (Open MPI sets OMPI_COMM_WORLD_RANK).
 rank1=""
-for _ in $(seq 1 300); do
+for _ in $(seq 1 600); do  # up to 60 s: the start-up of 2 ranks on a loaded CI machine
   for pid in $(pgrep -f -- "-o $out.exr"); do  # this test's job only (CTest runs others)
     if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then
       rank1=$pid

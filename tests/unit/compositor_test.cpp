@@ -340,5 +340,48 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
       1e-15);
 }
 
+TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
+  CompositeSettings settings;
+  settings.model.latency = 2e-6, settings.model.bandwidth = 5e9, settings.model.compute = 1e-10;
+  const int W = 96, H = 64;
+  const std::size_t px = 12, bytes = static_cast<std::size_t>(W) * H * px;
+  const auto same = [](const Plan& a, const Plan& b) {
+    return a.strategy == b.strategy && a.fold == b.fold && a.factors == b.factors;
+  };
+  std::mt19937 rng(7);
+  for (int ranks : {2, 3, 6, 8, 16, 64}) {
+    // Dense: the dense model's plan.
+    const std::vector<Region> dense(static_cast<std::size_t>(ranks), Region{0, 0, W, H});
+    EXPECT_TRUE(same(planForActiveBounds(ranks, settings, W, H, px, dense),
+                     planComposite(ranks, settings, bytes)))
+        << ranks << " ranks";
+    for (bool compress : {false, true}) {
+      settings.compress = compress;
+      for (int trial = 0; trial < 4; ++trial) {
+        std::vector<Region> boxes;
+        for (int r = 0; r < ranks; ++r) {
+          const int x = static_cast<int>(rng() % W), y = static_cast<int>(rng() % H);
+          boxes.push_back(
+              {x, y, 1 + static_cast<int>(rng() % (W - x)), 1 + static_cast<int>(rng() % (H - y))});
+        }
+        const Plan plan = planForActiveBounds(ranks, settings, W, H, px, boxes);
+        const double chosen = boundsModelSeconds(plan, W, H, px, boxes, compress, settings.model);
+        bool among = false;
+        for (const Plan& c : autoCandidates(ranks)) {
+          among = among || same(c, plan);
+          EXPECT_LE(chosen, boundsModelSeconds(c, W, H, px, boxes, compress, settings.model))
+              << ranks << " ranks, " << describe(plan) << " against " << describe(c);
+        }
+        EXPECT_TRUE(among) << describe(plan);
+      }
+    }
+  }
+  // A strategy named in the settings is planComposite's whatever the images.
+  settings.strategy = Strategy::kDirectSend;
+  const std::vector<Region> one(8, Region{0, 0, 4, 4});
+  EXPECT_TRUE(
+      same(planForActiveBounds(8, settings, W, H, px, one), Plan{Strategy::kDirectSend, 0, {8}}));
+}
+
 }  // namespace
 }  // namespace cl::compositor
