@@ -91,7 +91,10 @@ struct Links {
   }
 };
 
-constexpr std::size_t kMaxModelPieces = std::size_t{1} << 20;
+// The evaluation's cost a piece (measured on the dev VM, 256–4096 ranks: 41–47 ns) and the share
+// of the composite's predicted time it may take.
+constexpr double kPieceSeconds = 45e-9;
+constexpr double kPlanningShare = 0.05;
 
 }  // namespace
 
@@ -165,26 +168,33 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
                          std::size_t pixelBytes, std::span<const Region> active) {
   CL_CHECK_EQ(active.size(), static_cast<std::size_t>(ranks));
   const std::size_t bytes = static_cast<std::size_t>(width) * height * pixelBytes;
-  if (settings.strategy != Strategy::kAuto) return planComposite(ranks, settings, bytes);
-  (void)planComposite(ranks, settings, bytes);  // the settings' checks (the torus's size)
+  const Plan dense = planComposite(ranks, settings, bytes);
+  if (settings.strategy != Strategy::kAuto) return dense;
   const auto cost = [&](const Plan& p) {
     return boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
                               settings.model);
   };
-  // The model prices every piece of a plan: a candidate of more pieces than kMaxModelPieces
-  // (2²⁰: direct send past 1024 ranks, N² of them; radix-k past about 16K) is left out, as its
-  // evaluation (about 10 ns a piece) would cost more than compositing.
+  // The model prices every piece of a plan (direct send's N², radix-k's (k − 1)·N a round): the
+  // candidates are evaluated, the dense model's pick first, while their pieces cost at most
+  // kPlanningShare of the dense model's time for the composite; past it, the dense pick stands.
   const auto pieces = [&](const Plan& p) {
-    std::size_t n = 0;
-    for (int k : p.factors) n += static_cast<std::size_t>(std::max(k - 1, 0)) * ranks;
-    return n;
+    double n = 0.0;
+    for (int k : p.factors) n += static_cast<double>(std::max(k - 1, 0)) * ranks;
+    return n + static_cast<double>(p.fold);
   };
-  const std::vector<Plan> candidates = autoCandidates(ranks);
-  Plan best = candidates.front();
-  double bestSeconds = cost(best);
-  for (const Plan& p : candidates)
-    if (pieces(p) <= kMaxModelPieces)
-      if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;
+  const double allowed =
+      kPlanningShare * modelSeconds(dense, bytes, settings.model) / kPieceSeconds;
+  double spent = pieces(dense);
+  if (spent > allowed) return dense;
+  Plan best = dense;
+  double bestSeconds = cost(dense);
+  for (const Plan& p : autoCandidates(ranks)) {
+    if (p.strategy == dense.strategy && p.fold == dense.fold && p.factors == dense.factors)
+      continue;
+    if (spent + pieces(p) > allowed) continue;
+    spent += pieces(p);
+    if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;
+  }
   return best;
 }
 

@@ -28,7 +28,9 @@ namespace cl::compositor {
                                         bool compress, const CostModel& model);
 
 // planComposite for images with these active rectangles (front-to-back order): kAuto takes the
-// cheapest of autoCandidates by boundsModelSeconds; other strategies are planComposite's.
+// cheapest of autoCandidates by boundsModelSeconds — those whose evaluation fits 5 % of the dense
+// model's time for the composite, the dense model's pick first (on small frames it stands alone);
+// other strategies are planComposite's.
 [[nodiscard]] Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width,
                                        int height, std::size_t pixelBytes,
                                        std::span<const Region> active);

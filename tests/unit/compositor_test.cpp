@@ -343,7 +343,9 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
 TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
   CompositeSettings settings;
   settings.model.latency = 2e-6, settings.model.bandwidth = 5e9, settings.model.compute = 1e-10;
-  const int W = 96, H = 64;
+  // A large frame (the model does not touch pixels): every candidate's evaluation fits 5 % of
+  // the composite's predicted time.
+  const int W = 6144, H = 4096;
   const std::size_t px = 12, bytes = static_cast<std::size_t>(W) * H * px;
   const auto same = [](const Plan& a, const Plan& b) {
     return a.strategy == b.strategy && a.fold == b.fold && a.factors == b.factors;
@@ -376,9 +378,12 @@ TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
       }
     }
   }
+  // On a frame of 8×8 pixels the evaluation would cost more than the composite: the dense pick.
+  const std::vector<Region> one(8, Region{0, 0, 4, 4});
+  EXPECT_TRUE(same(planForActiveBounds(8, settings, 8, 8, px, one),
+                   planComposite(8, settings, 8 * 8 * px)));
   // A strategy named in the settings is planComposite's whatever the images.
   settings.strategy = Strategy::kDirectSend;
-  const std::vector<Region> one(8, Region{0, 0, 4, 4});
   EXPECT_TRUE(
       same(planForActiveBounds(8, settings, W, H, px, one), Plan{Strategy::kDirectSend, 0, {8}}));
 }
