@@ -189,8 +189,7 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   Plan best = dense;
   double bestSeconds = cost(dense);
   for (const Plan& p : autoCandidates(ranks)) {
-    if (p.strategy == dense.strategy && p.fold == dense.fold && p.factors == dense.factors)
-      continue;
+    if (p == dense) continue;
     if (spent + pieces(p) > allowed) continue;
     spent += pieces(p);
     if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;

@@ -28,6 +28,8 @@ struct Plan {
   Strategy strategy = Strategy::kDirectSend;
   int fold = 0;
   std::vector<int> factors;
+
+  bool operator==(const Plan&) const = default;
 };
 
 // Rows [y0, y1) split k ways: part j (a round's pieces of a band).

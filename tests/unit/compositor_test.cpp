@@ -347,15 +347,12 @@ TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
   // the composite's predicted time.
   const int W = 6144, H = 4096;
   const std::size_t px = 12, bytes = static_cast<std::size_t>(W) * H * px;
-  const auto same = [](const Plan& a, const Plan& b) {
-    return a.strategy == b.strategy && a.fold == b.fold && a.factors == b.factors;
-  };
   std::mt19937 rng(7);
   for (int ranks : {2, 3, 6, 8, 16, 64}) {
     // Dense: the dense model's plan.
     const std::vector<Region> dense(static_cast<std::size_t>(ranks), Region{0, 0, W, H});
-    EXPECT_TRUE(same(planForActiveBounds(ranks, settings, W, H, px, dense),
-                     planComposite(ranks, settings, bytes)))
+    EXPECT_EQ(planForActiveBounds(ranks, settings, W, H, px, dense),
+              planComposite(ranks, settings, bytes))
         << ranks << " ranks";
     for (bool compress : {false, true}) {
       settings.compress = compress;
@@ -370,7 +367,7 @@ TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
         const double chosen = boundsModelSeconds(plan, W, H, px, boxes, compress, settings.model);
         bool among = false;
         for (const Plan& c : autoCandidates(ranks)) {
-          among = among || same(c, plan);
+          among = among || c == plan;
           EXPECT_LE(chosen, boundsModelSeconds(c, W, H, px, boxes, compress, settings.model))
               << ranks << " ranks, " << describe(plan) << " against " << describe(c);
         }
@@ -380,12 +377,11 @@ TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
   }
   // On a frame of 8×8 pixels the evaluation would cost more than the composite: the dense pick.
   const std::vector<Region> one(8, Region{0, 0, 4, 4});
-  EXPECT_TRUE(same(planForActiveBounds(8, settings, 8, 8, px, one),
-                   planComposite(8, settings, 8 * 8 * px)));
+  EXPECT_EQ(planForActiveBounds(8, settings, 8, 8, px, one),
+            planComposite(8, settings, 8 * 8 * px));
   // A strategy named in the settings is planComposite's whatever the images.
   settings.strategy = Strategy::kDirectSend;
-  EXPECT_TRUE(
-      same(planForActiveBounds(8, settings, W, H, px, one), Plan{Strategy::kDirectSend, 0, {8}}));
+  EXPECT_EQ(planForActiveBounds(8, settings, W, H, px, one), (Plan{Strategy::kDirectSend, 0, {8}}));
 }
 
 }  // namespace
