@@ -150,23 +150,26 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   Span span = majorantSpan(g, t0);
   float t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
+    // The spans crossed without a tentative collision, in a loop of their own: on SIMD hardware
+    // a DDA step then costs no look-up and a tentative collision no DDA step.
     float tExit = min(span.tEnd, t1);
     float segment = span.m * max(tExit - t, 0.0);
-    if (tau < segment) {
-      t += tau / span.m;
-      ++nTentative;
-      float u = next(rng) * span.m;
-      if (u < span.lo || u < extinctionAt(o + t * d)) {
-        ++nReal;
-        return t;
-      }
-      tau = -log(1.0 - next(rng));
-      continue;
+    while (tau >= segment) {
+      tau -= segment;
+      t = max(t, tExit);
+      if (t >= t1 || !ddaNext(g, span, o, d, t)) return kNoCollision;
+      span = majorantSpan(g, t);
+      tExit = min(span.tEnd, t1);
+      segment = span.m * max(tExit - t, 0.0);
     }
-    tau -= segment;
-    t = max(t, tExit);
-    if (t >= t1 || !ddaNext(g, span, o, d, t)) return kNoCollision;
-    span = majorantSpan(g, t);
+    t += tau / span.m;
+    ++nTentative;
+    float u = next(rng) * span.m;
+    if (u < span.lo || u < extinctionAt(o + t * d)) {
+      ++nReal;
+      return t;
+    }
+    tau = -log(1.0 - next(rng));
   }
 #endif
 }
@@ -252,17 +255,18 @@ float transmittanceRatio(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   for (;;) {
     float tExit = min(span.tEnd, t1);
     float segment = span.m * max(tExit - t, 0.0);
-    if (tau < segment) {
-      t += tau / span.m;
-      T *= 1.0 - extinctionAt(o + t * d) / span.m;
-      if (!rouletteTransmittance(T, rng)) return 0.0;
-      tau = -log(1.0 - next(rng));
-      continue;
+    while (tau >= segment) {  // as in freePath: the spans crossed in a loop of their own
+      tau -= segment;
+      t = max(t, tExit);
+      if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
+      span = majorantSpan(g, t);
+      tExit = min(span.tEnd, t1);
+      segment = span.m * max(tExit - t, 0.0);
     }
-    tau -= segment;
-    t = max(t, tExit);
-    if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
-    span = majorantSpan(g, t);
+    t += tau / span.m;
+    T *= 1.0 - extinctionAt(o + t * d) / span.m;
+    if (!rouletteTransmittance(T, rng)) return 0.0;
+    tau = -log(1.0 - next(rng));
   }
 #endif
 }

@@ -16,6 +16,8 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
+const int kMaxBatch = 64;  // VolumePass's largest batch of samples a dispatch
+
 layout(binding = 0) uniform sampler2D viewDepth;
 layout(binding = 3) uniform sampler2DShadow shadowMap;
 layout(binding = 8) uniform sampler3D lightTotal;  // optical depth from the sun side, all bricks
@@ -64,37 +66,45 @@ float sunTransmittance(vec3 x, inout Rng rng) {
   return T > 0.0 ? T * surfaceShadow(x) : 0.0;
 }
 
-vec3 radiance(vec3 o, vec3 d, vec2 seg, inout Rng rng) {
-  vec3 L = vec3(0.0), throughput = vec3(1.0);
-  float lo = seg.x, hi = seg.y;
-  int bounces = 0;
-  for (int guard = 0; guard < 100000; ++guard) {
-    float t = freePath(o, d, lo, hi, rng);
-    if (t >= kNoCollision) {
-      if (bounces > 0) L += throughput * frame.skyRadiance.rgb;
-      break;
-    }
-    if (bounces == vol.counts.x) break;
-    vec3 x = o + t * d;
-    // Collision estimator: emission where the medium absorbs, then the scattered share.
-    L += throughput * (1.0 - vol.albedo.rgb) * vol.emission.rgb;
-    throughput *= vol.albedo.rgb;
-    float phase = henyeyGreenstein(dot(d, frame.sunDirection.xyz), vol.albedo.w);
-    L += throughput * frame.sunIrradiance.rgb * phase * sunTransmittance(x, rng);
-    ++bounces;
-    if (vol.cells.w > 0) break;
-    if (bounces >= 3) {
-      float q = max(max(throughput.r, throughput.g), throughput.b);
-      if (next(rng) >= q) break;
-      throughput /= q;
-    }
-    d = sampleHenyeyGreenstein(d, vol.albedo.w, next(rng), next(rng));
-    o = x;
-    vec2 s = clipToBox(o, d, 0.0, kNoCollision);
-    lo = s.x;
-    hi = s.y;
+// The path state of one sample.
+struct Path {
+  vec3 o, d, throughput, L;
+  float lo, hi;
+  int bounces;
+};
+
+Path cameraPath(vec3 eye, vec3 dir, vec2 seg) {
+  return Path(eye, dir, vec3(1.0), vec3(0.0), seg.x, seg.y, 0);
+}
+
+// One bounce of path p: its free path, and at a collision the emission, the sun's share and the
+// next direction. False once the path has ended (its radiance is p.L).
+bool bounce(inout Path p, inout Rng rng) {
+  float t = freePath(p.o, p.d, p.lo, p.hi, rng);
+  if (t >= kNoCollision) {
+    if (p.bounces > 0) p.L += p.throughput * frame.skyRadiance.rgb;
+    return false;
   }
-  return L;
+  if (p.bounces == vol.counts.x) return false;
+  vec3 x = p.o + t * p.d;
+  // Collision estimator: emission where the medium absorbs, then the scattered share.
+  p.L += p.throughput * (1.0 - vol.albedo.rgb) * vol.emission.rgb;
+  p.throughput *= vol.albedo.rgb;
+  float phase = henyeyGreenstein(dot(p.d, frame.sunDirection.xyz), vol.albedo.w);
+  p.L += p.throughput * frame.sunIrradiance.rgb * phase * sunTransmittance(x, rng);
+  ++p.bounces;
+  if (vol.cells.w > 0) return false;
+  if (p.bounces >= 3) {
+    float q = max(max(p.throughput.r, p.throughput.g), p.throughput.b);
+    if (next(rng) >= q) return false;
+    p.throughput /= q;
+  }
+  p.d = sampleHenyeyGreenstein(p.d, vol.albedo.w, next(rng), next(rng));
+  p.o = x;
+  vec2 s = clipToBox(p.o, p.d, 0.0, kNoCollision);
+  p.lo = s.x;
+  p.hi = s.y;
+  return true;
 }
 
 void main() {
@@ -110,13 +120,27 @@ void main() {
   vec4 acc = vol.counts.z == 0 ? vec4(0.0) : imageLoad(accum, store);
   int batch = vol.counts.w;
   if (seg.y > seg.x) {
+    // Streams per pixel, sample and brick: the bricks' estimates of one pixel are independent,
+    // so the expectation of their over-composite is the composite of their expectations. Each
+    // sample's stream gives first its camera transmittance, then its path.
+    Rng rng[kMaxBatch];
     for (int k = 0; k < batch; ++k) {
-      // Streams per pixel, sample and brick: the bricks' estimates of one pixel are independent,
-      // so the expectation of their over-composite is the composite of their expectations.
       uint sampleKey = uint(vol.counts.z + k) | (uint(vol.cells.w) << 20);
-      Rng rng = makeRng(uvec4(pixel, sampleKey, vol.counts.y));
-      acc.a += transmittance(eye, dir, seg.x, seg.y, rng);
-      acc.rgb += radiance(eye, dir, seg, rng);
+      rng[k] = makeRng(uvec4(pixel, sampleKey, vol.counts.y));
+      acc.a += transmittance(eye, dir, seg.x, seg.y, rng[k]);
+    }
+    // The batch's paths one after another in one loop of bounces: a path that ends hands its
+    // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
+    // the longest pixel's batch of paths, not for the longest path of every sample.
+    int k = 0;
+    Path p = cameraPath(eye, dir, seg);
+    Rng r = rng[0];
+    for (int guard = 0; guard < 100000 * kMaxBatch; ++guard) {
+      if (bounce(p, r)) continue;
+      acc.rgb += p.L;
+      if (++k == batch) break;
+      p = cameraPath(eye, dir, seg);
+      r = rng[k];
     }
   } else {
     acc.a += float(batch);
