@@ -14,12 +14,16 @@
 //      one rank): per-pixel variance across independent seeds, the volume pass's time and work.
 // Four media: a smooth fBm cloud (squared), dense hard blobs in a thin haze, smooth Gaussian blobs
 // (max/mean ≥ 100) and a thin shell with sharp edges read from an OpenVDB file.
-//   build/bench/freepath [OUT folder]     writes OUT/freepath_{transmittance,distance,image}.csv
-//                                         and prints Markdown tables
+//   build/bench/freepath [OUT folder] [--parts abc] [--medium NAME] [--image WxH] [--paths N]
+//                        [--set KEY=VALUE]...
+//     writes OUT/freepath_{transmittance,distance,image}.csv for the parts run (all three by
+//     default) and prints Markdown tables; --medium: one medium only (cloud, blobs, gaussians,
+//     "shell (VDB)"); the image 64×48 at 16 paths a pixel unless told, --set changing its config
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -371,12 +375,14 @@ struct ImageRow {
   double variance = 0.0, varianceT = 0.0, ms = 0.0, work = 0.0;
 };
 
+struct ImageSize {
+  int width = 64, height = 48, paths = 16;
+  std::vector<std::string> overrides;  // --set: more key=value for the image's config
+};
+
 ImageRow image(const Medium& base, const std::string& sampler, const std::string& camera,
-               const std::string& shadow) {
+               const std::string& shadow, int every, const ImageSize& size) {
   const std::string text = R"(
-    [image]
-    width = 64
-    height = 48
     [camera]
     position = [0.0, 0.5, 7.5]
     look_at = [0.0, 0.0, 0.0]
@@ -394,7 +400,6 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
     file = ")" + base.file +
                            R"("
     albedo = 0.95
-    samples = 16
     bounces = 16
   )";
   constexpr int kSeeds = 4;
@@ -402,11 +407,16 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
   ImageRow row;
   row.sampler = sampler + ", " + camera + " / " + shadow;
   for (int seed = 0; seed < kSeeds; ++seed) {
-    const Config config = parseConfig(
-        text, "freepath.toml",
-        {"volume.sampler=\"" + sampler + "\"", "volume.transmittance=\"" + camera + "\"",
-         "volume.shadow_transmittance=\"" + shadow + "\"",
-         "volume.seed=" + std::to_string(seed + 1)});
+    std::vector<std::string> overrides = {"volume.sampler=\"" + sampler + "\"",
+                                          "volume.transmittance=\"" + camera + "\"",
+                                          "volume.shadow_transmittance=\"" + shadow + "\"",
+                                          "volume.seed=" + std::to_string(seed + 1),
+                                          "image.width=" + std::to_string(size.width),
+                                          "image.height=" + std::to_string(size.height),
+                                          "volume.samples=" + std::to_string(size.paths),
+                                          "volume.transmittance_every=" + std::to_string(every)};
+    overrides.insert(overrides.end(), size.overrides.begin(), size.overrides.end());
+    const Config config = parseConfig(text, "freepath.toml", overrides);
     Scene scene = buildScene(config);
     const std::optional<VolumeData> volume = wholeVolume(config.volume, scene);
     Renderer renderer(config, scene, scene.bounds, volume ? &*volume : nullptr);
@@ -445,7 +455,38 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
 
 int main(int argc, char** argv) {
   mpi::Environment environment(argc, argv);
-  const std::filesystem::path out = argc > 1 ? argv[1] : "bench/results";
+  std::filesystem::path out = "bench/results";
+  std::string parts = "abc", only;
+  ImageSize size;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--parts" && i + 1 < argc) {
+      parts = argv[++i];
+    } else if (a == "--image" && i + 1 < argc &&
+               std::sscanf(argv[i + 1], "%dx%d", &size.width, &size.height) == 2) {
+      ++i;
+    } else if (a == "--paths" && i + 1 < argc) {
+      size.paths = std::atoi(argv[++i]);
+    } else if (a == "--set" && i + 1 < argc) {
+      size.overrides.emplace_back(argv[++i]);
+    } else if (a == "--medium" && i + 1 < argc) {
+      only = argv[++i];
+    } else if (!a.empty() && a[0] != '-') {
+      out = a;
+    } else {
+      std::fprintf(stderr,
+                   "usage: freepath [OUT] [--parts abc] [--medium NAME] [--image WxH] "
+                   "[--paths N] [--set KEY=VALUE]...\n"
+                   "freepath: unknown or incomplete option '%s'\n",
+                   a.c_str());
+      return 2;
+    }
+  }
+  if (size.width < 1 || size.height < 1 || size.paths < 1 ||
+      parts.find_first_not_of("abc") != std::string::npos) {
+    std::fprintf(stderr, "freepath: --image needs W×H ≥ 1, --paths ≥ 1, --parts of a, b, c\n");
+    return 2;
+  }
   std::filesystem::create_directories(out);
   gl::EglContext context({0, false});
   std::printf("GL: %s\n", context.info().renderer.c_str());
@@ -454,6 +495,15 @@ int main(int argc, char** argv) {
                                       ("clusterlight-freepath-" + std::to_string(::getpid()));
   std::filesystem::create_directories(files);
   std::vector<Medium> media = {cloud(), blobs(), gaussians(), shell(files)};
+  std::erase_if(media, [&](const Medium& m) { return !only.empty() && m.name != only; });
+  if (media.empty()) {
+    std::fprintf(stderr,
+                 "freepath: --medium '%s' is none of cloud, blobs, gaussians, "
+                 "'shell (VDB)'\n",
+                 only.c_str());
+    std::filesystem::remove_all(files);
+    return 2;
+  }
   for (Medium& m : media) {
     if (!m.file.empty()) continue;
     m.file = (files / ("freepath_" + m.name + ".vdb")).string();
@@ -462,8 +512,6 @@ int main(int argc, char** argv) {
   const std::string columns =
       "part,medium,estimator,cell,bias,bias_se,mse,lookups_per_path,tentative_per_path,"
       "dda_per_path,ns_per_path,efficiency_time,efficiency_work\n";
-  std::ofstream tcsv(out / "freepath_transmittance.csv"), dcsv(out / "freepath_distance.csv");
-  tcsv << columns, dcsv << columns;
   for (const Medium& m : media) {
     const DenseVolume& v = m.data.block;
     double sum = 0.0;
@@ -472,31 +520,51 @@ int main(int argc, char** argv) {
     std::printf("\n%s: %d×%d×%d voxels, max/mean density %.0f\n", m.name.c_str(), v.size.x,
                 v.size.y, v.size.z, peak / (sum / static_cast<double>(v.values.size())));
   }
-  std::printf("\n### (a) Transmittance (%d chords, %d estimates per row)\n\n%s", kChords,
-              2 * kSamples, kHeader);
-  for (const Medium& m : media) transmittance(m, tcsv);
-  std::printf("\n### (b) Distance sampling (escape indicator against exp(−τ))\n\n%s", kHeader);
-  for (const Medium& m : media) distances(m, dcsv);
+  if (parts.find('a') != std::string::npos) {
+    std::printf("\n### (a) Transmittance (%d chords, %d estimates per row)\n\n%s", kChords,
+                2 * kSamples, kHeader);
+    std::ofstream tcsv(out / "freepath_transmittance.csv");
+    tcsv << columns;
+    for (const Medium& m : media) transmittance(m, tcsv);
+  }
+  if (parts.find('b') != std::string::npos) {
+    std::printf("\n### (b) Distance sampling (escape indicator against exp(−τ))\n\n%s", kHeader);
+    std::ofstream dcsv(out / "freepath_distance.csv");
+    dcsv << columns;
+    for (const Medium& m : media) distances(m, dcsv);
+  }
+  if (parts.find('c') == std::string::npos) {
+    std::filesystem::remove_all(files);
+    return 0;
+  }
 
   std::printf(
-      "\n### (c) Multiple-scattering image (64×48, 16 paths per pixel, 4 seeds)\n\n"
+      "\n### (c) Multiple-scattering image (%d×%d, %d paths per pixel, 4 seeds)\n\n"
       "| medium | sampler, camera / shadow transmittance | pixel variance | of T | volume pass ms "
       "| "
       "look-ups + DDA / pixel | efficiency ÷ woodcock, ratio / ratio (time) | (work) |\n"
-      "|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|\n",
+      size.width, size.height, size.paths);
   std::ofstream icsv(out / "freepath_image.csv");
   icsv << "medium,sampler,variance,variance_t,ms,work_per_pixel,efficiency_time,efficiency_work\n";
   struct Case {
     const char *sampler, *camera, *shadow;
+    int every;  // volume.transmittance_every (0: the estimator's default)
   };
   for (const Medium& m : media) {
     ImageRow base;
     for (const Case& c :
-         {Case{"woodcock", "ratio", "ratio"}, Case{"majorant-grid", "ratio", "ratio"},
-          Case{"majorant-grid", "unbiased-raymarch", "ratio"},
-          Case{"majorant-grid", "unbiased-raymarch", "unbiased-raymarch"},
-          Case{"majorant-grid", "residual", "residual"}}) {
-      const ImageRow r = image(m, c.sampler, c.camera, c.shadow);
+         {Case{"woodcock", "ratio", "ratio", 0}, Case{"woodcock", "ratio", "ratio", 16},
+          Case{"majorant-grid", "ratio", "ratio", 0},
+          Case{"majorant-grid", "unbiased-raymarch", "ratio", 0},
+          Case{"majorant-grid", "unbiased-raymarch", "ratio", 1},
+          Case{"majorant-grid", "unbiased-raymarch", "unbiased-raymarch", 0},
+          Case{"majorant-grid", "residual", "residual", 0}}) {
+      ImageRow r = image(m, c.sampler, c.camera, c.shadow, c.every, size);
+      VolumeSettings named;
+      named.transmittance = kTransmittanceEstimators.parse(c.camera);
+      named.transmittanceEvery = c.every;
+      r.sampler += ", camera T every " + std::to_string(named.cameraTransmittanceEvery());
       if (base.ms == 0.0) base = r;
       const double et = 1.0 / (r.variance * r.ms), ew = 1.0 / (r.variance * r.work);
       std::printf("| %s | %s | %.3g | %.3g | %.1f | %.0f | %.2f× | %.2f× |\n", m.name.c_str(),

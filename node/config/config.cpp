@@ -242,6 +242,9 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   v.transmittance = r.choice("volume.transmittance", v.transmittance, kTransmittanceEstimators);
   v.shadowTransmittance =
       r.choice("volume.shadow_transmittance", v.shadowTransmittance, kTransmittanceEstimators);
+  v.transmittanceEvery =
+      static_cast<int>(r.integer("volume.transmittance_every", v.transmittanceEvery,
+                                 VolumeSettings::kTransmittanceEveryRange));
   v.controlCellVoxels = static_cast<int>(
       r.integer("volume.control_cell", v.controlCellVoxels, VolumeSettings::kCellVoxelsRange));
   v.residualRate = static_cast<float>(

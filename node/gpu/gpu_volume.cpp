@@ -70,7 +70,9 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
   b.albedo = glm::vec4(settings.albedo, settings.g);
   b.emission = glm::vec4(settings.emission, settings.step > 0.0f ? settings.step : v.voxelSize);
   b.cells = glm::ivec4(grid.cells, data.brickMode ? 1 + data.brick : 0);
+  brickMode_ = data.brickMode;
   b.counts = glm::ivec4(settings.bounces, settings.seed, 0, 1);
+  b.samples = glm::ivec4(settings.samples, settings.cameraTransmittanceEvery(), 0, 0);
   b.lightMap = lightMapMatrix(data.whole, sunDirection, mapToWorld_, lightDepth_);
   if (controlGrid()) {
     // One control grid for both estimators: unbiased raymarching's where either uses it (plain
@@ -133,7 +135,8 @@ gl::Defines GpuVolume::defines() const {
           {"MAJORANT_RUNS", runs_ ? "1" : "0"},
           {"CAMERA_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.transmittance))},
           {"SHADOW_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.shadowTransmittance))},
-          {"CONTROL_RUNS", controlRuns_ ? "1" : "0"}};
+          {"CONTROL_RUNS", controlRuns_ ? "1" : "0"},
+          {"BRICK_MODE", brickMode_ ? "1" : "0"}};
 }
 
 void GpuVolume::bind() const {

@@ -63,6 +63,7 @@ class GpuVolume {
   int cellVoxels_ = 1;
   bool runs_ = false;
   bool controlRuns_ = false;  // the control grid's walk (CONTROL_RUNS)
+  bool brickMode_ = false;    // a brick of brick mode (BRICK_MODE)
   gl::Buffer params_, counters_;
   gl::Texture density_, majorant_, control_;
 };

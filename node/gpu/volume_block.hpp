@@ -21,8 +21,9 @@ struct alignas(16) VolumeBlock {
   glm::ivec4 controlCells{0};    // xyz: control cells (residual ratio tracking)
   glm::vec4 control{0.0f};       // x: control cell edge (texels), y: residual rate k
   glm::mat4 lightMap{1.0f};      // world → light-map texture coordinates [0, 1]³
+  glm::ivec4 samples{0};         // x: samples a pixel takes in all, y: camera T at one in y
 };
-static_assert(sizeof(VolumeBlock) == 10 * 16 + 64, "std140 layout of VolumeParams");
+static_assert(sizeof(VolumeBlock) == 11 * 16 + 64, "std140 layout of VolumeParams");
 inline constexpr unsigned kVolumeParamsBinding = 4;
 
 }  // namespace cl

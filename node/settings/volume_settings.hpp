@@ -88,6 +88,16 @@ struct VolumeSettings {
   // volume.transmittance (camera rays), volume.shadow_transmittance (next-event estimation)
   TransmittanceEstimator transmittance = TransmittanceEstimator::kUnbiasedRaymarch;
   TransmittanceEstimator shadowTransmittance = TransmittanceEstimator::kRatio;
+  // Tile mode and brick mode's single scattering: the camera ray's transmittance estimated at
+  // one sample in every `transmittanceEvery` of a pixel, weighted by the samples it stands for
+  // (volume.transmittance_every); 0: 16 for unbiased-raymarch, whose variance is orders below a
+  // path's, 1 (every sample) for the Poisson estimators.
+  int transmittanceEvery = 0;
+  static constexpr Range kTransmittanceEveryRange{0, 65536};
+  [[nodiscard]] int cameraTransmittanceEvery() const {
+    if (transmittanceEvery > 0) return transmittanceEvery;
+    return transmittance == TransmittanceEstimator::kUnbiasedRaymarch ? 16 : 1;
+  }
   int controlCellVoxels = 0;  // control cell edge in voxels (volume.control_cell); 0: cost model
   float residualRate = 0.0f;  // residual samples per unit bound (volume.residual_rate); 0: model
   static constexpr Range kResidualRateRange{0, 256};

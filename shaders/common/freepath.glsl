@@ -29,28 +29,29 @@ struct Dda {
   ivec3 stepDir;
   vec3 tMax;    // ray parameter where the ray leaves the cell across each axis
   vec3 tDelta;  // parameter across one cell along each axis
+  vec3 invQd;   // 1 / the ray's direction in texels (0 along an axis it does not move on)
   ivec3 cells;  // the grid's cells along each axis
   float size;   // its cell edge (texels)
 };
 
+// The DDA's cell at t and where the ray leaves it across each axis.
+void ddaPlace(inout Dda g, vec3 o, vec3 d, float t) {
+  vec3 q = toTexel(o + t * d);
+  g.cell = clamp(ivec3(floor(q / g.size)), ivec3(0), g.cells - 1);
+  vec3 boundary = (vec3(g.cell) + vec3(greaterThan(g.stepDir, ivec3(0)))) * g.size;
+  g.tMax = mix(t + (boundary - q) * g.invQd, vec3(kNoCollision), equal(g.stepDir, ivec3(0)));
+}
+
 Dda ddaStart(vec3 o, vec3 d, float t, float s, ivec3 cells) {
   vec3 qd = d * vol.worldToTexel.w;
-  vec3 q = toTexel(o + t * d);
+  bvec3 still = lessThan(abs(qd), vec3(1e-12));
   Dda g;
   g.cells = cells;
   g.size = s;
-  g.cell = clamp(ivec3(floor(q / s)), ivec3(0), cells - 1);
-  g.stepDir = ivec3(sign(qd));
-  for (int k = 0; k < 3; ++k) {
-    if (abs(qd[k]) < 1e-12) {
-      g.tMax[k] = kNoCollision;
-      g.tDelta[k] = kNoCollision;
-    } else {
-      float boundary = (float(g.cell[k]) + (qd[k] > 0.0 ? 1.0 : 0.0)) * s;
-      g.tMax[k] = t + (boundary - q[k]) / qd[k];
-      g.tDelta[k] = s / abs(qd[k]);
-    }
-  }
+  g.stepDir = mix(ivec3(sign(qd)), ivec3(0), still);
+  g.invQd = mix(1.0 / qd, vec3(0.0), still);
+  g.tDelta = mix(s * abs(g.invQd), vec3(kNoCollision), still);
+  ddaPlace(g, o, d, t);
   return g;
 }
 
@@ -89,7 +90,7 @@ Span spanOf(Dda g, float t, float m, float lo, float reach) {
 bool ddaNext(inout Dda g, Span span, vec3 o, vec3 d, float t) {
   if (!span.jumps) return ddaAdvance(g);
   ++nDda;
-  g = ddaStart(o, d, t, g.size, g.cells);
+  ddaPlace(g, o, d, t);
   return true;  // t < t1 lies inside the traced box, so inside the grid
 }
 #endif

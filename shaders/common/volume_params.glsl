@@ -16,6 +16,9 @@
 #ifndef CONTROL_RUNS
 #define CONTROL_RUNS 0
 #endif
+#ifndef BRICK_MODE
+#define BRICK_MODE 0  // 1: the volume is a brick of brick mode (vol.cells.w > 0)
+#endif
 
 layout(std140, binding = 4) uniform VolumeParams {
   vec4 worldToTexel;  // xyz: texel coordinate of the world origin, w: 1 / voxel size
@@ -29,6 +32,7 @@ layout(std140, binding = 4) uniform VolumeParams {
   ivec4 controlCells; // xyz: control cells (residual ratio tracking)
   vec4 control;       // x: control cell edge (texels), y: residual rate k
   mat4 lightMap;      // world → light-map texture coordinates [0, 1]³
+  ivec4 samples;      // x: samples a pixel takes in all, y: camera T at one sample in y
 }
 vol;
 

@@ -56,13 +56,15 @@ float sunTransmittance(vec3 x, inout Rng rng) {
   vec3 s = frame.sunDirection.xyz;
   vec2 seg = clipToBox(x, s, 0.0, kNoCollision);
   float T = shadowTransmittance(x, s, seg.x, seg.y, rng);
-  if (vol.cells.w > 0) {
+#if BRICK_MODE
+  {
     // The bricks between x and the sun: all bricks' optical depth up to x's depth along the
     // light, less this brick's own share (which ratio tracking has just covered exactly).
     vec3 uvw = (vol.lightMap * vec4(x, 1.0)).xyz;
     if (all(greaterThanEqual(uvw.xy, vec2(0.0))) && all(lessThanEqual(uvw.xy, vec2(1.0))))
       T *= exp(-max(texture(lightTotal, uvw).r - texture(lightOwn, uvw).r, 0.0));
   }
+#endif
   return T > 0.0 ? T * surfaceShadow(x) : 0.0;
 }
 
@@ -93,7 +95,9 @@ bool bounce(inout Path p, inout Rng rng) {
   float phase = henyeyGreenstein(dot(p.d, frame.sunDirection.xyz), vol.albedo.w);
   p.L += p.throughput * frame.sunIrradiance.rgb * phase * sunTransmittance(x, rng);
   ++p.bounces;
-  if (vol.cells.w > 0) return false;
+#if BRICK_MODE
+  return false;
+#endif
   if (p.bounces >= 3) {
     float q = max(max(p.throughput.r, p.throughput.g), p.throughput.b);
     if (next(rng) >= q) return false;
@@ -121,13 +125,19 @@ void main() {
   int batch = vol.counts.w;
   if (seg.y > seg.x) {
     // Streams per pixel, sample and brick: the bricks' estimates of one pixel are independent,
-    // so the expectation of their over-composite is the composite of their expectations. Each
-    // sample's stream gives first its camera transmittance, then its path.
+    // so the expectation of their over-composite is the composite of their expectations. A
+    // sample's stream gives first its camera transmittance, if it takes one, then its path. The
+    // camera ray is the same at every sample of the pixel: samples i·e (e = vol.samples.y) take
+    // its transmittance for the e samples from there (fewer at the end), an unbiased estimate of
+    // their sum whatever the batches.
     Rng rng[kMaxBatch];
+    int every = vol.samples.y;
     for (int k = 0; k < batch; ++k) {
-      uint sampleKey = uint(vol.counts.z + k) | (uint(vol.cells.w) << 20);
+      int s = vol.counts.z + k;
+      uint sampleKey = uint(s) | (uint(vol.cells.w) << 20);
       rng[k] = makeRng(uvec4(pixel, sampleKey, vol.counts.y));
-      acc.a += transmittance(eye, dir, seg.x, seg.y, rng[k]);
+      if (s % every == 0)
+        acc.a += float(min(every, vol.samples.x - s)) * transmittance(eye, dir, seg.x, seg.y, rng[k]);
     }
     // The batch's paths one after another in one loop of bounces: a path that ends hands its
     // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for

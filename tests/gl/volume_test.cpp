@@ -383,6 +383,28 @@ TEST(VolumeImage, EveryTransmittanceEstimatorGivesTheSameImage) {
   }
 }
 
+TEST(VolumeImage, CameraTransmittanceAtOneSampleInEveryGivesTheSameImage) {
+  // 10 samples, the camera's transmittance at samples 0, 4 and 8 standing for 4, 4 and 2 of them
+  // (batches of any size): the same image as every sample's own estimate, each estimator.
+  const Config base =
+      parseConfig(kCloudScene, "cloud.toml",
+                  {"volume.sampler=\"woodcock\"", "volume.samples=10",
+                   "volume.transmittance=\"ratio\"", "volume.transmittance_every=1"});
+  const RegionResult a = testing::renderConfigResult(base);
+  int seed = 7;
+  for (const char* camera : {"ratio", "unbiased-raymarch"}) {
+    const Config c =
+        parseConfig(kCloudScene, "cloud.toml",
+                    {"volume.sampler=\"majorant-grid\"", "volume.samples=10",
+                     std::string("volume.transmittance=\"") + camera + "\"",
+                     "volume.transmittance_every=4", "volume.seed=" + std::to_string(seed++)});
+    const RegionResult b = testing::renderConfigResult(c);
+    const std::string what = std::string("every sample − one in 4, ") + camera;
+    for (const char* channel : {"volume.T", "R"})
+      expectSameImage(a.image, b.image, channel, what.c_str());
+  }
+}
+
 TEST(VolumeImage, WhiteFurnaceConservesEnergy) {
   // Albedo 1, no sun, a sky of radiance 1 all round and the same behind: every camera ray sees 1,
   // scattered or not, with any number of bounces.

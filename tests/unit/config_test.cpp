@@ -301,6 +301,18 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
             std::string::npos);
   EXPECT_NE(errorOf("[volume]\ntype = \"box\"\nresidual_rate = -1\n").find("volume.residual_rate"),
             std::string::npos);
+  // The camera's transmittance at one sample in every n: 16 for unbiased raymarching by default,
+  // every sample for the Poisson estimators, a given n for any.
+  EXPECT_EQ(c.volume.cameraTransmittanceEvery(), 16);
+  EXPECT_EQ(t.volume.cameraTransmittanceEvery(), 1);
+  EXPECT_EQ(parseConfig("[volume]\ntype = \"box\"\ntransmittance = \"ratio\"\n"
+                        "transmittance_every = 4\n",
+                        "v.toml")
+                .volume.cameraTransmittanceEvery(),
+            4);
+  EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ntransmittance_every = -2\n")
+                .find("volume.transmittance_every"),
+            std::string::npos);
   const Config f =
       parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n", "/data/scenes/v.toml");
   EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config
