@@ -15,10 +15,12 @@
 // Four media: a smooth fBm cloud (squared), dense hard blobs in a thin haze, smooth Gaussian blobs
 // (max/mean ≥ 100) and a thin shell with sharp edges read from an OpenVDB file.
 //   build/bench/freepath [OUT folder] [--parts abc] [--medium NAME] [--image WxH] [--paths N]
-//                        [--set KEY=VALUE]...
+//                        [--repeat N] [--cases DIGITS] [--set KEY=VALUE]...
 //     writes OUT/freepath_{transmittance,distance,image}.csv for the parts run (all three by
 //     default) and prints Markdown tables; --medium: one medium only (cloud, blobs, gaussians,
-//     "shell (VDB)"); the image 64×48 at 16 paths a pixel unless told, --set changing its config
+//     "shell (VDB)"); the image 64×48 at 16 paths a pixel unless told, each case's time the
+//     median of --repeat renders (3), --cases the image's cases by index (all seven; the first
+//     is the base of the ratios), --set changing its config
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -456,7 +458,8 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
 int main(int argc, char** argv) {
   mpi::Environment environment(argc, argv);
   std::filesystem::path out = "bench/results";
-  std::string parts = "abc", only;
+  std::string parts = "abc", only, cases = "0123456";
+  int repeat = 3;
   ImageSize size;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -469,6 +472,10 @@ int main(int argc, char** argv) {
       size.paths = std::atoi(argv[++i]);
     } else if (a == "--set" && i + 1 < argc) {
       size.overrides.emplace_back(argv[++i]);
+    } else if (a == "--cases" && i + 1 < argc) {
+      cases = argv[++i];
+    } else if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
     } else if (a == "--medium" && i + 1 < argc) {
       only = argv[++i];
     } else if (!a.empty() && a[0] != '-') {
@@ -476,15 +483,18 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: freepath [OUT] [--parts abc] [--medium NAME] [--image WxH] "
-                   "[--paths N] [--set KEY=VALUE]...\n"
+                   "[--paths N] [--repeat N] [--cases 0123456] [--set KEY=VALUE]...\n"
                    "freepath: unknown or incomplete option '%s'\n",
                    a.c_str());
       return 2;
     }
   }
-  if (size.width < 1 || size.height < 1 || size.paths < 1 ||
+  if (size.width < 1 || size.height < 1 || size.paths < 1 || repeat < 1 || cases.empty() ||
+      cases.find_first_not_of("0123456") != std::string::npos ||
       parts.find_first_not_of("abc") != std::string::npos) {
-    std::fprintf(stderr, "freepath: --image needs W×H ≥ 1, --paths ≥ 1, --parts of a, b, c\n");
+    std::fprintf(stderr,
+                 "freepath: --image needs W×H ≥ 1, --paths and --repeat ≥ 1, --parts of a, b, c, "
+                 "--cases of 0–6\n");
     return 2;
   }
   std::filesystem::create_directories(out);
@@ -539,33 +549,54 @@ int main(int argc, char** argv) {
   }
 
   std::printf(
-      "\n### (c) Multiple-scattering image (%d×%d, %d paths per pixel, 4 seeds)\n\n"
+      "\n### (c) Multiple-scattering image (%d×%d, %d paths per pixel, 4 seeds, the median "
+      "time of %d renders)\n\n"
       "| medium | sampler, camera / shadow transmittance | pixel variance | of T | volume pass ms "
       "| "
       "look-ups + DDA / pixel | efficiency ÷ woodcock, ratio / ratio (time) | (work) |\n"
       "|---|---|---|---|---|---|---|---|\n",
-      size.width, size.height, size.paths);
+      size.width, size.height, size.paths, repeat);
   std::ofstream icsv(out / "freepath_image.csv");
   icsv << "medium,sampler,variance,variance_t,ms,work_per_pixel,efficiency_time,efficiency_work\n";
   struct Case {
     const char *sampler, *camera, *shadow;
     int every;  // volume.transmittance_every (0: the estimator's default)
   };
+  std::vector<Case> all = {{"woodcock", "ratio", "ratio", 0},
+                           {"woodcock", "ratio", "ratio", 16},
+                           {"majorant-grid", "ratio", "ratio", 0},
+                           {"majorant-grid", "unbiased-raymarch", "ratio", 0},
+                           {"majorant-grid", "unbiased-raymarch", "ratio", 1},
+                           {"majorant-grid", "unbiased-raymarch", "unbiased-raymarch", 0},
+                           {"majorant-grid", "residual", "residual", 0}};
+  std::vector<Case> chosen;  // --cases: indices into `all`, the first the base of the ratios
+  for (char c : cases)
+    if (c >= '0' && c < '0' + static_cast<int>(all.size())) chosen.push_back(all[c - '0']);
   for (const Medium& m : media) {
-    ImageRow base;
-    for (const Case& c :
-         {Case{"woodcock", "ratio", "ratio", 0}, Case{"woodcock", "ratio", "ratio", 16},
-          Case{"majorant-grid", "ratio", "ratio", 0},
-          Case{"majorant-grid", "unbiased-raymarch", "ratio", 0},
-          Case{"majorant-grid", "unbiased-raymarch", "ratio", 1},
-          Case{"majorant-grid", "unbiased-raymarch", "unbiased-raymarch", 0},
-          Case{"majorant-grid", "residual", "residual", 0}}) {
-      ImageRow r = image(m, c.sampler, c.camera, c.shadow, c.every, size);
-      VolumeSettings named;
-      named.transmittance = kTransmittanceEstimators.parse(c.camera);
-      named.transmittanceEvery = c.every;
-      r.sampler += ", camera T every " + std::to_string(named.cameraTransmittanceEvery());
-      if (base.ms == 0.0) base = r;
+    // Every case rendered `repeat` times, the cases taken in turn each time (the VM's speed
+    // drifts over minutes): each case's time is the median of its renders (its images are the
+    // same every time: the seeds are fixed).
+    std::vector<ImageRow> rows;
+    std::vector<std::vector<double>> times(chosen.size());
+    for (int rep = 0; rep < repeat; ++rep)
+      for (std::size_t i = 0; i < chosen.size(); ++i) {
+        const Case& c = chosen[i];
+        ImageRow r = image(m, c.sampler, c.camera, c.shadow, c.every, size);
+        times[i].push_back(r.ms);
+        if (rep > 0) continue;
+        VolumeSettings named;
+        named.transmittance = kTransmittanceEstimators.parse(c.camera);
+        named.transmittanceEvery = c.every;
+        r.sampler += ", camera T every " + std::to_string(named.cameraTransmittanceEvery());
+        rows.push_back(r);
+      }
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+      std::sort(times[i].begin(), times[i].end());
+      const std::size_t n = times[i].size();
+      rows[i].ms = n % 2 ? times[i][n / 2] : 0.5 * (times[i][n / 2 - 1] + times[i][n / 2]);
+    }
+    const ImageRow& base = rows[0];
+    for (const ImageRow& r : rows) {
       const double et = 1.0 / (r.variance * r.ms), ew = 1.0 / (r.variance * r.work);
       std::printf("| %s | %s | %.3g | %.3g | %.1f | %.0f | %.2f× | %.2f× |\n", m.name.c_str(),
                   r.sampler.c_str(), r.variance, r.varianceT, r.ms, r.work,
