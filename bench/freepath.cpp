@@ -4,6 +4,7 @@
 //  (a) transmittance along chords through the medium (the camera's T and next-event estimation
 //      use it on every path): ratio tracking against the global majorant (Woodcock) and against
 //      the majorant grid, residual ratio tracking on control grids of every cell size and rate,
+//      unbiased raymarching, the track-length estimator on both samplers,
 //      and the jittered one-voxel raymarch (biased), each estimate against exp(−τ) of the stored
 //      field integrated on the CPU;
 //  (b) distance sampling: delta tracking against the global majorant and the majorant grid at
@@ -19,7 +20,7 @@
 //     writes OUT/freepath_{transmittance,distance,image}.csv for the parts run (all three by
 //     default) and prints Markdown tables; --medium: one medium only (cloud, blobs, gaussians,
 //     "shell (VDB)"); the image 64×48 at 16 paths a pixel unless told, each case's time the
-//     median of --repeat renders (3), --cases the image's cases by index (all seven; the first
+//     median of --repeat renders (3), --cases the image's cases by index (all eight; the first
 //     is the base of the ratios), --set changing its config
 #include <algorithm>
 #include <cmath>
@@ -335,6 +336,17 @@ void transmittance(const Medium& base, std::ofstream& csv) {
                    }),
                woodcock, csv, "transmittance");
     }
+  for (FreePathSampler sampler : {FreePathSampler::kWoodcock, FreePathSampler::kMajorantGrid})
+    printRow(base.name,
+             run(kFreePathSamplers.name(sampler) + ", track-length",
+                 sampler == FreePathSampler::kWoodcock
+                     ? "—"
+                     : std::to_string(grid.cellVoxels) + (grid.runs ? " runs" : ""),
+                 [&](VolumeSettings& s) {
+                   s.sampler = sampler;
+                   s.transmittance = TransmittanceEstimator::kTrackLength;
+                 }),
+             woodcock, csv, "transmittance");
   printRow(base.name,
            run("raymarch (1 voxel, jittered)", "—",
                [](VolumeSettings& s) { s.sampler = FreePathSampler::kRaymarch; }),
@@ -458,7 +470,7 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
 int main(int argc, char** argv) {
   mpi::Environment environment(argc, argv);
   std::filesystem::path out = "bench/results";
-  std::string parts = "abc", only, cases = "0123456";
+  std::string parts = "abc", only, cases = "01234567";
   int repeat = 3;
   ImageSize size;
   for (int i = 1; i < argc; ++i) {
@@ -483,18 +495,18 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: freepath [OUT] [--parts abc] [--medium NAME] [--image WxH] "
-                   "[--paths N] [--repeat N] [--cases 0123456] [--set KEY=VALUE]...\n"
+                   "[--paths N] [--repeat N] [--cases 01234567] [--set KEY=VALUE]...\n"
                    "freepath: unknown or incomplete option '%s'\n",
                    a.c_str());
       return 2;
     }
   }
   if (size.width < 1 || size.height < 1 || size.paths < 1 || repeat < 1 || cases.empty() ||
-      cases.find_first_not_of("0123456") != std::string::npos ||
+      cases.find_first_not_of("01234567") != std::string::npos ||
       parts.find_first_not_of("abc") != std::string::npos) {
     std::fprintf(stderr,
                  "freepath: --image needs W×H ≥ 1, --paths and --repeat ≥ 1, --parts of a, b, c, "
-                 "--cases of 0–6\n");
+                 "--cases of 0–7\n");
     return 2;
   }
   std::filesystem::create_directories(out);
@@ -568,7 +580,8 @@ int main(int argc, char** argv) {
                            {"majorant-grid", "unbiased-raymarch", "ratio", 0},
                            {"majorant-grid", "unbiased-raymarch", "ratio", 1},
                            {"majorant-grid", "unbiased-raymarch", "unbiased-raymarch", 0},
-                           {"majorant-grid", "residual", "residual", 0}};
+                           {"majorant-grid", "residual", "residual", 0},
+                           {"majorant-grid", "unbiased-raymarch", "track-length", 0}};
   std::vector<Case> chosen;  // --cases: indices into `all`, the first the base of the ratios
   for (char c : cases)
     if (c >= '0' && c < '0' + static_cast<int>(all.size())) chosen.push_back(all[c - '0']);

@@ -126,8 +126,8 @@ GpuVolume::GpuVolume(const VolumeSettings& settings, const VolumeData& data,
 
 bool GpuVolume::controlGrid() const {
   return settings_.sampler != FreePathSampler::kRaymarch &&
-         (settings_.transmittance != TransmittanceEstimator::kRatio ||
-          settings_.shadowTransmittance != TransmittanceEstimator::kRatio);
+         (usesControlGrid(settings_.transmittance) ||
+          usesControlGrid(settings_.shadowTransmittance));
 }
 
 gl::Defines GpuVolume::defines() const {

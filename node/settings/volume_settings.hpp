@@ -17,9 +17,19 @@ enum class FreePathSampler { kRaymarch = 1, kWoodcock = 2, kMajorantGrid = 3 };
 enum class MajorantRunMode { kAuto, kOn, kOff };
 // The transmittance estimator of the woodcock and majorant-grid samplers (raymarch sums its
 // quadrature): ratio tracking against the sampler's majorant(s), residual ratio tracking against
-// a control grid (node/scene/control_grid.hpp), or unbiased raymarching on the control grid
-// (shaders/common/freepath.glsl).
-enum class TransmittanceEstimator { kRatio = 1, kResidual = 2, kUnbiasedRaymarch = 3 };
+// a control grid (node/scene/control_grid.hpp), unbiased raymarching on the control grid
+// (shaders/common/freepath.glsl), or the track-length estimator (1 if a free path sampled by
+// the sampler leaves the segment, else 0).
+enum class TransmittanceEstimator {
+  kRatio = 1,
+  kResidual = 2,
+  kUnbiasedRaymarch = 3,
+  kTrackLength = 4
+};
+// Whether the estimator reads the control grid.
+[[nodiscard]] constexpr bool usesControlGrid(TransmittanceEstimator e) {
+  return e == TransmittanceEstimator::kResidual || e == TransmittanceEstimator::kUnbiasedRaymarch;
+}
 
 inline constexpr EnumTable<VolumeSource, 6> kVolumeSources{"volume type",
                                                            {{{VolumeSource::kNone, "none"},
@@ -39,11 +49,12 @@ inline constexpr EnumTable<MajorantRunMode, 3> kMajorantRunModes{
       {MajorantRunMode::kOn, "on"},
       {MajorantRunMode::kOff, "off"}}}};
 
-inline constexpr EnumTable<TransmittanceEstimator, 3> kTransmittanceEstimators{
+inline constexpr EnumTable<TransmittanceEstimator, 4> kTransmittanceEstimators{
     "transmittance estimator",
     {{{TransmittanceEstimator::kRatio, "ratio"},
       {TransmittanceEstimator::kResidual, "residual"},
-      {TransmittanceEstimator::kUnbiasedRaymarch, "unbiased-raymarch"}}}};
+      {TransmittanceEstimator::kUnbiasedRaymarch, "unbiased-raymarch"},
+      {TransmittanceEstimator::kTrackLength, "track-length"}}}};
 
 // What brick mode computes of the medium (docs/exactness.md): multiple scattering with paths and
 // shadow rays forwarded between the ranks' bricks (node/frame/forward_rounds.hpp), or each brick's
@@ -91,7 +102,7 @@ struct VolumeSettings {
   // Tile mode and brick mode's single scattering: the camera ray's transmittance estimated at
   // one sample in every `transmittanceEvery` of a pixel, weighted by the samples it stands for
   // (volume.transmittance_every); 0: 16 for unbiased-raymarch, whose variance is orders below a
-  // path's, 1 (every sample) for the Poisson estimators.
+  // path's, 1 (every sample) for the Poisson and track-length estimators.
   int transmittanceEvery = 0;
   static constexpr Range kTransmittanceEveryRange{0, 65536};
   [[nodiscard]] int cameraTransmittanceEvery() const {

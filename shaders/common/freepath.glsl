@@ -20,7 +20,8 @@
 // of σ (step vol.emission.w), looked up only in control cells where σ is not constant — an
 // unbiased estimate of τ — and exp(−τ) by the power series about a pivot X₀:
 // exp(−X₀)·Σ_k Π_{j≤k} (X₀ − X_j)/j over independent estimates X_j, the first term always taken
-// and later ones by Russian roulette. The raymarch sampler sums its quadrature for both.
+// and later ones by Russian roulette; 4 the track-length estimator: 1 if a free path sampled by
+// delta tracking leaves the segment, else 0. The raymarch sampler sums its quadrature for both.
 const float kNoCollision = 1e30;
 
 #if VOLUME_SAMPLER == 3 || CONTROL_GRID
@@ -116,8 +117,7 @@ Span controlSpan(Dda g, float t) {
 #endif
 
 // Distance t ∈ (t0, t1) of the first real collision along o + t·d, or kNoCollision.
-float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
-  ++nPaths;
+float deltaTrack(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   if (t1 <= t0) return kNoCollision;
 #if VOLUME_SAMPLER == 1
   float h = vol.emission.w, jitter = next(rng);
@@ -125,10 +125,7 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   for (float t = t0; t < t1; t += h) {
     float len = min(h, t1 - t);
     float sigma = extinctionAt(o + (t + jitter * len) * d);
-    if (tau + sigma * len >= target) {
-      ++nReal;
-      return t + (target - tau) / sigma;
-    }
+    if (tau + sigma * len >= target) return t + (target - tau) / sigma;
     tau += sigma * len;
   }
   return kNoCollision;
@@ -140,10 +137,7 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     t -= log(1.0 - next(rng)) / mbar;
     if (t >= t1) return kNoCollision;
     ++nTentative;
-    if (next(rng) * mbar < extinctionAt(o + t * d)) {
-      ++nReal;
-      return t;
-    }
+    if (next(rng) * mbar < extinctionAt(o + t * d)) return t;
   }
 #else
   Dda g = majorantDda(o, d, t0);
@@ -166,13 +160,18 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     t += tau / span.m;
     ++nTentative;
     float u = next(rng) * span.m;
-    if (u < span.lo || u < extinctionAt(o + t * d)) {
-      ++nReal;
-      return t;
-    }
+    if (u < span.lo || u < extinctionAt(o + t * d)) return t;
     tau = -log(1.0 - next(rng));
   }
 #endif
+}
+
+// A path's free path (counted: paths, real collisions).
+float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  ++nPaths;
+  float t = deltaTrack(o, d, t0, t1, rng);
+  if (t < kNoCollision) ++nReal;
+  return t;
 }
 
 // Russian roulette on a ratio-tracking estimate once it is small: unbiased, bounded work.
@@ -319,11 +318,21 @@ float transmittanceUnbiased(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
 }
 #endif
 
+#if VOLUME_SAMPLER != 1 && (CAMERA_TRANSMITTANCE == 4 || SHADOW_TRANSMITTANCE == 4)
+// The track-length estimator: whether a free path sampled by the sampler (delta tracking, with
+// decomposition on the grid) leaves the segment — E = P(no collision) = exp(−τ), stopping at the
+// first real collision.
+float transmittanceTrackLength(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
+  return deltaTrack(o, d, t0, t1, rng) >= kNoCollision ? 1.0 : 0.0;
+}
+#endif
+
 // The estimator of each kind of ray: TransmittanceEstimator's value n names transmittanceBy<n>;
 // the raymarch sampler sums its quadrature for both.
 #define transmittanceBy1 transmittanceRatio
 #define transmittanceBy2 transmittanceResidual
 #define transmittanceBy3 transmittanceUnbiased
+#define transmittanceBy4 transmittanceTrackLength
 #define ESTIMATOR_NAMED(n) transmittanceBy##n
 #define ESTIMATOR(n) ESTIMATOR_NAMED(n)
 #if VOLUME_SAMPLER == 1

@@ -12,7 +12,9 @@
 #define SHADOW_TRANSMITTANCE 1
 #endif
 // A control grid is bound where an estimator on it is on (and the sampler is not the raymarch).
-#define CONTROL_GRID (VOLUME_SAMPLER != 1 && (CAMERA_TRANSMITTANCE >= 2 || SHADOW_TRANSMITTANCE >= 2))
+#define CONTROL_GRID                                                                     \
+  (VOLUME_SAMPLER != 1 && (CAMERA_TRANSMITTANCE == 2 || CAMERA_TRANSMITTANCE == 3 ||     \
+                           SHADOW_TRANSMITTANCE == 2 || SHADOW_TRANSMITTANCE == 3))
 #ifndef CONTROL_RUNS
 #define CONTROL_RUNS 0
 #endif

@@ -28,7 +28,7 @@ struct Medium {
 // The unbiased estimators of transmittance: ratio tracking against each sampler's majorants,
 // residual ratio tracking on a control grid of `cell`-voxel cells, plain or with runs (the rate
 // and, where the cell is 0, the cell from the cost model), and unbiased raymarching on a control
-// grid.
+// grid, and the track-length estimator.
 struct Estimator {
   FreePathSampler sampler;
   TransmittanceEstimator transmittance;
@@ -38,7 +38,7 @@ struct Estimator {
   [[nodiscard]] std::string name() const {
     std::string n =
         kFreePathSamplers.name(sampler) + ", " + kTransmittanceEstimators.name(transmittance);
-    if (transmittance != TransmittanceEstimator::kRatio)
+    if (usesControlGrid(transmittance))
       n += " (control cell " + std::to_string(controlCell) +
            (runs == MajorantRunMode::kOn ? ", runs)" : ")");
     return n;
@@ -53,7 +53,9 @@ const std::vector<Estimator> kEstimators = {
     {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kResidual, 0, MajorantRunMode::kAuto},
     {FreePathSampler::kWoodcock, TransmittanceEstimator::kUnbiasedRaymarch, 1},
     {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kUnbiasedRaymarch, 4},
-    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kUnbiasedRaymarch, 0}};
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kUnbiasedRaymarch, 0},
+    {FreePathSampler::kWoodcock, TransmittanceEstimator::kTrackLength},
+    {FreePathSampler::kMajorantGrid, TransmittanceEstimator::kTrackLength}};
 
 // A procedural medium over [0, 2]³ (voxel 1/8: the box's faces on voxel centres, so the density
 // is exactly the closed form's inside it).
@@ -367,10 +369,11 @@ TEST(VolumeImage, EveryTransmittanceEstimatorGivesTheSameImage) {
                                    "volume.shadow_transmittance=\"ratio\""});
   const RegionResult a = testing::renderConfigResult(base);
   int seed = 3;
-  for (const auto& [camera, shadow] : std::vector<std::pair<std::string, std::string>>{
-           {"unbiased-raymarch", "ratio"},
-           {"residual", "residual"},
-           {"unbiased-raymarch", "unbiased-raymarch"}}) {
+  for (const auto& [camera, shadow] :
+       std::vector<std::pair<std::string, std::string>>{{"unbiased-raymarch", "ratio"},
+                                                        {"residual", "residual"},
+                                                        {"unbiased-raymarch", "unbiased-raymarch"},
+                                                        {"unbiased-raymarch", "track-length"}}) {
     const Config c =
         parseConfig(kCloudScene, "cloud.toml",
                     {"volume.sampler=\"majorant-grid\"", "volume.transmittance=\"" + camera + "\"",
