@@ -80,6 +80,10 @@ void VolumePass::renderBlocks(const VolumeInputs& in, const decomp::BlockInterle
   });
 }
 
+// The most samples a dispatch traces: shaders/volume/volume.comp keeps a random stream for each
+// (its kMaxBatch).
+constexpr int kMaxBatch = 64;
+
 void VolumePass::trace(const VolumeInputs& in, int width, int height,
                        const VolumeProgress& progress, const std::function<void()>& dispatch) {
   if (width != accumWidth_ || height != accumHeight_) {
@@ -109,7 +113,7 @@ void VolumePass::trace(const VolumeInputs& in, int width, int height,
     if (progress) progress(done, total);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    batch = std::clamp(static_cast<int>(0.25 * n / std::max(seconds, 1e-6)), 1, 64);
+    batch = std::clamp(static_cast<int>(0.25 * n / std::max(seconds, 1e-6)), 1, kMaxBatch);
   }
   for (GLuint unit : {0u, 3u, 6u, 7u, 8u, 9u}) glBindTextureUnit(unit, 0);
   gl::checkGl("volume pass");

@@ -136,8 +136,10 @@ void main() {
       int s = vol.counts.z + k;
       uint sampleKey = uint(s) | (uint(vol.cells.w) << 20);
       rng[k] = makeRng(uvec4(pixel, sampleKey, vol.counts.y));
-      if (s % every == 0)
-        acc.a += float(min(every, vol.samples.x - s)) * transmittance(eye, dir, seg.x, seg.y, rng[k]);
+      if (s % every == 0) {
+        float stands = float(min(every, vol.samples.x - s));
+        acc.a += stands * transmittance(eye, dir, seg.x, seg.y, rng[k]);
+      }
     }
     // The batch's paths one after another in one loop of bounces: a path that ends hands its
     // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
