@@ -378,17 +378,16 @@ std::vector<int> ranksInOrder(const std::vector<int>& order, int P) {
 
 namespace {
 
-// The plan: kAuto's by the dense model where every rank's image is dense (one all-reduce of one
-// int asks), else by the model that follows every rank's active rectangle (an all-gather of
-// them, 16 bytes a rank, taken in the composite's front-to-back order).
-Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, const Fragment& mine,
+// The plan: kAuto's by the dense model where every rank's image is dense (`anySparse` false: the
+// caller's set-up all-reduce asked), else by the model that follows every rank's active
+// rectangle (an all-gather of them, 16 bytes a rank, taken in the composite's front-to-back
+// order).
+Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, int W, int H,
+             std::size_t pixelBytes, const Region& active, bool anySparse,
              const std::vector<int>& rankAt) {
-  const int P = comm.size(), W = mine.width(), H = mine.height();
-  const std::size_t pixelBytes = mine.layout().pixelBytes();
-  const Region full{0, 0, W, H}, active = mine.activeBounds();
-  const bool dense = active.x == 0 && active.y == 0 && active.width == W && active.height == H;
-  if (settings.strategy != Strategy::kAuto || P == 1 ||
-      comm.allreduce(dense ? 0 : 1, mpi::ReduceOp::kMax) == 0)
+  const int P = comm.size();
+  const Region full{0, 0, W, H};
+  if (settings.strategy != Strategy::kAuto || P == 1 || !anySparse)
     return planComposite(P, settings, full.area() * pixelBytes);
   const std::array<std::int32_t, 4> mineBox = {active.x, active.y, active.width, active.height};
   const std::vector<std::int32_t> boxes = comm.allgather(std::span<const std::int32_t>(mineBox));
@@ -413,15 +412,25 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   const std::vector<int> rankAt = ranksInOrder(order, P);
   const int v =
       static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
-  const Plan plan = planFor(comm, settings, mine, rankAt);
+  const std::size_t rowBytes = static_cast<std::size_t>(W) * layout.pixelBytes();
 
   // The band works in mine's storage from the start: no copy, and the empty parts stay untouched.
-  Band band{0, H, mine.activeBounds(), {}, nullptr};
+  const Region mineActive = mine.activeBounds();
+  Band band{0, H, mineActive, {}, nullptr};
   std::size_t offset = 0;
   std::tie(band.own, offset) = std::move(mine).takeStorage();
   band.data = band.own.data() + offset;
-  Transport transport(comm, layout, W, H, band, settings.compress);
-  Rounds rounds{op, layout, W, H, static_cast<std::size_t>(W) * layout.pixelBytes(), transport};
+  // One all-reduce of two ints sets up both: whether some rank's image is not dense (auto then
+  // plans by the active rectangles) and whether some rank's band is in shared memory.
+  const bool dense =
+      mineActive.x == 0 && mineActive.y == 0 && mineActive.width == W && mineActive.height == H;
+  std::array<std::int32_t, 2> any = {dense ? 0 : 1,
+                                     Transport::shareable(comm, band, rowBytes) ? 1 : 0};
+  comm.allreduce(std::span<std::int32_t>(any), mpi::ReduceOp::kMax);
+  const Plan plan =
+      planFor(comm, settings, W, H, layout.pixelBytes(), mineActive, any[0] != 0, rankAt);
+  Transport transport(comm, layout, W, H, band, settings.compress, any[1] != 0);
+  Rounds rounds{op, layout, W, H, rowBytes, transport};
   rounds.kernel = operatorName(op) + ":" + std::to_string(layout.pixelBytes()) + ":";
 
   int tag = tags::kRoundBase;

@@ -44,8 +44,15 @@ Region activeIn(const Band& b, int r0, int r1) {
   return Region{b.active.x, top - r0, b.active.width, bottom - top};
 }
 
+bool Transport::shareable(const mpi::Communicator& comm, const Band& band, std::size_t rowBytes) {
+  const auto* memory = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
+  const std::size_t bytes = static_cast<std::size_t>(band.y1 - band.y0) * rowBytes;
+  return memory != nullptr && memory->window().comm().congruent(comm) &&
+         memory->offsetOf(band.data, bytes).has_value();
+}
+
 Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, int width,
-                     int height, const Band& band, bool compress)
+                     int height, const Band& band, bool compress, bool anyShareable)
     : comm_(comm),
       layout_(layout),
       width_(width),
@@ -55,15 +62,12 @@ Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, i
       nodes_(comm.size(), -1),
       finished_(comm) {
   memory_ = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
-  const std::size_t bytes = static_cast<std::size_t>(band.y1 - band.y0) * rowBytes_;
-  shareable_ = memory_ != nullptr && memory_->window().comm().congruent(comm) &&
-               memory_->offsetOf(band.data, bytes).has_value();
+  shareable_ = shareable(comm, band, rowBytes_);
   if (shareable_) nodes_[comm.rank()] = memory_->window().nodeOf(comm.rank());
   // Which partners can be read in place: every rank's node, an all-reduce of N ids — needed only
-  // where some rank's band is in shared memory. A one-int all-reduce asks first: at thousands of
-  // ranks by message the N-id one cost more than the compositing (docs/scale.md).
-  if (comm.allreduce(shareable_ ? 1 : 0, mpi::ReduceOp::kMax) != 0)
-    comm.allreduce(std::span<std::int32_t>(nodes_), mpi::ReduceOp::kMax);
+  // where some rank's band is in shared memory (the caller's one-int all-reduce has asked: at
+  // thousands of ranks by message the N-id one cost more than the compositing, docs/scale.md).
+  if (anyShareable) comm.allreduce(std::span<std::int32_t>(nodes_), mpi::ReduceOp::kMax);
 }
 
 bool Transport::inPlaceWith(int rank) const {

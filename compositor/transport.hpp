@@ -53,11 +53,16 @@ struct ReceivedPiece {
 
 class Transport {
  public:
-  // Collective over `comm`: every rank learns which ranks hold their band in a FrameMemory on a
-  // congruent communicator, and on which node, so both sides of a pair agree on the path.
-  // `band` is this rank's whole frame (`width` × `height`) at the start.
+  // Whether `band` (this rank's whole frame, `rowBytes` a row) lies in a FrameMemory on a
+  // communicator congruent with `comm`: partners on its node may read it in place.
+  [[nodiscard]] static bool shareable(const mpi::Communicator& comm, const Band& band,
+                                      std::size_t rowBytes);
+  // Collective over `comm` where `anyShareable` (the maximum of shareable() over the ranks,
+  // which the caller has all-reduced): every rank learns which ranks hold their band in shared
+  // memory, and on which node, so both sides of a pair agree on the path. `band` is this rank's
+  // whole frame (`width` × `height`) at the start.
   Transport(const mpi::Communicator& comm, const PixelLayout& layout, int width, int height,
-            const Band& band, bool compress);
+            const Band& band, bool compress, bool anyShareable);
 
   // Sends frame rows sendRows[j] of `band` to partners[j] and receives one piece from each
   // (`receiveBytes` of raw rows, or what its header says), with tags `tag` and `tag` + 1.
