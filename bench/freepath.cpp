@@ -389,13 +389,13 @@ struct ImageRow {
   double variance = 0.0, varianceT = 0.0, ms = 0.0, work = 0.0;
 };
 
-struct ImageSize {
+struct ImageOptions {
   int width = 64, height = 48, paths = 16;
   std::vector<std::string> overrides;  // --set: more key=value for the image's config
 };
 
 ImageRow image(const Medium& base, const std::string& sampler, const std::string& camera,
-               const std::string& shadow, int every, const ImageSize& size) {
+               const std::string& shadow, int every, const ImageOptions& size) {
   const std::string text = R"(
     [camera]
     position = [0.0, 0.5, 7.5]
@@ -472,7 +472,7 @@ int main(int argc, char** argv) {
   std::filesystem::path out = "bench/results";
   std::string parts = "abc", only, cases = "01234567";
   int repeat = 3;
-  ImageSize size;
+  ImageOptions size;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--parts" && i + 1 < argc) {

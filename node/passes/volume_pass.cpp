@@ -9,11 +9,23 @@
 #include "node/gl/check.hpp"
 
 namespace cl {
+namespace {
+
+// The most samples a dispatch traces: shaders/volume/volume.comp keeps a random stream for each
+// (MAX_BATCH).
+constexpr int kMaxBatch = 64;
+
+gl::Defines traceDefines(gl::Defines defines) {
+  defines.emplace_back("MAX_BATCH", std::to_string(kMaxBatch));
+  return defines;
+}
+
+}  // namespace
 
 VolumePass::VolumePass(const VolumeSettings& settings, const VolumeData& data,
                        const glm::vec3& sunDirection)
     : volume_(settings, data, sunDirection),
-      trace_(gl::Program::compute("volume/volume.comp", volume_.defines())),
+      trace_(gl::Program::compute("volume/volume.comp", traceDefines(volume_.defines()))),
       lightMap_(gl::Program::compute("volume/light_map.comp", volume_.defines())),
       share_(gl::makeTexture3D(settings.lightMapSize, settings.lightMapSize,
                                settings.lightMapSlices, GL_LINEAR)),
@@ -79,10 +91,6 @@ void VolumePass::renderBlocks(const VolumeInputs& in, const decomp::BlockInterle
                     GL_PIXEL_BUFFER_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
   });
 }
-
-// The most samples a dispatch traces: shaders/volume/volume.comp keeps a random stream for each
-// (its kMaxBatch).
-constexpr int kMaxBatch = 64;
 
 void VolumePass::trace(const VolumeInputs& in, int width, int height,
                        const VolumeProgress& progress, const std::function<void()>& dispatch) {

@@ -104,6 +104,26 @@ Span majorantSpan(Dda g, float t) {
   vec3 c = cellMajorant(g.cell);
   return spanOf(g, t, c.x, c.z, c.y);
 }
+
+// The next tentative collision of the grid's majorant process along o + t·d, the optical depth
+// `tau` of the majorant past t: t moves to it, or false once the ray reaches t1 or leaves the
+// grid. The spans crossed on the way have a loop of their own: on SIMD hardware a DDA step then
+// costs no look-up, and a tentative collision no DDA step.
+bool tentativeCollision(inout Dda g, inout Span span, vec3 o, vec3 d, float t1, inout float t,
+                        float tau) {
+  float tExit = min(span.tEnd, t1);
+  float segment = span.m * max(tExit - t, 0.0);
+  while (tau >= segment) {
+    tau -= segment;
+    t = max(t, tExit);
+    if (t >= t1 || !ddaNext(g, span, o, d, t)) return false;
+    span = majorantSpan(g, t);
+    tExit = min(span.tEnd, t1);
+    segment = span.m * max(tExit - t, 0.0);
+  }
+  t += tau / span.m;
+  return true;
+}
 #endif
 
 #if CONTROL_GRID
@@ -145,19 +165,7 @@ float deltaTrack(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   Span span = majorantSpan(g, t0);
   float t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
-    // The spans crossed without a tentative collision, in a loop of their own: on SIMD hardware
-    // a DDA step then costs no look-up and a tentative collision no DDA step.
-    float tExit = min(span.tEnd, t1);
-    float segment = span.m * max(tExit - t, 0.0);
-    while (tau >= segment) {
-      tau -= segment;
-      t = max(t, tExit);
-      if (t >= t1 || !ddaNext(g, span, o, d, t)) return kNoCollision;
-      span = majorantSpan(g, t);
-      tExit = min(span.tEnd, t1);
-      segment = span.m * max(tExit - t, 0.0);
-    }
-    t += tau / span.m;
+    if (!tentativeCollision(g, span, o, d, t1, t, tau)) return kNoCollision;
     ++nTentative;
     float u = next(rng) * span.m;
     if (u < span.lo || u < extinctionAt(o + t * d)) return t;
@@ -253,17 +261,7 @@ float transmittanceRatio(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   Span span = majorantSpan(g, t0);
   float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
-    float tExit = min(span.tEnd, t1);
-    float segment = span.m * max(tExit - t, 0.0);
-    while (tau >= segment) {  // as in freePath: the spans crossed in a loop of their own
-      tau -= segment;
-      t = max(t, tExit);
-      if (t >= t1 || !ddaNext(g, span, o, d, t)) return T;
-      span = majorantSpan(g, t);
-      tExit = min(span.tEnd, t1);
-      segment = span.m * max(tExit - t, 0.0);
-    }
-    t += tau / span.m;
+    if (!tentativeCollision(g, span, o, d, t1, t, tau)) return T;
     T *= 1.0 - extinctionAt(o + t * d) / span.m;
     if (!rouletteTransmittance(T, rng)) return 0.0;
     tau = -log(1.0 - next(rng));

@@ -16,7 +16,7 @@
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
-const int kMaxBatch = 64;  // VolumePass's largest batch of samples a dispatch
+const int kMaxBatch = MAX_BATCH;  // VolumePass's largest batch of samples a dispatch
 
 layout(binding = 0) uniform sampler2D viewDepth;
 layout(binding = 3) uniform sampler2DShadow shadowMap;

@@ -26,18 +26,21 @@ TEST(Shaders, AllProgramsBuild) {
           "lighting.comp", {{"AO_ENABLED", enabled}, {"AO_TRANSFER", std::to_string(transfer)}}))
           << "AO_TRANSFER " << transfer;
   // The medium's programs for every sampler, with and without runs of majorant cells and of
-  // control cells, every camera and shadow transmittance estimator.
+  // control cells (and, the same switch, in a brick of brick mode), every camera and shadow
+  // transmittance estimator; MAX_BATCH as VolumePass gives it to volume.comp.
   for (const char* program :
        {"volume/volume.comp", "volume/light_map.comp", "volume/probe.comp", "volume/forward.comp"})
     for (int sampler = 1; sampler <= 3; ++sampler)
       for (const char* runs : {"0", "1"})
-        for (int camera = 1; camera <= 3; ++camera)
-          for (int shadow = 1; shadow <= 3; ++shadow) {
+        for (int camera = 1; camera <= 4; ++camera)
+          for (int shadow = 1; shadow <= 4; ++shadow) {
             const std::string c = std::to_string(camera), s = std::to_string(shadow);
             EXPECT_NO_THROW(
                 (void)gl::Program::compute(program, {{"VOLUME_SAMPLER", std::to_string(sampler)},
                                                      {"MAJORANT_RUNS", runs},
                                                      {"CONTROL_RUNS", runs},
+                                                     {"BRICK_MODE", runs},
+                                                     {"MAX_BATCH", "64"},
                                                      {"CAMERA_TRANSMITTANCE", c},
                                                      {"SHADOW_TRANSMITTANCE", s}}))
                 << program << ", VOLUME_SAMPLER " << sampler << ", runs " << runs
