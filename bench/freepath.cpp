@@ -20,7 +20,7 @@
 //     writes OUT/freepath_{transmittance,distance,image}.csv for the parts run (all three by
 //     default) and prints Markdown tables; --medium: one medium only (cloud, blobs, gaussians,
 //     "shell (VDB)"); the image 64×48 at 16 paths a pixel unless told, each case's time the
-//     median of --repeat renders (3), --cases the image's cases by index (all eight; the first
+//     median of --repeat renders (3), --cases the image's cases by index (all ten; the first
 //     is the base of the ratios), --set changing its config
 #include <algorithm>
 #include <cmath>
@@ -395,7 +395,7 @@ struct ImageOptions {
 };
 
 ImageRow image(const Medium& base, const std::string& sampler, const std::string& camera,
-               const std::string& shadow, int every, const ImageOptions& size) {
+               const std::string& shadow, int every, bool forced, const ImageOptions& size) {
   const std::string text = R"(
     [camera]
     position = [0.0, 0.5, 7.5]
@@ -421,14 +421,16 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
   ImageRow row;
   row.sampler = sampler + ", " + camera + " / " + shadow;
   for (int seed = 0; seed < kSeeds; ++seed) {
-    std::vector<std::string> overrides = {"volume.sampler=\"" + sampler + "\"",
-                                          "volume.transmittance=\"" + camera + "\"",
-                                          "volume.shadow_transmittance=\"" + shadow + "\"",
-                                          "volume.seed=" + std::to_string(seed + 1),
-                                          "image.width=" + std::to_string(size.width),
-                                          "image.height=" + std::to_string(size.height),
-                                          "volume.samples=" + std::to_string(size.paths),
-                                          "volume.transmittance_every=" + std::to_string(every)};
+    std::vector<std::string> overrides = {
+        "volume.sampler=\"" + sampler + "\"",
+        "volume.transmittance=\"" + camera + "\"",
+        "volume.shadow_transmittance=\"" + shadow + "\"",
+        "volume.seed=" + std::to_string(seed + 1),
+        "image.width=" + std::to_string(size.width),
+        "image.height=" + std::to_string(size.height),
+        "volume.samples=" + std::to_string(size.paths),
+        "volume.transmittance_every=" + std::to_string(every),
+        std::string("volume.forced_collision=") + (forced ? "true" : "false")};
     overrides.insert(overrides.end(), size.overrides.begin(), size.overrides.end());
     const Config config = parseConfig(text, "freepath.toml", overrides);
     Scene scene = buildScene(config);
@@ -470,7 +472,7 @@ ImageRow image(const Medium& base, const std::string& sampler, const std::string
 int main(int argc, char** argv) {
   mpi::Environment environment(argc, argv);
   std::filesystem::path out = "bench/results";
-  std::string parts = "abc", only, cases = "01234567";
+  std::string parts = "abc", only, cases = "0123456789";
   int repeat = 3;
   ImageOptions size;
   for (int i = 1; i < argc; ++i) {
@@ -495,18 +497,18 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: freepath [OUT] [--parts abc] [--medium NAME] [--image WxH] "
-                   "[--paths N] [--repeat N] [--cases 01234567] [--set KEY=VALUE]...\n"
+                   "[--paths N] [--repeat N] [--cases 0123456789] [--set KEY=VALUE]...\n"
                    "freepath: unknown or incomplete option '%s'\n",
                    a.c_str());
       return 2;
     }
   }
   if (size.width < 1 || size.height < 1 || size.paths < 1 || repeat < 1 || cases.empty() ||
-      cases.find_first_not_of("01234567") != std::string::npos ||
+      cases.find_first_not_of("0123456789") != std::string::npos ||
       parts.find_first_not_of("abc") != std::string::npos) {
     std::fprintf(stderr,
                  "freepath: --image needs W×H ≥ 1, --paths and --repeat ≥ 1, --parts of a, b, c, "
-                 "--cases of 0–7\n");
+                 "--cases of 0–9\n");
     return 2;
   }
   std::filesystem::create_directories(out);
@@ -572,16 +574,20 @@ int main(int argc, char** argv) {
   icsv << "medium,sampler,variance,variance_t,ms,work_per_pixel,efficiency_time,efficiency_work\n";
   struct Case {
     const char *sampler, *camera, *shadow;
-    int every;  // volume.transmittance_every (0: the estimator's default)
+    int every;    // volume.transmittance_every (0: the estimator's default)
+    bool forced;  // volume.forced_collision
   };
-  std::vector<Case> all = {{"woodcock", "ratio", "ratio", 0},
-                           {"woodcock", "ratio", "ratio", 16},
-                           {"majorant-grid", "ratio", "ratio", 0},
-                           {"majorant-grid", "unbiased-raymarch", "ratio", 0},
-                           {"majorant-grid", "unbiased-raymarch", "ratio", 1},
-                           {"majorant-grid", "unbiased-raymarch", "unbiased-raymarch", 0},
-                           {"majorant-grid", "residual", "residual", 0},
-                           {"majorant-grid", "unbiased-raymarch", "track-length", 0}};
+  // The base: Woodcock as the issue measured it, plain delta tracking, T at every sample.
+  std::vector<Case> all = {{"woodcock", "ratio", "ratio", 0, false},
+                           {"woodcock", "ratio", "ratio", 16, false},
+                           {"majorant-grid", "ratio", "ratio", 0, true},
+                           {"majorant-grid", "unbiased-raymarch", "ratio", 0, true},
+                           {"majorant-grid", "unbiased-raymarch", "ratio", 1, true},
+                           {"majorant-grid", "unbiased-raymarch", "unbiased-raymarch", 0, true},
+                           {"majorant-grid", "residual", "residual", 0, true},
+                           {"majorant-grid", "unbiased-raymarch", "track-length", 0, true},
+                           {"woodcock", "ratio", "ratio", 0, true},
+                           {"majorant-grid", "unbiased-raymarch", "ratio", 0, false}};
   std::vector<Case> chosen;  // --cases: indices into `all`, the first the base of the ratios
   for (char c : cases)
     if (c >= '0' && c < '0' + static_cast<int>(all.size())) chosen.push_back(all[c - '0']);
@@ -594,13 +600,14 @@ int main(int argc, char** argv) {
     for (int rep = 0; rep < repeat; ++rep)
       for (std::size_t i = 0; i < chosen.size(); ++i) {
         const Case& c = chosen[i];
-        ImageRow r = image(m, c.sampler, c.camera, c.shadow, c.every, size);
+        ImageRow r = image(m, c.sampler, c.camera, c.shadow, c.every, c.forced, size);
         times[i].push_back(r.ms);
         if (rep > 0) continue;
         VolumeSettings named;
         named.transmittance = kTransmittanceEstimators.parse(c.camera);
         named.transmittanceEvery = c.every;
-        r.sampler += ", camera T every " + std::to_string(named.cameraTransmittanceEvery());
+        r.sampler += ", camera T every " + std::to_string(named.cameraTransmittanceEvery()) +
+                     (c.forced ? ", forced" : ", plain");
         rows.push_back(r);
       }
     for (std::size_t i = 0; i < chosen.size(); ++i) {

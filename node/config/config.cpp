@@ -242,6 +242,7 @@ VolumeSettings readVolume(ConfigReader& r, const std::filesystem::path& baseDir)
   v.transmittance = r.choice("volume.transmittance", v.transmittance, kTransmittanceEstimators);
   v.shadowTransmittance =
       r.choice("volume.shadow_transmittance", v.shadowTransmittance, kTransmittanceEstimators);
+  v.forcedCollision = r.boolean("volume.forced_collision", v.forcedCollision);
   v.transmittanceEvery =
       static_cast<int>(r.integer("volume.transmittance_every", v.transmittanceEvery,
                                  VolumeSettings::kTransmittanceEveryRange));

@@ -109,6 +109,11 @@ struct VolumeSettings {
     if (transmittanceEvery > 0) return transmittanceEvery;
     return transmittance == TransmittanceEstimator::kUnbiasedRaymarch ? 16 : 1;
   }
+  // Tile mode and brick mode's single scattering, woodcock and majorant-grid: a camera path's
+  // free path forced to have a tentative collision on the camera segment, its throughput the
+  // probability 1 − e^−M of one (M: the segment's majorant optical depth) — unbiased, and far
+  // less noise where the medium is thin (volume.forced_collision).
+  bool forcedCollision = true;
   int controlCellVoxels = 0;  // control cell edge in voxels (volume.control_cell); 0: cost model
   float residualRate = 0.0f;  // residual samples per unit bound (volume.residual_rate); 0: model
   static constexpr Range kResidualRateRange{0, 256};

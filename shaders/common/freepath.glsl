@@ -136,6 +136,58 @@ Span controlSpan(Dda g, float t) {
 }
 #endif
 
+#if VOLUME_SAMPLER == 2 || VOLUME_SAMPLER == 3
+// Delta tracking over (t0, t1) from t0, the majorant's optical depth to the first tentative
+// collision drawn already (tau).
+float deltaTrackFrom(vec3 o, vec3 d, float t0, float t1, float tau, inout Rng rng) {
+#if VOLUME_SAMPLER == 2
+  float mbar = vol.boxHi.w, t = t0 + tau / mbar;
+  for (;;) {
+    if (t >= t1) return kNoCollision;
+    ++nTentative;
+    if (next(rng) * mbar < extinctionAt(o + t * d)) return t;
+    t -= log(1.0 - next(rng)) / mbar;
+  }
+#else
+  Dda g = majorantDda(o, d, t0);
+  ++nDda;
+  Span span = majorantSpan(g, t0);
+  float t = t0;
+  for (;;) {
+    if (!tentativeCollision(g, span, o, d, t1, t, tau)) return kNoCollision;
+    ++nTentative;
+    float u = next(rng) * span.m;
+    if (u < span.lo || u < extinctionAt(o + t * d)) return t;
+    tau = -log(1.0 - next(rng));
+  }
+#endif
+}
+
+// The majorant's optical depth over (t0, t1): the box's σ̄ times the length, or the grid's spans
+// along the walk delta tracking takes.
+float majorantDepth(vec3 o, vec3 d, float t0, float t1) {
+  if (t1 <= t0) return 0.0;
+#if VOLUME_SAMPLER == 2
+  return vol.boxHi.w * (t1 - t0);
+#else
+  Dda g = majorantDda(o, d, t0);
+  ++nDda;
+  Span span = majorantSpan(g, t0);
+  float t = t0, depth = 0.0;
+  for (;;) {
+    float tExit = min(span.tEnd, t1);
+    depth += span.m * max(tExit - t, 0.0);
+    t = max(t, tExit);
+    if (t >= t1 || !ddaNext(g, span, o, d, t)) return depth;
+    span = majorantSpan(g, t);
+  }
+#endif
+}
+#endif
+
+// 1 − exp(−x) without cancellation for small x.
+float oneMinusExp(float x) { return x < 1e-3 ? x * (1.0 - x * (0.5 - x / 6.0)) : 1.0 - exp(-x); }
+
 // Distance t ∈ (t0, t1) of the first real collision along o + t·d, or kNoCollision.
 float deltaTrack(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   if (t1 <= t0) return kNoCollision;
@@ -149,28 +201,9 @@ float deltaTrack(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
     tau += sigma * len;
   }
   return kNoCollision;
-#elif VOLUME_SAMPLER == 2
-  float mbar = vol.boxHi.w;
-  if (mbar <= 0.0) return kNoCollision;
-  float t = t0;
-  for (;;) {
-    t -= log(1.0 - next(rng)) / mbar;
-    if (t >= t1) return kNoCollision;
-    ++nTentative;
-    if (next(rng) * mbar < extinctionAt(o + t * d)) return t;
-  }
 #else
-  Dda g = majorantDda(o, d, t0);
-  ++nDda;
-  Span span = majorantSpan(g, t0);
-  float t = t0, tau = -log(1.0 - next(rng));
-  for (;;) {
-    if (!tentativeCollision(g, span, o, d, t1, t, tau)) return kNoCollision;
-    ++nTentative;
-    float u = next(rng) * span.m;
-    if (u < span.lo || u < extinctionAt(o + t * d)) return t;
-    tau = -log(1.0 - next(rng));
-  }
+  if (VOLUME_SAMPLER == 2 && vol.boxHi.w <= 0.0) return kNoCollision;
+  return deltaTrackFrom(o, d, t0, t1, -log(1.0 - next(rng)), rng);
 #endif
 }
 
@@ -181,6 +214,23 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   if (t < kNoCollision) ++nReal;
   return t;
 }
+
+#if VOLUME_SAMPLER != 1
+// A free path along a segment whose majorant optical depth M (majorantDepth) is known, forced to
+// have at least one tentative collision in it: the first at optical depth −ln(1 − u·(1 − e^−M))
+// of the majorant (the exponential conditioned to fall below M), delta tracking from there. The
+// path stands for those with a tentative collision on the segment: the caller multiplies its
+// throughput by their probability 1 − e^−M (oneMinusExp); those without one leave the segment
+// unscattered, which must add nothing to the estimate. kNoCollision if M is 0; M = kNoCollision
+// gives a plain free path (the same draws as freePath).
+float forcedFreePath(vec3 o, vec3 d, float t0, float t1, float M, inout Rng rng) {
+  ++nPaths;
+  if (M <= 0.0) return kNoCollision;
+  float t = deltaTrackFrom(o, d, t0, t1, -log(1.0 - next(rng) * oneMinusExp(M)), rng);
+  if (t < kNoCollision) ++nReal;
+  return t;
+}
+#endif
 
 // Russian roulette on a ratio-tracking estimate once it is small: unbiased, bounded work.
 bool rouletteTransmittance(inout float T, inout Rng rng) {

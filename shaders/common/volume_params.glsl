@@ -18,6 +18,13 @@
 #ifndef CONTROL_RUNS
 #define CONTROL_RUNS 0
 #endif
+#ifndef FORCED_CAMERA
+#define FORCED_CAMERA 0  // 1: camera paths forced to a tentative collision (volume.comp)
+#endif
+#if VOLUME_SAMPLER == 1
+#undef FORCED_CAMERA
+#define FORCED_CAMERA 0  // the raymarch has no majorant process
+#endif
 #ifndef BRICK_MODE
 #define BRICK_MODE 0  // 1: the volume is a brick of brick mode (vol.cells.w > 0)
 #endif

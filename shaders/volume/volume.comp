@@ -5,8 +5,10 @@
 // Henyey–Greenstein scattering; the sun by next-event estimation, its transmittance by
 // SHADOW_TRANSMITTANCE (and, in brick mode, the light map for the bricks nearer the sun) times the
 // surfaces' shadow map; the sky where a scattered path leaves the box; Russian roulette from the third
-// bounce. Brick mode here is volume.brick_scattering = "single": it stops after the first
-// scattering event (multiple scattering in brick mode: forward.comp).
+// bounce. With FORCED_CAMERA a camera path's free path has a tentative collision on the camera
+// segment by construction, weighted by the probability of one (common/freepath.glsl,
+// forcedFreePath). Brick mode here is volume.brick_scattering = "single": it stops after the
+// first scattering event (multiple scattering in brick mode: forward.comp).
 // Accumulates Σ L.rgb and Σ T (the camera segment's transmittance, CAMERA_TRANSMITTANCE) per pixel.
 #include "common/frame.glsl"
 #include "common/volume_params.glsl"
@@ -72,18 +74,31 @@ float sunTransmittance(vec3 x, inout Rng rng) {
 struct Path {
   vec3 o, d, throughput, L;
   float lo, hi;
+  float depth;  // the segment's majorant optical depth (the camera's), or kNoCollision
   int bounces;
 };
 
-Path cameraPath(vec3 eye, vec3 dir, vec2 seg) {
-  return Path(eye, dir, vec3(1.0), vec3(0.0), seg.x, seg.y, 0);
+Path cameraPath(vec3 eye, vec3 dir, vec2 seg, float depth) {
+#if FORCED_CAMERA
+  vec3 throughput = vec3(oneMinusExp(depth));  // the probability of a tentative collision
+#else
+  vec3 throughput = vec3(1.0);
+#endif
+  return Path(eye, dir, throughput, vec3(0.0), seg.x, seg.y, depth, 0);
 }
 
 // One bounce of path p: its free path, and at a collision the emission, the sun's share and the
 // next direction. False once the path has ended (its radiance is p.L).
 bool bounce(inout Path p, inout Rng rng) {
+#if FORCED_CAMERA
+  // A scattered path's depth is kNoCollision: the draw is then unconditioned, a plain free path.
+  float t = forcedFreePath(p.o, p.d, p.lo, p.hi, p.depth, rng);
+#else
   float t = freePath(p.o, p.d, p.lo, p.hi, rng);
+#endif
   if (t >= kNoCollision) {
+    // A camera path that leaves unscattered adds nothing (what lies behind is seen through T),
+    // as forced collisions require.
     if (p.bounces > 0) p.L += p.throughput * frame.skyRadiance.rgb;
     return false;
   }
@@ -105,6 +120,7 @@ bool bounce(inout Path p, inout Rng rng) {
   }
   p.d = sampleHenyeyGreenstein(p.d, vol.albedo.w, next(rng), next(rng));
   p.o = x;
+  p.depth = kNoCollision;
   vec2 s = clipToBox(p.o, p.d, 0.0, kNoCollision);
   p.lo = s.x;
   p.hi = s.y;
@@ -126,33 +142,38 @@ void main() {
   if (seg.y > seg.x) {
     // Streams per pixel, sample and brick: the bricks' estimates of one pixel are independent,
     // so the expectation of their over-composite is the composite of their expectations. A
-    // sample's stream gives first its camera transmittance, if it takes one, then its path. The
-    // camera ray is the same at every sample of the pixel: samples i·e (e = vol.samples.y) take
+    // sample's path and its camera transmittance, if it takes one, have a stream each. The camera
+    // ray is the same at every sample of the pixel: samples i·e (e = vol.samples.y) take
     // its transmittance for the e samples from there (fewer at the end), an unbiased estimate of
     // their sum whatever the batches.
-    Rng rng[kMaxBatch];
     int every = vol.samples.y;
     for (int k = 0; k < batch; ++k) {
       int s = vol.counts.z + k;
-      uint sampleKey = uint(s) | (uint(vol.cells.w) << 20);
-      rng[k] = makeRng(uvec4(pixel, sampleKey, vol.counts.y));
       if (s % every == 0) {
+        uint sampleKey = uint(s) | (uint(vol.cells.w) << 20);
+        Rng c = makeRng(uvec4(pixel, sampleKey, vol.counts.y ^ 0x5bd1e995u));
         float stands = float(min(every, vol.samples.x - s));
-        acc.a += stands * transmittance(eye, dir, seg.x, seg.y, rng[k]);
+        acc.a += stands * transmittance(eye, dir, seg.x, seg.y, c);
       }
     }
+    // The camera segment's majorant optical depth, once for all its samples (forced collisions).
     // The batch's paths one after another in one loop of bounces: a path that ends hands its
     // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
     // the longest pixel's batch of paths, not for the longest path of every sample.
+#if FORCED_CAMERA
+    float depth = majorantDepth(eye, dir, seg.x, seg.y);
+#else
+    float depth = kNoCollision;
+#endif
     int k = 0;
-    Path p = cameraPath(eye, dir, seg);
-    Rng r = rng[0];
+    Path p = cameraPath(eye, dir, seg, depth);
+    Rng r = makeRng(uvec4(pixel, uint(vol.counts.z) | (uint(vol.cells.w) << 20), vol.counts.y));
     for (int guard = 0; guard < 100000 * kMaxBatch; ++guard) {
       if (bounce(p, r)) continue;
       acc.rgb += p.L;
       if (++k == batch) break;
-      p = cameraPath(eye, dir, seg);
-      r = rng[k];
+      p = cameraPath(eye, dir, seg, depth);
+      r = makeRng(uvec4(pixel, uint(vol.counts.z + k) | (uint(vol.cells.w) << 20), vol.counts.y));
     }
   } else {
     acc.a += float(batch);

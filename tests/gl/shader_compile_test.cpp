@@ -26,8 +26,9 @@ TEST(Shaders, AllProgramsBuild) {
           "lighting.comp", {{"AO_ENABLED", enabled}, {"AO_TRANSFER", std::to_string(transfer)}}))
           << "AO_TRANSFER " << transfer;
   // The medium's programs for every sampler, with and without runs of majorant cells and of
-  // control cells (and, the same switch, in a brick of brick mode), every camera and shadow
-  // transmittance estimator; MAX_BATCH as VolumePass gives it to volume.comp.
+  // control cells (and, the same switch, in a brick of brick mode and with camera paths' forced
+  // collisions), every camera and shadow transmittance estimator; MAX_BATCH as VolumePass gives
+  // it to volume.comp.
   for (const char* program :
        {"volume/volume.comp", "volume/light_map.comp", "volume/probe.comp", "volume/forward.comp"})
     for (int sampler = 1; sampler <= 3; ++sampler)
@@ -40,6 +41,7 @@ TEST(Shaders, AllProgramsBuild) {
                                                      {"MAJORANT_RUNS", runs},
                                                      {"CONTROL_RUNS", runs},
                                                      {"BRICK_MODE", runs},
+                                                     {"FORCED_CAMERA", runs},
                                                      {"MAX_BATCH", "64"},
                                                      {"CAMERA_TRANSMITTANCE", c},
                                                      {"SHADOW_TRANSMITTANCE", s}}))

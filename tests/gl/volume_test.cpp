@@ -408,6 +408,28 @@ TEST(VolumeImage, CameraTransmittanceAtOneSampleInEveryGivesTheSameImage) {
   }
 }
 
+TEST(VolumeImage, ForcedCameraCollisionsGiveTheSameImage) {
+  // A camera path forced to a tentative collision on its segment, weighted by the probability of
+  // one, against plain delta tracking: the same image for both Poisson samplers, in the cloud and
+  // in a haze 20 times thinner (where most plain camera paths leave unscattered).
+  int seed = 11;
+  for (const char* sampler : {"woodcock", "majorant-grid"})
+    for (const char* density : {"6.0", "0.3"}) {
+      const auto render = [&](bool forced) {
+        return testing::renderConfigResult(
+            parseConfig(kCloudScene, "cloud.toml",
+                        {std::string("volume.sampler=\"") + sampler + "\"",
+                         std::string("volume.density=") + density,
+                         std::string("volume.forced_collision=") + (forced ? "true" : "false"),
+                         "volume.seed=" + std::to_string(seed++)}));
+      };
+      const RegionResult plain = render(false), forced = render(true);
+      const std::string what = std::string("plain − forced, ") + sampler + ", density " + density;
+      for (const char* channel : {"volume.R", "R"})
+        expectSameImage(plain.image, forced.image, channel, what.c_str());
+    }
+}
+
 TEST(VolumeImage, WhiteFurnaceConservesEnergy) {
   // Albedo 1, no sun, a sky of radiance 1 all round and the same behind: every camera ray sees 1,
   // scattered or not, with any number of bounces.

@@ -313,6 +313,13 @@ TEST(Config, VolumeSettingsAndTheirErrors) {
   EXPECT_NE(errorOf("[volume]\ntype = \"box\"\ntransmittance_every = -2\n")
                 .find("volume.transmittance_every"),
             std::string::npos);
+  // Camera paths' forced collisions: on by default, off by the key, a non-boolean named.
+  EXPECT_TRUE(c.volume.forcedCollision);
+  EXPECT_FALSE(parseConfig("[volume]\ntype = \"box\"\nforced_collision = false\n", "v.toml")
+                   .volume.forcedCollision);
+  EXPECT_NE(
+      errorOf("[volume]\ntype = \"box\"\nforced_collision = 1\n").find("volume.forced_collision"),
+      std::string::npos);
   const Config f =
       parseConfig("[volume]\ntype = \"file\"\nfile = \"media/smoke.vdb\"\n", "/data/scenes/v.toml");
   EXPECT_EQ(f.volume.file, "/data/scenes/media/smoke.vdb");  // relative to the config
