@@ -424,12 +424,12 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   // plans by the active rectangles) and whether some rank's band is in shared memory.
   const bool dense =
       mineActive.x == 0 && mineActive.y == 0 && mineActive.width == W && mineActive.height == H;
-  std::array<std::int32_t, 2> any = {dense ? 0 : 1,
-                                     Transport::shareable(comm, band, rowBytes) ? 1 : 0};
+  const bool shareable = Transport::shareable(comm, band, rowBytes);
+  std::array<std::int32_t, 2> any = {dense ? 0 : 1, shareable ? 1 : 0};
   comm.allreduce(std::span<std::int32_t>(any), mpi::ReduceOp::kMax);
   const Plan plan =
       planFor(comm, settings, W, H, layout.pixelBytes(), mineActive, any[0] != 0, rankAt);
-  Transport transport(comm, layout, W, H, band, settings.compress, any[1] != 0);
+  Transport transport(comm, layout, W, H, band, settings.compress, shareable, any[1] != 0);
   Rounds rounds{op, layout, W, H, rowBytes, transport};
   rounds.kernel = operatorName(op) + ":" + std::to_string(layout.pixelBytes()) + ":";
 

@@ -52,7 +52,7 @@ bool Transport::shareable(const mpi::Communicator& comm, const Band& band, std::
 }
 
 Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, int width,
-                     int height, const Band& band, bool compress, bool anyShareable)
+                     int height, const Band& band, bool compress, bool shareable, bool anyShareable)
     : comm_(comm),
       layout_(layout),
       width_(width),
@@ -62,7 +62,7 @@ Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, i
       nodes_(comm.size(), -1),
       finished_(comm) {
   memory_ = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
-  shareable_ = shareable(comm, band, rowBytes_);
+  shareable_ = shareable;
   if (shareable_) nodes_[comm.rank()] = memory_->window().nodeOf(comm.rank());
   // Which partners can be read in place: every rank's node, an all-reduce of N ids — needed only
   // where some rank's band is in shared memory (the caller's one-int all-reduce has asked: at

@@ -57,12 +57,12 @@ class Transport {
   // communicator congruent with `comm`: partners on its node may read it in place.
   [[nodiscard]] static bool shareable(const mpi::Communicator& comm, const Band& band,
                                       std::size_t rowBytes);
-  // Collective over `comm` where `anyShareable` (the maximum of shareable() over the ranks,
-  // which the caller has all-reduced): every rank learns which ranks hold their band in shared
-  // memory, and on which node, so both sides of a pair agree on the path. `band` is this rank's
-  // whole frame (`width` × `height`) at the start.
+  // `shareable`: shareable() of this rank's band; `anyShareable`: its maximum over the ranks,
+  // which the caller has all-reduced. Collective over `comm` where `anyShareable`: every rank
+  // learns which ranks hold their band in shared memory, and on which node, so both sides of a pair
+  // agree on the path. `band` is this rank's whole frame (`width` × `height`) at the start.
   Transport(const mpi::Communicator& comm, const PixelLayout& layout, int width, int height,
-            const Band& band, bool compress, bool anyShareable);
+            const Band& band, bool compress, bool shareable, bool anyShareable);
 
   // Sends frame rows sendRows[j] of `band` to partners[j] and receives one piece from each
   // (`receiveBytes` of raw rows, or what its header says), with tags `tag` and `tag` + 1.

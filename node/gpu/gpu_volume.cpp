@@ -131,15 +131,13 @@ bool GpuVolume::controlGrid() const {
 }
 
 gl::Defines GpuVolume::defines() const {
-  return {
-      {"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
-      {"MAJORANT_RUNS", runs_ ? "1" : "0"},
-      {"CAMERA_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.transmittance))},
-      {"SHADOW_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.shadowTransmittance))},
-      {"CONTROL_RUNS", controlRuns_ ? "1" : "0"},
-      {"FORCED_CAMERA",
-       settings_.forcedCollision && settings_.sampler != FreePathSampler::kRaymarch ? "1" : "0"},
-      {"BRICK_MODE", brickMode_ ? "1" : "0"}};
+  return {{"VOLUME_SAMPLER", std::to_string(static_cast<int>(settings_.sampler))},
+          {"MAJORANT_RUNS", runs_ ? "1" : "0"},
+          {"CAMERA_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.transmittance))},
+          {"SHADOW_TRANSMITTANCE", std::to_string(static_cast<int>(settings_.shadowTransmittance))},
+          {"CONTROL_RUNS", controlRuns_ ? "1" : "0"},
+          {"FORCED_CAMERA", settings_.forcedCollision ? "1" : "0"},  // off for the raymarch
+          {"BRICK_MODE", brickMode_ ? "1" : "0"}};
 }
 
 void GpuVolume::bind() const {

@@ -11,8 +11,7 @@
 namespace cl {
 namespace {
 
-// The most samples a dispatch traces: shaders/volume/volume.comp keeps a random stream for each
-// (MAX_BATCH).
+// The most samples a dispatch traces (MAX_BATCH: shaders/volume/volume.comp's loop guard).
 constexpr int kMaxBatch = 64;
 
 gl::Defines traceDefines(gl::Defines defines) {

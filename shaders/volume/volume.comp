@@ -70,6 +70,13 @@ float sunTransmittance(vec3 x, inout Rng rng) {
   return T > 0.0 ? T * surfaceShadow(x) : 0.0;
 }
 
+// The stream of sample s of `pixel` (this brick's, in brick mode): its path's, or with `camera`
+// its camera transmittance's.
+Rng sampleStream(ivec2 pixel, int s, bool camera) {
+  uint key = uint(s) | (uint(vol.cells.w) << 20);
+  return makeRng(uvec4(pixel, key, uint(vol.counts.y) ^ (camera ? 0x5bd1e995u : 0u)));
+}
+
 // The path state of one sample.
 struct Path {
   vec3 o, d, throughput, L;
@@ -150,30 +157,29 @@ void main() {
     for (int k = 0; k < batch; ++k) {
       int s = vol.counts.z + k;
       if (s % every == 0) {
-        uint sampleKey = uint(s) | (uint(vol.cells.w) << 20);
-        Rng c = makeRng(uvec4(pixel, sampleKey, vol.counts.y ^ 0x5bd1e995u));
+        Rng c = sampleStream(pixel, s, true);
         float stands = float(min(every, vol.samples.x - s));
         acc.a += stands * transmittance(eye, dir, seg.x, seg.y, c);
       }
     }
     // The camera segment's majorant optical depth, once for all its samples (forced collisions).
-    // The batch's paths one after another in one loop of bounces: a path that ends hands its
-    // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
-    // the longest pixel's batch of paths, not for the longest path of every sample.
 #if FORCED_CAMERA
     float depth = majorantDepth(eye, dir, seg.x, seg.y);
 #else
     float depth = kNoCollision;
 #endif
+    // The batch's paths one after another in one loop of bounces: a path that ends hands its
+    // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
+    // the longest pixel's batch of paths, not for the longest path of every sample.
     int k = 0;
     Path p = cameraPath(eye, dir, seg, depth);
-    Rng r = makeRng(uvec4(pixel, uint(vol.counts.z) | (uint(vol.cells.w) << 20), vol.counts.y));
+    Rng r = sampleStream(pixel, vol.counts.z, false);
     for (int guard = 0; guard < 100000 * kMaxBatch; ++guard) {
       if (bounce(p, r)) continue;
       acc.rgb += p.L;
       if (++k == batch) break;
       p = cameraPath(eye, dir, seg, depth);
-      r = makeRng(uvec4(pixel, uint(vol.counts.z + k) | (uint(vol.cells.w) << 20), vol.counts.y));
+      r = sampleStream(pixel, vol.counts.z + k, false);
     }
   } else {
     acc.a += float(batch);
