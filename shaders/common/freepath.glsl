@@ -222,11 +222,12 @@ float freePath(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
 // path stands for those with a tentative collision on the segment: the caller multiplies its
 // throughput by their probability 1 − e^−M (oneMinusExp); those without one leave the segment
 // unscattered, which must add nothing to the estimate. kNoCollision if M is 0; M = kNoCollision
-// gives a plain free path (the same draws as freePath).
-float forcedFreePath(vec3 o, vec3 d, float t0, float t1, float M, inout Rng rng) {
+// gives a plain free path. u ∈ [0, 1) is the uniform of the first draw (the caller's: a camera
+// path's is stratified over the pixel's samples).
+float forcedFreePath(vec3 o, vec3 d, float t0, float t1, float M, float u, inout Rng rng) {
   ++nPaths;
   if (M <= 0.0) return kNoCollision;
-  float t = deltaTrackFrom(o, d, t0, t1, -log(1.0 - next(rng) * oneMinusExp(M)), rng);
+  float t = deltaTrackFrom(o, d, t0, t1, -log(1.0 - u * oneMinusExp(M)), rng);
   if (t < kNoCollision) ++nReal;
   return t;
 }

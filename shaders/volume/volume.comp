@@ -70,11 +70,12 @@ float sunTransmittance(vec3 x, inout Rng rng) {
   return T > 0.0 ? T * surfaceShadow(x) : 0.0;
 }
 
-// The stream of sample s of `pixel` (this brick's, in brick mode): its path's, or with `camera`
-// its camera transmittance's.
-Rng sampleStream(ivec2 pixel, int s, bool camera) {
+// The streams of `pixel` (this brick's, in brick mode): sample s's path's, its camera
+// transmittance's, and the pixel's own (s = 0) for the strata of its samples' first draws.
+const uint kPathStream = 0u, kCameraStream = 0x5bd1e995u, kStrataStream = 0x2545f491u;
+Rng sampleStream(ivec2 pixel, int s, uint purpose) {
   uint key = uint(s) | (uint(vol.cells.w) << 20);
-  return makeRng(uvec4(pixel, key, uint(vol.counts.y) ^ (camera ? 0x5bd1e995u : 0u)));
+  return makeRng(uvec4(pixel, key, uint(vol.counts.y) ^ purpose));
 }
 
 // The path state of one sample.
@@ -82,16 +83,23 @@ struct Path {
   vec3 o, d, throughput, L;
   float lo, hi;
   float depth;  // the segment's majorant optical depth (the camera's), or kNoCollision
+  float u;      // the uniform of the camera's forced draw (stratified), or < 0 past it
   int bounces;
 };
 
-Path cameraPath(vec3 eye, vec3 dir, vec2 seg, float depth) {
+// Sample s's path, its stream r. With forced collisions, the uniform of its first draw is
+// stratified over the pixel's n samples: sample s takes stratum (s + c) mod n, c uniform per
+// pixel (`rotation`) — each sample alone a uniform draw, the n together one in every stratum.
+Path cameraPath(vec3 eye, vec3 dir, vec2 seg, float depth, int s, int rotation, inout Rng r) {
 #if FORCED_CAMERA
   vec3 throughput = vec3(oneMinusExp(depth));  // the probability of a tentative collision
+  int n = vol.samples.x;
+  float u = min((float((s + rotation) % n) + next(r)) / float(n), 0.99999994);
 #else
   vec3 throughput = vec3(1.0);
+  float u = -1.0;
 #endif
-  return Path(eye, dir, throughput, vec3(0.0), seg.x, seg.y, depth, 0);
+  return Path(eye, dir, throughput, vec3(0.0), seg.x, seg.y, depth, u, 0);
 }
 
 // One bounce of path p: its free path, and at a collision the emission, the sun's share and the
@@ -99,7 +107,7 @@ Path cameraPath(vec3 eye, vec3 dir, vec2 seg, float depth) {
 bool bounce(inout Path p, inout Rng rng) {
 #if FORCED_CAMERA
   // A scattered path's depth is kNoCollision: the draw is then unconditioned, a plain free path.
-  float t = forcedFreePath(p.o, p.d, p.lo, p.hi, p.depth, rng);
+  float t = forcedFreePath(p.o, p.d, p.lo, p.hi, p.depth, p.u >= 0.0 ? p.u : next(rng), rng);
 #else
   float t = freePath(p.o, p.d, p.lo, p.hi, rng);
 #endif
@@ -128,6 +136,7 @@ bool bounce(inout Path p, inout Rng rng) {
   p.d = sampleHenyeyGreenstein(p.d, vol.albedo.w, next(rng), next(rng));
   p.o = x;
   p.depth = kNoCollision;
+  p.u = -1.0;
   vec2 s = clipToBox(p.o, p.d, 0.0, kNoCollision);
   p.lo = s.x;
   p.hi = s.y;
@@ -157,7 +166,7 @@ void main() {
     for (int k = 0; k < batch; ++k) {
       int s = vol.counts.z + k;
       if (s % every == 0) {
-        Rng c = sampleStream(pixel, s, true);
+        Rng c = sampleStream(pixel, s, kCameraStream);
         float stands = float(min(every, vol.samples.x - s));
         acc.a += stands * transmittance(eye, dir, seg.x, seg.y, c);
       }
@@ -171,15 +180,17 @@ void main() {
     // The batch's paths one after another in one loop of bounces: a path that ends hands its
     // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
     // the longest pixel's batch of paths, not for the longest path of every sample.
-    int k = 0;
-    Path p = cameraPath(eye, dir, seg, depth);
-    Rng r = sampleStream(pixel, vol.counts.z, false);
+    int k = 0, s = vol.counts.z;
+    Rng strata = sampleStream(pixel, 0, kStrataStream);
+    int rotation = min(int(next(strata) * float(vol.samples.x)), vol.samples.x - 1);
+    Rng r = sampleStream(pixel, s, kPathStream);
+    Path p = cameraPath(eye, dir, seg, depth, s, rotation, r);
     for (int guard = 0; guard < 100000 * kMaxBatch; ++guard) {
       if (bounce(p, r)) continue;
       acc.rgb += p.L;
       if (++k == batch) break;
-      p = cameraPath(eye, dir, seg, depth);
-      r = sampleStream(pixel, vol.counts.z + k, false);
+      r = sampleStream(pixel, ++s, kPathStream);
+      p = cameraPath(eye, dir, seg, depth, s, rotation, r);
     }
   } else {
     acc.a += float(batch);

@@ -411,22 +411,29 @@ TEST(VolumeImage, CameraTransmittanceAtOneSampleInEveryGivesTheSameImage) {
 TEST(VolumeImage, ForcedCameraCollisionsGiveTheSameImage) {
   // A camera path forced to a tentative collision on its segment, weighted by the probability of
   // one, against plain delta tracking: the same image for both Poisson samplers, in the cloud and
-  // in a haze 20 times thinner (where most plain camera paths leave unscattered).
+  // in a haze 20 times thinner (where most plain camera paths leave unscattered). The forced
+  // draws are stratified over a pixel's samples: also at 7 samples a pixel (not the 64 of the
+  // scene), where strata of the wrong count would bias the collisions' depth.
   int seed = 11;
   for (const char* sampler : {"woodcock", "majorant-grid"})
     for (const char* density : {"6.0", "0.3"}) {
-      const auto render = [&](bool forced) {
+      const auto render = [&](bool forced, int samples) {
         return testing::renderConfigResult(
             parseConfig(kCloudScene, "cloud.toml",
                         {std::string("volume.sampler=\"") + sampler + "\"",
                          std::string("volume.density=") + density,
                          std::string("volume.forced_collision=") + (forced ? "true" : "false"),
+                         "volume.samples=" + std::to_string(samples),
                          "volume.seed=" + std::to_string(seed++)}));
       };
-      const RegionResult plain = render(false), forced = render(true);
-      const std::string what = std::string("plain − forced, ") + sampler + ", density " + density;
-      for (const char* channel : {"volume.R", "R"})
-        expectSameImage(plain.image, forced.image, channel, what.c_str());
+      const RegionResult plain = render(false, 64);
+      for (int samples : {64, 7}) {
+        const RegionResult forced = render(true, samples);
+        const std::string what = std::string("plain − forced, ") + sampler + ", density " +
+                                 density + ", " + std::to_string(samples) + " samples";
+        for (const char* channel : {"volume.R", "R"})
+          expectSameImage(plain.image, forced.image, channel, what.c_str());
+      }
     }
 }
 
