@@ -2,10 +2,11 @@
 """Log-log plots of simulated compositing time against ranks (docs/scale.md, issue 20).
 
 Reads the table rows of bench/results/scale/<platform>.md (as bench/simulate_scale.sh wrote
-them) and writes docs/scale-<platform>.svg: one line per (image, coverage, strategy kind), the
-cost model's prediction dashed beside each. Plain SVG, no plotting library (none in Debian's
-python3 base). With --table, prints the rows as docs/scale.md's tables instead (the last run of
-each case, sorted), with the fastest strategy at each count marked and auto's choice checked.
+them) and writes docs/scale-<platform>.svg: one line per (image, coverage, strategy kind: the
+fastest of its plans at each count), the cost model's prediction dashed beside each (its most
+refined figure the run printed). Plain SVG, no plotting library (none in Debian's python3 base).
+With --table, prints the rows as docs/scale.md's tables instead (the last run of each case,
+sorted), with the fastest strategy at each count marked and auto's choice checked.
 
     bench/plot_scale.py [--table] [PLATFORM...]
 """
@@ -49,14 +50,35 @@ def table(platform):
                   f"{c[10]} | {c[7]} | {mark} |")
 
 
+def refined_models(platform):
+    """The later models' figures a run printed beside the plain one, by (ranks, MP, coverage,
+    plan): the link-sharing model's rows (10 cells, the torus) and the models evaluated alone
+    (`composite_scale --model-ranks`: a row whose simulated time is 0 — the active-bounds model
+    with link sharing and the encoder's cost), the latter preferred."""
+    path = ROOT / "bench" / "results" / "scale" / f"{platform}.md"
+    sharing, alone = {}, {}
+    for line in path.read_text().splitlines():
+        c = [x.strip() for x in line.strip().strip("|").split("|")]
+        if len(c) == 10 and c[0] == platform:
+            sharing[(int(c[1]), c[2], c[3], c[4].removeprefix("auto: "))] = float(c[8])
+        elif len(c) == 12 and c[0] == platform and float(c[6]) == 0.0:
+            alone[(int(c[1]), c[2], c[3], c[4].removeprefix("auto: "))] = float(c[9])
+    return {**sharing, **alone}
+
+
 def rows(platform):
-    """(ranks, label, ms, model ms) for every row of the platform's results."""
+    """(ranks, label, ms, model ms) for every simulated row of the platform's results, the model
+    the most refined one printed for that case."""
     out = []
+    refined = refined_models(platform)
     for cells in cells_of(platform):
         ranks, mp, coverage, plan, compress = int(cells[1]), cells[2], cells[3], cells[4], cells[5]
+        if float(cells[6]) <= 0.0:
+            continue  # a model evaluated alone, no simulation
         kind = plan.split()[0]
         label = f"{mp} MP {coverage} {kind}" + (" rle" if compress == "on" else "")
-        out.append((ranks, label, float(cells[6]), float(cells[9])))
+        model = refined.get((ranks, mp, coverage, plan.removeprefix("auto: ")), float(cells[9]))
+        out.append((ranks, label, float(cells[6]), model))
     return out
 
 
@@ -66,7 +88,10 @@ def plot(platform):
         return None
     series = {}
     for ranks, label, ms, model in data:
-        series.setdefault(label, {})[ranks] = (ms, model)
+        # Of a kind's plans at one count (radix-k's factors), the fastest.
+        points = series.setdefault(label, {})
+        if ranks not in points or ms < points[ranks][0]:
+            points[ranks] = (ms, model)
     xs = [r for r, *_ in data]
     ys = [v for *_, ms, model in data for v in (ms, model) if v > 0]
     x0, x1 = math.log2(min(xs)), math.log2(max(xs))
@@ -85,7 +110,7 @@ def plot(platform):
 
     svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="12">',
            f'<rect width="{W}" height="{H}" fill="white"/>',
-           f'<text x="{L}" y="18" font-size="14">{platform}: simulated compositing time (solid) and the cost model (dashed)</text>']
+           f'<text x="{L}" y="18" font-size="14">{platform}: simulated compositing time (solid) and the cost model (dashed: its most refined figure)</text>']
     for e in range(int(x0), int(x1) + 1):
         x = px(2 ** e)
         svg.append(f'<line x1="{x:.1f}" y1="{T}" x2="{x:.1f}" y2="{H - B}" stroke="#ddd"/>')
