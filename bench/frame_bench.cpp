@@ -1,7 +1,9 @@
 // bench/frame_bench: the default scene's frame at several image sizes on every rank of the job, per
 // pass (median of the repetitions, slowest rank), and the gather beside the bound that the same run
 // measures: MPI point-to-point bandwidth between rank 1 and rank 0 for a message of the same size.
-//   mpirun -n 2 build/bench/frame_bench [repetitions]
+//   mpirun -n 2 build/bench/frame_bench [repetitions] [KEY=VALUE...]
+// Each KEY=VALUE changes the embedded scene's config (as `render --set`: volume.type="none",
+// ao.second_layer=false, ...).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -28,17 +30,25 @@ int main(int argc, char** argv) {
   cl::mpi::Environment environment(argc, argv);
   const cl::mpi::Communicator world = cl::mpi::Communicator::world();
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  const std::vector<std::string> changes(argv + std::min(argc, 2), argv + argc);
   cl::gl::EglContext context({world.splitShared().rank(), false});
   if (world.rank() == 0)
     std::printf("frame_bench: %d rank(s), GL %s, %d repetitions, median of the slowest rank\n\n",
                 world.size(), context.info().renderer.c_str(), repetitions);
+  if (world.rank() == 0 && !changes.empty()) {
+    std::printf("config changed:");
+    for (const std::string& c : changes) std::printf(" %s", c.c_str());
+    std::printf("\n\n");
+  }
 
   const std::pair<int, int> sizes[] = {{320, 180}, {800, 450}, {1920, 1080}};
   bool header = false;
   for (auto [w, h] : sizes) {
+    std::vector<std::string> overrides{"image.width=" + std::to_string(w),
+                                       "image.height=" + std::to_string(h)};
+    overrides.insert(overrides.end(), changes.begin(), changes.end());
     const cl::Config config =
-        cl::parseConfig(cl::defaultConfigText(), cl::kDefaultConfigName,
-                        {"image.width=" + std::to_string(w), "image.height=" + std::to_string(h)});
+        cl::parseConfig(cl::defaultConfigText(), cl::kDefaultConfigName, overrides);
     // The scene and its cloud, all of it on every rank (tile mode).
     cl::Scene scene = cl::buildScene(config);
     const auto volume = cl::wholeVolume(config.volume, scene);

@@ -48,40 +48,54 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   const compositor::BandWithHalo withHalo =
       compositor::exchangeHalo(comm, band, config.image.height, renderer.halo());
   laps.lap("halo", false);
-  // The ambient pass's second depth layer: its own composite by the depth operator (each
-  // pixel's minimum: the one-rank layer), and the same rows as the G-buffer's from its owners.
-  compositor::BandWithHalo backRows;
-  if (renderer.hasSecondLayer()) {
-    const compositor::Composited back =
-        compositor::composite(comm, renderer.renderBackLayerFragment(),
-                              compositor::Operator::kDepthNearest, {}, config.compositor);
-    backRows = compositor::fetchRows(comm, back, withHalo.rows);
-    out.compositeBytes += back.stats.bytesSent;
-    out.compositeBytesReadInPlace += back.stats.bytesReadInPlace;
-    laps.lap("gbuffer-back", false);
-  }
-
-  // 4. Ambient occlusion and lighting on the owned band.
-  out.region = band.owned;
-  compositor::Image shaded =
-      renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows,
-                           renderer.hasSecondLayer() ? &backRows.pixels : nullptr);
-  laps.lap("shading", false);
-
-  // 5. The volume, clipped at the composited depth that every rank now learns (the bands are
-  // disjoint, +inf elsewhere: a minimum joins them): multiple scattering by forwarding, each
-  // rank launching the camera rays that enter the volume in its brick; or each brick's single
-  // scattering over the whole frame.
-  if (renderer.hasVolume()) {
+  // The composited depth over the whole frame, on every rank (the bands are disjoint, +inf
+  // elsewhere: a minimum joins them): where the second layer's next surfaces lie beyond, and
+  // where the volume's camera rays end.
+  std::vector<float> depth;
+  if (renderer.hasSecondLayer() || renderer.hasVolume()) {
     const int width = config.image.width;
-    std::vector<float> depth(static_cast<std::size_t>(width) * config.image.height,
-                             std::numeric_limits<float>::infinity());
+    depth.assign(static_cast<std::size_t>(width) * config.image.height,
+                 std::numeric_limits<float>::infinity());
     for (int y = 0; y < band.owned.height; ++y)
       for (int x = 0; x < width; ++x)
         depth[static_cast<std::size_t>(band.owned.y + y) * width + x] =
             reinterpret_cast<const float*>(band.pixels.pixel(x, y))[channels::kGbufferDepth.offset];
     comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
-    laps.lap("volume-depth", false);
+    laps.lap("frame-depth", false);
+  }
+
+  // The ambient pass's second depth layer, its back faces and its next surfaces: each its own
+  // composite by the depth operator (each pixel's minimum: the one-rank layer), and the same
+  // rows as the G-buffer's from their owners.
+  compositor::BandWithHalo backRows, nextRows;
+  if (renderer.hasSecondLayer()) {
+    const compositor::Composited back =
+        compositor::composite(comm, renderer.renderBackLayerFragment(),
+                              compositor::Operator::kDepthNearest, {}, config.compositor);
+    backRows = compositor::fetchRows(comm, back, withHalo.rows);
+    const compositor::Composited next =
+        compositor::composite(comm, renderer.renderNextLayerFragment(depth),
+                              compositor::Operator::kDepthNearest, {}, config.compositor);
+    nextRows = compositor::fetchRows(comm, next, withHalo.rows);
+    for (const compositor::Composited* c : {&back, &next}) {
+      out.compositeBytes += c->stats.bytesSent;
+      out.compositeBytesReadInPlace += c->stats.bytesReadInPlace;
+    }
+    laps.lap("gbuffer-back", false);
+  }
+
+  // 4. Ambient occlusion and lighting on the owned band.
+  out.region = band.owned;
+  const bool layers = renderer.hasSecondLayer();
+  compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows,
+                                                  layers ? &backRows.pixels : nullptr,
+                                                  layers ? &nextRows.pixels : nullptr);
+  laps.lap("shading", false);
+
+  // 5. The volume, clipped at the composited depth: multiple scattering by forwarding, each
+  // rank launching the camera rays that enter the volume in its brick; or each brick's single
+  // scattering over the whole frame.
+  if (renderer.hasVolume()) {
     compositor::Composited joined;
     bool joinedHere = false;  // owner mode: the band's sums are this rank's already
     if (config.volume.brickScattering == BrickScattering::kForward) {

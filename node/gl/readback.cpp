@@ -5,13 +5,17 @@
 
 namespace cl::gl {
 
+namespace {
+constexpr GLenum kFormats[4] = {GL_RED, GL_RG, GL_RGB, GL_RGBA};  // by component count
+}  // namespace
+
 void PixelReader::read(
     std::span<const ReadRequest> requests,
     const std::function<void(std::span<const std::span<const float>>)>& consume) {
   std::vector<std::size_t> offsets;
   std::size_t total = 0;
   for (const ReadRequest& r : requests) {
-    CL_CHECK(r.components == 1 || r.components == 4);
+    CL_CHECK(r.components == 1 || r.components == 2 || r.components == 4);
     offsets.push_back(total);
     total += r.glRegion.area() * r.components * sizeof(float);
   }
@@ -32,7 +36,7 @@ void PixelReader::read(
     const std::size_t bytes = r.glRegion.area() * r.components * sizeof(float);
     if (bytes == 0) continue;
     glGetTextureSubImage(r.texture, 0, r.glRegion.x, r.glRegion.y, 0, r.glRegion.width,
-                         r.glRegion.height, 1, r.components == 1 ? GL_RED : GL_RGBA, GL_FLOAT,
+                         r.glRegion.height, 1, kFormats[r.components - 1], GL_FLOAT,
                          static_cast<GLsizei>(bytes),
                          reinterpret_cast<void*>(static_cast<std::uintptr_t>(offsets[i])));
   }

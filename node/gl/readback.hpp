@@ -16,7 +16,7 @@ namespace cl::gl {
 struct ReadRequest {
   GLuint texture = 0;
   Region glRegion;     // in the texture's texel coordinates (origin bottom-left)
-  int components = 4;  // 1 (GL_RED) or 4 (GL_RGBA), read as float
+  int components = 4;  // 1 (GL_RED), 2 (GL_RG) or 4 (GL_RGBA), read as float
 };
 
 class PixelReader {

@@ -12,7 +12,7 @@ GBufferPass::GBufferPass(int width, int height)
       normal_(gl::makeTexture2D(GL_RGBA16F, width, height)),
       albedo_(gl::makeTexture2D(GL_RGBA16F, width, height)),
       depthBuffer_(gl::makeTexture2D(GL_DEPTH_COMPONENT32F, width, height)),
-      backDepth_(gl::makeTexture2D(GL_R32F, width, height)),
+      backDepth_(gl::makeTexture2D(GL_RG32F, width, height)),
       framebuffer_(gl::Framebuffer::create()),
       backFramebuffer_(gl::Framebuffer::create()),
       program_(gl::Program::graphics("gbuffer.vert", "gbuffer.frag")) {
@@ -37,10 +37,12 @@ GBufferPass::GBufferPass(int width, int height)
 
 namespace {
 constexpr GLint kBackLayerLocation = 0;  // gbuffer.frag's backLayer
+constexpr GLuint kFirstLayerUnit = 0;    // gbuffer.frag's firstLayer
 }  // namespace
 
-void GBufferPass::draw(const GpuScene& scene, const Region& glRegion, bool backLayer) {
-  const GLuint fb = backLayer ? backFramebuffer_.id() : framebuffer_.id();
+void GBufferPass::draw(const GpuScene& scene, const Region& glRegion, Layer layer,
+                       GLuint firstLayer) {
+  const GLuint fb = layer == Layer::kFirst ? framebuffer_.id() : backFramebuffer_.id();
   glBindFramebuffer(GL_FRAMEBUFFER, fb);
   glViewport(0, 0, width_, height_);
   glEnable(GL_SCISSOR_TEST);
@@ -51,24 +53,37 @@ void GBufferPass::draw(const GpuScene& scene, const Region& glRegion, bool backL
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
+  // The second layer's two depths are the two channels of one target, each drawn alone.
+  if (layer == Layer::kBack) glColorMaski(0, GL_TRUE, GL_FALSE, GL_FALSE, GL_FALSE);
+  if (layer == Layer::kNext) {
+    glColorMaski(0, GL_FALSE, GL_TRUE, GL_FALSE, GL_FALSE);
+    glBindTextureUnit(kFirstLayerUnit, firstLayer);
+  }
   const float zero[4] = {0, 0, 0, 0};
   const float one = 1.0f;
-  for (int i = 0; i < (backLayer ? 1 : 3); ++i) glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);
+  for (int i = 0; i < (layer == Layer::kFirst ? 3 : 1); ++i)
+    glClearNamedFramebufferfv(fb, GL_COLOR, i, zero);  // within the colour mask
   glClearNamedFramebufferfv(fb, GL_DEPTH, 0, &one);
   program_.use();
-  glUniform1i(kBackLayerLocation, backLayer ? 1 : 0);
+  glUniform1i(kBackLayerLocation, static_cast<int>(layer));
   scene.draw();
+  glColorMaski(0, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_SCISSOR_TEST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  gl::checkGl(backLayer ? "G-buffer second layer" : "G-buffer pass");
+  gl::checkGl(layer == Layer::kFirst ? "G-buffer pass" : "G-buffer second layer");
 }
 
 void GBufferPass::render(const GpuScene& scene, const Region& glRegion) {
-  draw(scene, glRegion, false);
+  draw(scene, glRegion, Layer::kFirst, 0);
 }
 
 void GBufferPass::renderBackLayer(const GpuScene& scene, const Region& glRegion) {
-  draw(scene, glRegion, true);
+  draw(scene, glRegion, Layer::kBack, 0);
+}
+
+void GBufferPass::renderNextLayer(const GpuScene& scene, const Region& glRegion,
+                                  GLuint firstLayer) {
+  draw(scene, glRegion, Layer::kNext, firstLayer);
 }
 
 }  // namespace cl

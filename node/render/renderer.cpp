@@ -207,6 +207,7 @@ RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
   timer.lap("gbuffer");
   if (hasSecondLayer()) {
     gbuffer_.renderBackLayer(scene_, drawn);
+    gbuffer_.renderNextLayer(scene_, drawn, gbuffer_.viewDepth());
     timer.lap("gbuffer-back");
   }
   if (!region.empty()) shade(glRegion, &timer);
@@ -281,22 +282,33 @@ compositor::Fragment Renderer::renderGBufferFragment() {
   return readGBuffer(full);
 }
 
-compositor::Fragment Renderer::renderBackLayerFragment() {
-  bindConstants();
+compositor::Fragment Renderer::readBackLayer(int channel) {
   const Region full{0, 0, width_, height_};
-  gbuffer_.renderBackLayer(scene_, toGl(full));
   compositor::Fragment out(width_, height_, backLayerLayout(), fragmentMemory_);
-  const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), 1};
+  const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), 2};
   DrawnBounds drawn(width_, height_);
   reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
     forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
-      const float depth = planes[0][i];
+      const float depth = planes[0][2 * i + static_cast<std::size_t>(channel)];
       *reinterpret_cast<float*>(out.pixel(x, y)) = frameDepth(depth);
       if (depth > 0.0f) drawn.add(x, y);
     });
   });
   out.setActiveBounds(drawn.region());
   return out;
+}
+
+compositor::Fragment Renderer::renderBackLayerFragment() {
+  bindConstants();
+  gbuffer_.renderBackLayer(scene_, toGl(Region{0, 0, width_, height_}));
+  return readBackLayer(0);
+}
+
+compositor::Fragment Renderer::renderNextLayerFragment(std::span<const float> firstLayer) {
+  bindConstants();
+  uploadViewDepth(firstLayer);
+  gbuffer_.renderNextLayer(scene_, toGl(Region{0, 0, width_, height_}), gbuffer_.viewDepth());
+  return readBackLayer(1);
 }
 
 compositor::Fragment Renderer::readGBuffer(const Region& region) {
@@ -349,7 +361,8 @@ compositor::Image Renderer::readShaded(const Region& region, const compositor::F
 
 compositor::Image Renderer::shadeRegion(const Region& region, const compositor::Fragment& gbuffer,
                                         const Region& gbufferRows,
-                                        const compositor::Fragment* backLayer) {
+                                        const compositor::Fragment* backLayer,
+                                        const compositor::Fragment* nextLayer) {
   if (region.empty()) return compositor::Image(region.width, region.height, frameChannels());
   CL_CHECK_EQ(gbuffer.width(), gbufferRows.width);
   CL_CHECK_EQ(gbuffer.height(), gbufferRows.height);
@@ -382,15 +395,20 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   glTextureSubImage2D(gbuffer_.albedo(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
                       GL_RGBA, GL_FLOAT, albedo.data());
   if (hasSecondLayer()) {
-    CL_CHECK(backLayer != nullptr);
-    CL_CHECK_EQ(backLayer->width(), gbufferRows.width);
-    CL_CHECK_EQ(backLayer->height(), gbufferRows.height);
-    CL_CHECK(backLayer->layout() == backLayerLayout());
+    // The layer's two composites (back faces, next surfaces) as the R and G of its texture.
+    for (const compositor::Fragment* layer : {backLayer, nextLayer}) {
+      CL_CHECK(layer != nullptr);
+      CL_CHECK_EQ(layer->width(), gbufferRows.width);
+      CL_CHECK_EQ(layer->height(), gbufferRows.height);
+      CL_CHECK(layer->layout() == backLayerLayout());
+    }
+    std::vector<float> layers(2 * n);
     forEachPixelFromGl(width_, gbufferRows.height, [&](int y, int x, std::size_t i) {
-      depth[i] = glDepthOf(*reinterpret_cast<const float*>(backLayer->pixel(x, y)));
+      layers[2 * i] = glDepthOf(*reinterpret_cast<const float*>(backLayer->pixel(x, y)));
+      layers[2 * i + 1] = glDepthOf(*reinterpret_cast<const float*>(nextLayer->pixel(x, y)));
     });
     glTextureSubImage2D(gbuffer_.backDepth(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
-                        GL_RED, GL_FLOAT, depth.data());
+                        GL_RG, GL_FLOAT, layers.data());
   }
   gl::checkGl("uploading the composited G-buffer");
   shade(toGl(region));

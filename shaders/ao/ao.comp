@@ -73,18 +73,29 @@ float surfaceDepth(vec2 w, ivec2 t, float d) {
 //    thick along the view axis (a range check, as XeGTAO's) — a thickness that depends on the
 //    view angle, too thin where a floor is seen at a grazing angle.
 //  - Two layers: where the second layer shows a surface seen from behind at that texel, the solid
-//    ends there — the object's own extent, whatever the view. Where it shows none (an open floor,
-//    a one-sided card) or the first layer is itself seen from behind, the surface is taken as R
-//    thick along its normal — `slope` converts that to view depth — not along the view axis.
+//    ends there — the object's own extent, whatever the view — or where the next surface seen
+//    from the front begins, if that is nearer. Where it shows none and the first layer is not
+//    itself seen from behind: a surface with a next surface behind it is a sheet (a one-sided
+//    card over a floor: nothing to tell its thickness, and air behind it down to the next
+//    surface); one with nothing behind it (an open floor, a wall) is R thick along its normal —
+//    `slope` converts that to view depth — not along the view axis.
+// Sets `nextDepth` to the texel's next surface (0: none, or one layer).
+float nextDepth = 0.0;
 float solidEnd(ivec2 t, float front, float slope) {
+  nextDepth = 0.0;
   if (ao.layers.x == 0) return front + radius;
-  float b = texelFetch(viewDepthBack, t, 0).r;
-  if (b > front) return b;
+  vec2 layers = texelFetch(viewDepthBack, t, 0).rg;
+  float back = layers.x;
+  nextDepth = layers.y > front ? layers.y : 0.0;
+  if (back > front) return nextDepth > 0.0 ? min(back, nextDepth) : back;
+  if (nextDepth > 0.0) return front + bias;
   return front + radius / slope;
 }
 
 // Thesis 2.1's containment test: is view-space point q outside the solid the depth buffer shows?
-// In front of the surface it projects onto (within the bias), or behind its solid (solidEnd).
+// In front of the surface it projects onto (within the bias), or behind its solid (solidEnd) and,
+// with two layers, not within the next solid — taken R thick along the view axis from the next
+// surface (its normal is not stored).
 bool isFree(vec3 q) {
   if (q.z >= 0.0) return true;
   ivec2 t;
@@ -94,7 +105,10 @@ bool isFree(vec3 q) {
   if (d <= 0.0) return true;
   float slope;
   float front = surfaceDepth(w, t, d, slope);
-  return -q.z <= front + bias || -q.z > solidEnd(t, front, slope);
+  float z = -q.z;
+  if (z <= front + bias) return true;
+  if (z <= solidEnd(t, front, slope)) return false;
+  return nextDepth <= 0.0 || z <= nextDepth + bias || z > nextDepth + radius;
 }
 
 // The same for the line through view-space (xy, ·) parallel to the view axis: its view depth

@@ -289,6 +289,59 @@ TEST(Ambient, SecondLayerHoldsTheWallAboveAGrazingFloor) {
   }
 }
 
+TEST(Ambient, SecondLayerSeesTheCreaseBehindAColumn) {
+  // The same edge with a column 2.35 m in front of the wall, between it and the camera: beside
+  // the column's silhouette, samples of the wall and floor near the crease project onto the
+  // column, whose solid ends (its back faces) long before the crease behind it. Taken as free,
+  // they make the crease read too open there. The second layer's next surfaces show where the
+  // hidden crease's solid begins behind the column. The pixels beside the column (within 16
+  // columns of it on their row, more than R from it) against the closed form.
+  const double R = 1.0, p = 0.5;
+  EdgeError beside[2];
+  for (int layer = 0; layer < 2; ++layer) {
+    Config config = withAo(std::string(kConcaveEdge) +
+                               "[[object]]\ntype = \"box\"\nsize = [0.3, 3.0, 0.3]\n"
+                               "translate = [2.5, 1.5, 0.0]\n",
+                           "importance", 256, true);
+    config.ao.secondLayer = layer == 1;
+    const compositor::Image image = testing::renderConfig(config);
+    const int nx = image.channelIndex("normal.X"), ny = image.channelIndex("normal.Y");
+    const int ao = image.channelIndex("ao");
+    auto column = [&](int x, int y) {
+      if (!std::isfinite(image.at(x, y, 4))) return false;
+      return worldAt(config, image, x, y).x > 2.3;
+    };
+    EdgeError& e = beside[layer];
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        if (!std::isfinite(image.at(x, y, 4)) || column(x, y)) continue;
+        bool near = false;
+        for (int dx = -16; dx <= 16 && !near; ++dx)
+          near = x + dx >= 0 && x + dx < image.width() && column(x + dx, y);
+        if (!near) continue;
+        const glm::dvec3 at = worldAt(config, image, x, y);
+        double s;
+        if (image.at(x, y, ny) > 0.99f)
+          s = at.x;  // the floor
+        else if (image.at(x, y, nx) > 0.99f && std::abs(at.x) < 0.01)
+          s = at.y;  // the wall
+        else
+          continue;
+        if (s < 0.02 || s > 1.2) continue;
+        const double d = image.at(x, y, ao) - edgeObscurance(s, R, p);
+        e.meanAbs += std::abs(d), e.bias += d, ++e.pixels;
+      }
+    if (e.pixels > 0) e.meanAbs /= e.pixels, e.bias /= e.pixels;
+    ASSERT_GT(e.pixels, 300);
+  }
+  std::printf(
+      "crease behind a column (importance, N = 256), %d pixels beside it: mean |error| %.4f "
+      "(bias %+.4f) one layer, %.4f (bias %+.4f) two layers\n",
+      beside[1].pixels, beside[0].meanAbs, beside[0].bias, beside[1].meanAbs, beside[1].bias);
+  EXPECT_LT(beside[1].meanAbs, 0.01);
+  EXPECT_LT(beside[1].meanAbs, 0.5 * beside[0].meanAbs);
+}
+
 }  // namespace
 }  // namespace cl
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "node/config/config.hpp"
 #include "node/render/renderer.hpp"
@@ -88,9 +89,10 @@ TEST(GBuffer, FacingPlaneHasConstantDepth) {
 
 TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
   // A box 2 m deep whose front face is 4 m before the camera, in front of a wall 10 m away (a
-  // one-sided plane facing the camera): on the pixels that see the box the second layer is where
-  // the pixel's ray leaves it — its far face at view depth 6, or a side face near the edges — and
-  // on the wall's nothing (+inf): nothing behind the wall faces away.
+  // one-sided plane facing the camera): on the pixels that see the box the second layer's back
+  // faces are where the pixel's ray leaves it — its far face at view depth 6, or a side face near
+  // the edges — and its next surface is the wall, at view depth 10; on the wall's pixels both are
+  // nothing (+inf): nothing behind the wall faces away, or faces the eye.
   const Config config = parseConfig(R"(
     [image]
     width = 40
@@ -115,21 +117,28 @@ TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
   Renderer renderer(config, scene, scene.bounds);
   const compositor::Fragment front = renderer.renderGBufferFragment();
   const compositor::Fragment back = renderer.renderBackLayerFragment();
+  std::vector<float> firstLayer;
+  for (int y = 0; y < front.height(); ++y)
+    for (int x = 0; x < front.width(); ++x) firstLayer.push_back(front.get(x, y, 0));
+  const compositor::Fragment next = renderer.renderNextLayerFragment(firstLayer);
   ASSERT_EQ(back.layout(), backLayerLayout());
+  ASSERT_EQ(next.layout(), backLayerLayout());
   int box = 0, wall = 0;
   for (int y = 0; y < back.height(); ++y)
     for (int x = 0; x < back.width(); ++x) {
-      const float z = front.get(x, y, 0), b = back.get(x, y, 0);
+      const float z = front.get(x, y, 0), b = back.get(x, y, 0), n = next.get(x, y, 0);
       if (std::abs(z - 4.0f) < 1e-3f) {
         // The ray at view depth t is t·r (r.z = −1): it leaves |x| ≤ 1, |y| ≤ 1 or z ≥ −6 first.
         const glm::dvec3 r = testing::pixelRay(config, x, y);
         const double exit = std::min(
             {6.0, 1.0 / std::max(std::abs(r.x), 1e-9), 1.0 / std::max(std::abs(r.y), 1e-9)});
         EXPECT_NEAR(b, exit, exit * 1e-5) << x << ", " << y;
+        EXPECT_NEAR(n, 10.0f, 1e-4f) << x << ", " << y;
         ++box;
       } else {
         EXPECT_NEAR(z, 10.0f, 1e-4f) << x << ", " << y;
         EXPECT_TRUE(std::isinf(b)) << x << ", " << y << ": " << b;
+        EXPECT_TRUE(std::isinf(n)) << x << ", " << y << ": " << n;
         ++wall;
       }
     }
