@@ -74,8 +74,8 @@ float surfaceDepth(vec2 w, ivec2 t, float d) {
 //    view angle, too thin where a floor is seen at a grazing angle.
 //  - Two layers: where the second layer shows a surface seen from behind at that texel, the solid
 //    ends there — the object's own extent, whatever the view — or where the next surface seen
-//    from the front begins, if that is nearer. Where it shows none and the first layer is not
-//    itself seen from behind: a surface with a next surface behind it is a sheet (a one-sided
+//    from the front begins, if that is nearer. Where it shows none, or the first layer is itself
+//    seen from behind: a surface with a next surface behind it is a sheet (a one-sided
 //    card over a floor: nothing to tell its thickness, and air behind it down to the next
 //    surface); one with nothing behind it (an open floor, a wall) is R thick along its normal —
 //    `slope` converts that to view depth — not along the view axis.
