@@ -285,11 +285,14 @@ compositor::Fragment Renderer::renderGBufferFragment() {
 compositor::Fragment Renderer::readBackLayer(int channel) {
   const Region full{0, 0, width_, height_};
   compositor::Fragment out(width_, height_, backLayerLayout(), fragmentMemory_);
-  const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), 2};
+  // Channel 0 alone as GL_RED; channel 1 needs GL_RG.
+  const int components = channel + 1;
+  const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), components};
   DrawnBounds drawn(width_, height_);
   reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
     forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
-      const float depth = planes[0][2 * i + static_cast<std::size_t>(channel)];
+      const float depth =
+          planes[0][static_cast<std::size_t>(components) * i + static_cast<std::size_t>(channel)];
       *reinterpret_cast<float*>(out.pixel(x, y)) = frameDepth(depth);
       if (depth > 0.0f) drawn.add(x, y);
     });

@@ -79,16 +79,15 @@ float surfaceDepth(vec2 w, ivec2 t, float d) {
 //    card over a floor: nothing to tell its thickness, and air behind it down to the next
 //    surface); one with nothing behind it (an open floor, a wall) is R thick along its normal —
 //    `slope` converts that to view depth — not along the view axis.
-// Sets `nextDepth` to the texel's next surface (0: none, or one layer).
-float nextDepth = 0.0;
-float solidEnd(ivec2 t, float front, float slope) {
-  nextDepth = 0.0;
+// `next`: the texel's next surface beyond `front` (0: none, or one layer).
+float solidEnd(ivec2 t, float front, float slope, out float next) {
+  next = 0.0;
   if (ao.layers.x == 0) return front + radius;
   vec2 layers = texelFetch(viewDepthBack, t, 0).rg;
   float back = layers.x;
-  nextDepth = layers.y > front ? layers.y : 0.0;
-  if (back > front) return nextDepth > 0.0 ? min(back, nextDepth) : back;
-  if (nextDepth > 0.0) return front + bias;
+  next = layers.y > front ? layers.y : 0.0;
+  if (back > front) return next > 0.0 ? min(back, next) : back;
+  if (next > 0.0) return front + bias;
   return front + radius / slope;
 }
 
@@ -107,8 +106,9 @@ bool isFree(vec3 q) {
   float front = surfaceDepth(w, t, d, slope);
   float z = -q.z;
   if (z <= front + bias) return true;
-  if (z <= solidEnd(t, front, slope)) return false;
-  return nextDepth <= 0.0 || z <= nextDepth + bias || z > nextDepth + radius;
+  float next;
+  if (z <= solidEnd(t, front, slope, next)) return false;
+  return next <= 0.0 || z <= next + bias || z > next + radius;
 }
 
 // The same for the line through view-space (xy, ·) parallel to the view axis: its view depth
@@ -210,7 +210,8 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     // The solid the texel shows, as the containment test's (solidEnd). With one layer, a chord
     // that starts within R behind the surface is occluded to its end, one that starts further
     // behind is free.
-    float end = solidEnd(t, d, slope);
+    float next;  // the chords count the first solid alone
+    float end = solidEnd(t, d, slope, next);
     if (ao.layers.x == 0) end = front - d > R ? d : 1e30;
     // Free: the chord in front of the solid and behind it.
     float solid0 = clamp(d + bias, front, back), solid1 = clamp(end, solid0, back);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
 #include <string>
@@ -185,10 +186,11 @@ struct EdgeError {
 // (normal +x, distance to the floor along y). By symmetry both have the same O(s).
 enum class EdgeFace { kFloor, kWall };
 
-// Pixels of a face 0.02 R to 1.2 R from the other, against expected(s).
+// Pixels of a face 0.02 R to 1.2 R from the other (and that `keep` keeps), against expected(s).
 template <class F>
 EdgeError edgeError(const Config& config, const compositor::Image& image, const char* channel,
-                    F&& expected, EdgeFace face = EdgeFace::kFloor) {
+                    F&& expected, EdgeFace face = EdgeFace::kFloor,
+                    const std::function<bool(int, int)>& keep = {}) {
   EdgeError e;
   const bool floor = face == EdgeFace::kFloor;
   const int c = image.channelIndex(channel);
@@ -196,6 +198,7 @@ EdgeError edgeError(const Config& config, const compositor::Image& image, const 
   for (int y = 0; y < image.height(); ++y)
     for (int x = 0; x < image.width(); ++x) {
       if (!std::isfinite(image.at(x, y, 4)) || image.at(x, y, nc) < 0.99f) continue;
+      if (keep && !keep(x, y)) continue;
       const glm::dvec3 at = worldAt(config, image, x, y);
       const double s = floor ? at.x : at.y;
       if (s < 0.02 || s > 1.2) continue;
@@ -305,33 +308,26 @@ TEST(Ambient, SecondLayerSeesTheCreaseBehindAColumn) {
                            "importance", 256, true);
     config.ao.secondLayer = layer == 1;
     const compositor::Image image = testing::renderConfig(config);
-    const int nx = image.channelIndex("normal.X"), ny = image.channelIndex("normal.Y");
-    const int ao = image.channelIndex("ao");
     auto column = [&](int x, int y) {
       if (!std::isfinite(image.at(x, y, 4))) return false;
       return worldAt(config, image, x, y).x > 2.3;
     };
+    auto besideColumn = [&](int x, int y) {
+      if (column(x, y)) return false;
+      for (int dx = -16; dx <= 16; ++dx)
+        if (x + dx >= 0 && x + dx < image.width() && column(x + dx, y)) return true;
+      return false;
+    };
+    auto expected = [&](double s) { return edgeObscurance(s, R, p); };
+    const EdgeError floor =
+        edgeError(config, image, "ao", expected, EdgeFace::kFloor, besideColumn);
+    const EdgeError wall = edgeError(config, image, "ao", expected, EdgeFace::kWall, besideColumn);
     EdgeError& e = beside[layer];
-    for (int y = 0; y < image.height(); ++y)
-      for (int x = 0; x < image.width(); ++x) {
-        if (!std::isfinite(image.at(x, y, 4)) || column(x, y)) continue;
-        bool near = false;
-        for (int dx = -16; dx <= 16 && !near; ++dx)
-          near = x + dx >= 0 && x + dx < image.width() && column(x + dx, y);
-        if (!near) continue;
-        const glm::dvec3 at = worldAt(config, image, x, y);
-        double s;
-        if (image.at(x, y, ny) > 0.99f)
-          s = at.x;  // the floor
-        else if (image.at(x, y, nx) > 0.99f && std::abs(at.x) < 0.01)
-          s = at.y;  // the wall
-        else
-          continue;
-        if (s < 0.02 || s > 1.2) continue;
-        const double d = image.at(x, y, ao) - edgeObscurance(s, R, p);
-        e.meanAbs += std::abs(d), e.bias += d, ++e.pixels;
-      }
-    if (e.pixels > 0) e.meanAbs /= e.pixels, e.bias /= e.pixels;
+    e.pixels = floor.pixels + wall.pixels;
+    if (e.pixels > 0) {
+      e.meanAbs = (floor.meanAbs * floor.pixels + wall.meanAbs * wall.pixels) / e.pixels;
+      e.bias = (floor.bias * floor.pixels + wall.bias * wall.pixels) / e.pixels;
+    }
     ASSERT_GT(e.pixels, 300);
   }
   std::printf(
