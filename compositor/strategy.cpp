@@ -309,7 +309,7 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
   const std::pair<int, int> myPart = partRows(band.y0, band.y1, k, digit);
   const int m0 = myPart.first, m1 = myPart.second;
   const std::vector<ReceivedPiece> got = c.transport.exchange(
-      band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag);
+      band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag, digit);
   std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * c.rowBytes;
   Band next{m0, m1, {0, m0, c.width, m1 - m0}, {}, nullptr};
   std::byte* acc = nullptr;

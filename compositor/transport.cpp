@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <functional>
 #include <memory>
+#include <numeric>
 #include <string>
 
 #include "compositor/fragment.hpp"
@@ -92,9 +93,32 @@ Transport::Outgoing Transport::payload(const Band& b, int r0, int r1) {
   return {outgoing_.back(), false};
 }
 
+std::vector<std::vector<std::size_t>> Transport::schedule(std::size_t n, int self) {
+  const std::size_t k = n + 1;
+  if (self < 0 || n <= kExchangeWindow) {
+    std::vector<std::size_t> all(n);
+    std::iota(all.begin(), all.end(), std::size_t{0});
+    return {all};
+  }
+  const auto me = static_cast<std::size_t>(self);
+  CL_CHECK_LT(me, k);
+  // Member g of the group is partner g, or g − 1 past this rank.
+  auto partner = [me](std::size_t g) { return g < me ? g : g - 1; };
+  std::vector<std::vector<std::size_t>> batches;
+  for (std::size_t s0 = 1; s0 < k; s0 += kExchangeWindow) {
+    std::vector<std::size_t> batch;
+    for (std::size_t s = s0; s < std::min(k, s0 + kExchangeWindow); ++s) {
+      batch.push_back(partner((me + s) % k));      // sent to
+      batch.push_back(partner((me + k - s) % k));  // received from
+    }
+    batches.push_back(std::move(batch));
+  }
+  return batches;
+}
+
 std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vector<int>& partners,
                                                const std::vector<std::pair<int, int>>& sendRows,
-                                               std::size_t receiveBytes, int tag) {
+                                               std::size_t receiveBytes, int tag, int self) {
   const std::size_t n = partners.size();
   std::vector<ReceivedPiece> pieces(n);
   bool anyInPlace = false;
@@ -112,54 +136,72 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
                                    true}
                         : payload(band, r0, r1));
   }
-  // Compressed, headers and pieces are posted together: the only wait before the pieces move is
-  // for the partners' headers, which travel eagerly. Raw pieces over MPI go without one.
   std::vector<std::uint64_t> sizes(n, receiveBytes);
   for (ReceivedPiece& p : pieces) p.active = {0, 0, width_, height_};
   std::vector<PieceHeader> ours(n), theirs(n);
+  received_.assign(n, ByteBuffer());
   // My rows are stored before any partner hears they are ready.
   if (anyInPlace) memory_->window().sync();
-  mpi::RequestSet outbound(comm_);
-  mpi::RequestSet headers(comm_);
-  bool anyHeader = false;
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!pieces[j].withHeader) continue;
-    anyHeader = true;
-    const auto [r0, r1] = sendRows[j];
-    const Region a = activeIn(band, r0, r1);
-    const std::uint64_t at =
-        pieces[j].inPlace ? *memory_->offsetOf(sends[j].bytes.data(), sends[j].bytes.size()) : 0;
-    ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
-               sends[j].raw ? 1 : 0,  0};
-    outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
-    if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
-    headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
+  // One batch: every partner at once. Past kExchangeWindow partners, batches of the pairwise
+  // schedule, each completed before the next (schedule()): even entries are sent to, odd ones
+  // received from.
+  const std::vector<std::vector<std::size_t>> batches = schedule(n, self);
+  const bool whole = batches.size() == 1;
+  for (const std::vector<std::size_t>& batch : batches) {
+    auto sendsTo = [&](auto&& f) {
+      for (std::size_t i = 0; i < batch.size(); i += whole ? 1 : 2) f(batch[i]);
+    };
+    auto receivesFrom = [&](auto&& f) {
+      for (std::size_t i = whole ? 0 : 1; i < batch.size(); i += whole ? 1 : 2) f(batch[i]);
+    };
+    // Compressed, headers and pieces are posted together: the only wait before the pieces move
+    // is for the partners' headers, which travel eagerly. Raw pieces over MPI go without one.
+    mpi::RequestSet outbound(comm_);
+    mpi::RequestSet headers(comm_);
+    bool anyHeader = false;
+    sendsTo([&](std::size_t j) {
+      if (!pieces[j].withHeader) return;
+      const auto [r0, r1] = sendRows[j];
+      const Region a = activeIn(band, r0, r1);
+      const std::uint64_t at =
+          pieces[j].inPlace ? *memory_->offsetOf(sends[j].bytes.data(), sends[j].bytes.size()) : 0;
+      ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
+                 sends[j].raw ? 1 : 0,  0};
+      outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
+      if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
+    });
+    receivesFrom([&](std::size_t j) {
+      if (!pieces[j].withHeader) return;
+      anyHeader = true;
+      headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
+    });
+    if (anyHeader) headers.waitAll();
+    if (anyInPlace) memory_->window().sync();  // the partners' stores, now visible here
+    mpi::RequestSet data(comm_);
+    receivesFrom([&](std::size_t j) {
+      if (pieces[j].withHeader) {
+        sizes[j] = theirs[j].bytes;
+        pieces[j].active = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
+        pieces[j].raw = theirs[j].raw != 0;
+      }
+      if (pieces[j].inPlace) {
+        const std::span<const std::byte> segment = memory_->window().of(partners[j]);
+        CL_CHECK_LE(theirs[j].offset + sizes[j], segment.size());
+        pieces[j].bytes = segment.subspan(theirs[j].offset, sizes[j]);
+        return;
+      }
+      received_[j].resize(sizes[j]);
+      pieces[j].bytes = received_[j];
+      data.recv(received_[j], partners[j], tag + 1);
+    });
+    // Raw: the receives posted before the sends (sending first was slower, measured).
+    if (!compress_)
+      sendsTo([&](std::size_t j) {
+        if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
+      });
+    data.waitAll();
+    outbound.waitAll();
   }
-  if (anyHeader) headers.waitAll();
-  if (anyInPlace) memory_->window().sync();  // the partners' stores, now visible here
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!pieces[j].withHeader) continue;
-    sizes[j] = theirs[j].bytes;
-    pieces[j].active = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
-    pieces[j].raw = theirs[j].raw != 0;
-  }
-  received_.assign(n, ByteBuffer());
-  mpi::RequestSet data(comm_);
-  for (std::size_t j = 0; j < n; ++j) {
-    if (pieces[j].inPlace) {
-      const std::span<const std::byte> segment = memory_->window().of(partners[j]);
-      CL_CHECK_LE(theirs[j].offset + sizes[j], segment.size());
-      pieces[j].bytes = segment.subspan(theirs[j].offset, sizes[j]);
-      continue;
-    }
-    received_[j].resize(sizes[j]);
-    pieces[j].bytes = received_[j];
-    data.recv(received_[j], partners[j], tag + 1);
-    // Raw: the receive posted before the send (sending first was slower, measured).
-    if (!compress_) outbound.send(sends[j].bytes, partners[j], tag + 1);
-  }
-  data.waitAll();
-  outbound.waitAll();
   outgoing_.clear();
   return pieces;
 }

@@ -66,10 +66,23 @@ class Transport {
 
   // Sends frame rows sendRows[j] of `band` to partners[j] and receives one piece from each
   // (`receiveBytes` of raw rows, or what its header says), with tags `tag` and `tag` + 1.
-  // The pieces stay valid until the next exchange.
+  // The pieces stay valid until the next exchange. `self`: where the partners are the other
+  // members of a group, in order, this rank's place in it — past kExchangeWindow partners the
+  // messages then go in batches of the pairwise schedule (schedule()); −1: all at once.
   [[nodiscard]] std::vector<ReceivedPiece> exchange(
       const Band& band, const std::vector<int>& partners,
-      const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes, int tag);
+      const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes, int tag,
+      int self = -1);
+
+  // At most this many partners' messages in flight at once in a group's exchange.
+  static constexpr std::size_t kExchangeWindow = 8;
+  // The batches of an exchange with n partners, this rank at place `self` (−1: none) of the
+  // group of n + 1: one batch of every partner (indices 0 … n − 1) where n ≤ kExchangeWindow or
+  // self < 0; else the pairwise schedule — at step s = 1 … n, send to the member s places after
+  // this one and receive from the one s places before (cyclically), so that every rank sends one
+  // piece and receives one a step — kExchangeWindow steps a batch, each batch's entries the
+  // partner sent to and the partner received from of each step, in turn.
+  [[nodiscard]] static std::vector<std::vector<std::size_t>> schedule(std::size_t n, int self);
   // The buffer piece j of the last exchange was received into (its storage reused by a band).
   [[nodiscard]] ByteBuffer takeReceived(std::size_t j) { return std::move(received_[j]); }
   // After a round's compositing: tells the partners read in place that their rows are done with,

@@ -18,6 +18,7 @@
 #include "compositor/run_length.hpp"
 #include "compositor/strategy.hpp"
 #include "compositor/torus_cost.hpp"
+#include "compositor/transport.hpp"
 #include "core/errors.hpp"
 #include "decomp/block_interleave.hpp"
 
@@ -260,6 +261,60 @@ TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
 
 // Dealt round-robin, the blocks cover every pixel once; each rank's blocks sit at distinct places
 // inside its compact image; block counts differ by at most one between ranks.
+TEST(Transport, PairwiseScheduleMatchesEveryPairOnceInBoundedBatches) {
+  using compositor::Transport;
+  constexpr std::size_t kWindow = Transport::kExchangeWindow;
+  for (std::size_t k = 2; k <= 40; ++k) {
+    // The member each member sends to and receives from, by (batch, step) — partner indices
+    // turned back into members.
+    std::vector<std::vector<std::vector<std::size_t>>> sendsTo(k), receivesFrom(k);
+    for (std::size_t me = 0; me < k; ++me) {
+      const auto batches = Transport::schedule(k - 1, static_cast<int>(me));
+      auto member = [me](std::size_t j) { return j < me ? j : j + 1; };
+      std::vector<int> sentTo(k, 0), heardFrom(k, 0);
+      if (k - 1 <= kWindow) {
+        // One batch of every partner, sent to and received from.
+        ASSERT_EQ(batches.size(), 1u);
+        ASSERT_EQ(batches[0].size(), k - 1);
+        for (std::size_t j = 0; j < k - 1; ++j) EXPECT_EQ(batches[0][j], j);
+        continue;
+      }
+      for (const auto& batch : batches) {
+        ASSERT_EQ(batch.size() % 2, 0u);
+        EXPECT_LE(batch.size() / 2, kWindow);
+        sendsTo[me].emplace_back();
+        receivesFrom[me].emplace_back();
+        for (std::size_t i = 0; i < batch.size(); i += 2) {
+          ASSERT_LT(batch[i], k - 1);
+          ASSERT_LT(batch[i + 1], k - 1);
+          sendsTo[me].back().push_back(member(batch[i]));
+          receivesFrom[me].back().push_back(member(batch[i + 1]));
+          ++sentTo[member(batch[i])];
+          ++heardFrom[member(batch[i + 1])];
+        }
+      }
+      // Every other member once each way.
+      for (std::size_t q = 0; q < k; ++q) {
+        EXPECT_EQ(sentTo[q], q == me ? 0 : 1) << k << " " << me << " " << q;
+        EXPECT_EQ(heardFrom[q], q == me ? 0 : 1) << k << " " << me << " " << q;
+      }
+    }
+    if (k - 1 <= kWindow) continue;
+    // In the same batch and step the member sent to receives from the sender: no batch waits
+    // on a message its partner posts in a later one.
+    for (std::size_t me = 0; me < k; ++me)
+      for (std::size_t b = 0; b < sendsTo[me].size(); ++b)
+        for (std::size_t i = 0; i < sendsTo[me][b].size(); ++i) {
+          const std::size_t q = sendsTo[me][b][i];
+          ASSERT_LT(b, receivesFrom[q].size());
+          ASSERT_LT(i, receivesFrom[q][b].size());
+          EXPECT_EQ(receivesFrom[q][b][i], me) << k << " " << me << " batch " << b;
+        }
+  }
+  // Without a place in a group, or with few partners: all at once.
+  EXPECT_EQ(Transport::schedule(20, -1).size(), 1u);
+}
+
 TEST(BlockInterleave, BlocksCoverTheFrameOnce) {
   for (auto [w, h] : {std::pair{1, 1}, {257, 129}, {31, 2}, {800, 450}, {0, 5}})
     for (int ranks : {1, 2, 3, 7, 16})
