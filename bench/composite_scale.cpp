@@ -445,11 +445,12 @@ int main(int argc, char** argv) {
           // model with link sharing in a second one.
           compositor::CostModel plain = cost;
           plain.torus.clear();
-          // Dense: the plain model; else the model that follows every rank's active rectangle.
+          // Dense without compression: the plain model; else the model that follows every rank's
+          // active rectangle (and what the encoder does with it).
           double model = compositor::modelSeconds(plan, bytes, plain) * 1e3;
           double torusModel =
               cost.torus.empty() ? 0.0 : compositor::modelSeconds(plan, bytes, cost) * 1e3;
-          if (coverage != Coverage::kDense) {
+          if (coverage != Coverage::kDense || compress) {
             std::vector<Region> rects;
             for (int r = 0; r < N; ++r) rects.push_back(coveredBy(r, N, w, h, coverage));
             auto bounds = [&](const compositor::CostModel& m) {

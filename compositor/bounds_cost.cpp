@@ -42,14 +42,16 @@ Piece pieceOf(const ModelBand& b, int r0, int r1, int width, std::size_t pixelBy
   const double pixels = static_cast<double>(a.area());
   const double runs = a.empty() ? 1.0 : (a.width == width ? 1.0 : a.height) + 1.0;
   const double encoded = 4.0 + 8.0 * runs + pixels * static_cast<double>(pixelBytes);
-  p.scanned = pixels * static_cast<double>(pixelBytes);
   p.active = a;
+  p.composited = pixels * static_cast<double>(pixelBytes);
   if (encoded > raw * 2.0 / 3.0) {
-    p.bytes = raw;  // sent raw, with a header that keeps its active rectangle
-    p.composited = p.scanned;
+    // Sent raw, with a header that keeps its active rectangle; the encoder stopped scanning where
+    // its output passed 2/3 of the raw rows.
+    p.bytes = raw;
+    p.scanned = std::min(p.composited, raw * 2.0 / 3.0);
   } else {
     p.bytes = encoded;
-    p.composited = p.scanned;
+    p.scanned = p.composited;
   }
   return p;
 }

@@ -7,11 +7,11 @@
 // run — a run a row, or one for rectangles as wide as the frame — and the pixels), or its raw rows
 // where the encoding would pass 2/3 of them (compositor/transport.cpp); received pieces cost γ a
 // byte composited inside their active rectangles, and a rank's encoding model.encode a byte scanned
-// (γ where that is 0). A round lasts (k − 1)·α + the busiest rank's compositing and encoding, + the
-// time its messages
-// take on the links: each rank's bytes sent over its own link at β, or, where the model names a
-// torus, the busiest torus link's bytes at β (routed as compositor/torus_cost.hpp routes them) or
-// the largest piece over a node's loopback.
+// (γ where that is 0) — up to 2/3 of the rows' bytes where the encoding does not fit (the encoder
+// stops where its output passes them). A round lasts (k − 1)·α + the busiest rank's compositing and
+// encoding, + the time its messages take on the links: each rank's bytes sent over its own link at
+// β, or, where the model names a torus, the busiest torus link's bytes at β (routed as
+// compositor/torus_cost.hpp routes them) or the largest piece over a node's loopback.
 #include <cstddef>
 #include <span>
 

@@ -167,9 +167,11 @@ void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int widt
 }
 
 bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, int width, int height,
-                            const Region& active, std::size_t limit, ByteBuffer& out) {
+                            const Region& active, std::size_t limit, ByteBuffer& out,
+                            std::size_t* scanned) {
   RunWriter w(layout);
   const std::size_t rowBytes = static_cast<std::size_t>(width) * layout.pixelBytes();
+  if (scanned != nullptr) *scanned = 0;
   for (int y = 0; y < height; ++y) {
     if (active.empty() || y < active.y || y >= active.y + active.height) {
       w.skip(static_cast<std::size_t>(width));
@@ -178,6 +180,7 @@ bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, in
     w.skip(static_cast<std::size_t>(active.x));
     scan(layout, rows + y * rowBytes + active.x * layout.pixelBytes(),
          static_cast<std::size_t>(active.width), w);
+    if (scanned != nullptr) *scanned += static_cast<std::size_t>(active.width);
     w.skip(static_cast<std::size_t>(width - active.x - active.width));
     if (w.bytes() > limit) return false;  // not worth it: stop before the rest is read
   }

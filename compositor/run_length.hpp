@@ -25,10 +25,11 @@ void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int widt
 
 // The same, unless the encoding would take more than `limit` bytes: then nothing is appended and
 // false is returned. The runs are found before any pixel is copied, and the scan stops at the
-// first row past the limit.
+// first row past the limit. `scanned`, if given: the pixels read.
 [[nodiscard]] bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows,
                                           int width, int height, const Region& active,
-                                          std::size_t limit, ByteBuffer& out);
+                                          std::size_t limit, ByteBuffer& out,
+                                          std::size_t* scanned = nullptr);
 
 // The active pixels an encoding of `count` pixels holds (the sum of its active runs; only its run
 // table is read). Same checks as decode.

@@ -79,15 +79,16 @@ Transport::Outgoing Transport::payload(const Band& b, int r0, int r1) {
   const std::byte* first = b.data + static_cast<std::size_t>(r0 - b.y0) * rowBytes_;
   const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes_;
   if (!compress_) return {{first, bytes}, true};
-  ByteBuffer encoded;
   const Region active = activeIn(b, r0, r1);
+  ByteBuffer encoded;
+  std::size_t scanned = 0;
   const bool fits =
       encodeActiveRowsWithin(layout_, first, width_, r1 - r0, active,
-                             static_cast<std::size_t>(bytes * kEncodedShare), encoded);
+                             static_cast<std::size_t>(bytes * kEncodedShare), encoded, &scanned);
   // A simulation that approximates runs the encoder (its output is what is sent) but does not
-  // time it on shared buffers: it is charged instead, per pixel of the active rectangle scanned.
-  if (mpi::approximating())
-    chargeEncoding(layout_, static_cast<std::size_t>(active.width) * active.height);
+  // time it on shared buffers: it is charged instead, per pixel it scanned (all of the active
+  // rectangle, or up to the row where the encoding passed the limit).
+  if (mpi::approximating()) chargeEncoding(layout_, scanned);
   if (!fits) return {{first, bytes}, true};
   outgoing_.push_back(std::move(encoded));
   return {outgoing_.back(), false};

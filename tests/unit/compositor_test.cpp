@@ -393,6 +393,14 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
       boundsModelSeconds(two, W, H, px, both, true, m),
       1e-6 + std::max(12.0 / 1e9 + 16.0 * 16 * 12 * 1e-10, piece / 1e9 + 16.0 * 16 * 12 * 1e-10),
       1e-15);
+  // Dense and compressed: each half goes raw, after the encoder has read it up to 2/3 of its
+  // bytes (encode a byte scanned): the plain round plus that scan.
+  CostModel scan = m;
+  scan.encode = 3e-10;
+  const std::vector<Region> dense2(2, Region{0, 0, W, H});
+  const double half = bytes / 2.0;
+  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, dense2, true, scan),
+              modelSeconds(two, bytes, m) + half * 2.0 / 3.0 * 3e-10, 1e-12);
 }
 
 TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
