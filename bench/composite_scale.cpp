@@ -14,6 +14,7 @@
 //                   [--torus DIMS...,CORES,LOOPBACK_BYTES_PER_S] (the link-sharing model too)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
 //                   [--model-ranks N] (the models alone for N ranks; --model with GAMMA wanted)
+//                   [--rates] (instead: ranks 0 and 1's MPI rates, 64 KB to 64 MB messages)
 //
 // ENCODE: seconds a byte the encoder scans (the model with active bounds; γ if not given; in an
 // approximating simulation the charged encoder's). The model's γ, unless given, is measured at
@@ -68,6 +69,7 @@ struct Options {
   double speedRatio = 1.0;
   bool check = false;
   bool sharedBuffers = false;
+  bool rates = false;
   std::string label = "-";
 };
 
@@ -136,6 +138,8 @@ Options parse(int argc, char** argv) {
       o.modelRanks = static_cast<int>(number(value(), "--model-ranks"));
     } else if (a == "--check") {
       o.check = true;
+    } else if (a == "--rates") {
+      o.rates = true;
     } else if (a == "--shared-buffers") {
       o.sharedBuffers = true;
     } else if (a == "--speed-ratio") {
@@ -376,6 +380,25 @@ Row runCase(const mpi::Communicator& world, const Options& o, const std::string&
 
 }  // namespace
 
+// --rates: what MPI moves between ranks 0 and 1 by message size, one way and both ways at once
+// (a binary-swap round), by the clock above — real rates, or the platform's model of them (the
+// calibration of its bandwidth factors by size, docs/scale.md).
+void printRates(const mpi::Communicator& world, const std::string& label) {
+  if (world.rank() == 0)
+    std::printf(
+        "| platform | message MB | one way ms | one way GB/s | both ways at once ms | each way "
+        "GB/s |\n|---|---|---|---|---|---|\n");
+  for (std::size_t bytes = std::size_t{1} << 16; bytes <= std::size_t{1} << 26; bytes *= 2) {
+    const double one = bench::pointToPointSeconds(world, bytes);
+    const double both = bench::exchangeSeconds(world, bytes);
+    if (world.rank() == 0)
+      std::printf("| %s | %.3f | %.4f | %.2f | %.4f | %.2f |\n", label.c_str(),
+                  static_cast<double>(bytes) / 1e6, 1e3 * one,
+                  static_cast<double>(bytes) / one / 1e9, 1e3 * both,
+                  static_cast<double>(bytes) / both / 1e9);
+  }
+}
+
 int main(int argc, char** argv) {
   retainFreedMemory();
   mpi::Environment environment(argc, argv);
@@ -386,6 +409,15 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     if (world.rank() == 0) std::fprintf(stderr, "%s\n", e.what());
     return 2;
+  }
+  if (o.rates) {
+    if (world.size() < 2) {
+      if (world.rank() == 0)
+        std::fprintf(stderr, "composite_scale: --rates wants 2 ranks or more\n");
+      return 2;
+    }
+    printRates(world, o.label);
+    return 0;
   }
   if (o.sharedBuffers) mpi::setApproximation(true);
   if (o.measureGamma) {
