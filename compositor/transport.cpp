@@ -143,9 +143,10 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
   received_.assign(n, ByteBuffer());
   // My rows are stored before any partner hears they are ready.
   if (anyInPlace) memory_->window().sync();
-  // One batch: every partner at once. Past kExchangeWindow partners, batches of the pairwise
-  // schedule, each completed before the next (schedule()): even entries are sent to, odd ones
-  // received from.
+  // One batch: every partner at once. Past kExchangeWindow partners, the headers go in batches of
+  // the pairwise schedule (schedule(): even entries are sent to, odd ones received from), each
+  // completed before the next, and then the pieces in the schedule's order through a sliding
+  // window of kExchangeWindow receives and as many sends.
   const std::vector<std::vector<std::size_t>> batches = schedule(n, self);
   const bool whole = batches.size() == 1;
   for (const std::vector<std::size_t>& batch : batches) {
@@ -169,7 +170,7 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
       ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
                  sends[j].raw ? 1 : 0,  0};
       outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
-      if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
+      if (whole && !pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
     });
     receivesFrom([&](std::size_t j) {
       if (!pieces[j].withHeader) return;
@@ -193,15 +194,44 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
       }
       received_[j].resize(sizes[j]);
       pieces[j].bytes = received_[j];
-      data.recv(received_[j], partners[j], tag + 1);
+      if (whole) data.recv(received_[j], partners[j], tag + 1);
     });
     // Raw: the receives posted before the sends (sending first was slower, measured).
-    if (!compress_)
+    if (whole && !compress_)
       sendsTo([&](std::size_t j) {
         if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
       });
     data.waitAll();
     outbound.waitAll();
+  }
+  if (!whole) {
+    // The pieces by message, in the schedule's order: receive j is posted once fewer than
+    // kExchangeWindow receives are in flight, send j likewise — a step's messages wait only for
+    // the window to move, never for a whole batch. (Step s's send and receive depend only on the
+    // completion of steps before s − kExchangeWindow, on every rank: no cycle.)
+    std::vector<std::size_t> from, to;
+    for (const std::vector<std::size_t>& batch : batches)
+      for (std::size_t i = 0; i < batch.size(); i += 2) {
+        if (!pieces[batch[i]].inPlace) to.push_back(batch[i]);
+        if (!pieces[batch[i + 1]].inPlace) from.push_back(batch[i + 1]);
+      }
+    mpi::RequestWindow window(comm_, 2 * kExchangeWindow);
+    std::size_t nextFrom = 0, nextTo = 0, receiving = 0, sending = 0;
+    auto post = [&] {
+      for (; receiving < kExchangeWindow && nextFrom < from.size(); ++receiving, ++nextFrom)
+        window.recv(received_[from[nextFrom]], partners[from[nextFrom]], tag + 1, from[nextFrom]);
+      for (; sending < kExchangeWindow && nextTo < to.size(); ++sending, ++nextTo)
+        window.send(sends[to[nextTo]].bytes, partners[to[nextTo]], tag + 1, n + to[nextTo]);
+    };
+    post();
+    for (std::size_t id = window.waitAny(); id != mpi::RequestWindow::kNone;
+         id = window.waitAny()) {
+      if (id < n)
+        --receiving;
+      else
+        --sending;
+      post();
+    }
   }
   outgoing_.clear();
   return pieces;

@@ -123,6 +123,7 @@ class Communicator {
  private:
   friend class Arrival;
   friend class RequestSet;
+  friend class RequestWindow;
   friend class WorkCounter;
   friend class SharedWindow;
   explicit Communicator(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}

@@ -27,4 +27,29 @@ class RequestSet {
   std::unique_ptr<Impl> impl_;
 };
 
+// At most `slots` non-blocking messages in flight on one communicator, each in a slot of its own
+// until it completes: a sliding window over a long exchange (compositor/transport.cpp), where a
+// RequestSet of every message would be scanned whole at each completion.
+class RequestWindow {
+ public:
+  RequestWindow(const Communicator& comm, std::size_t slots);
+  ~RequestWindow();  // waits for the messages in flight
+  RequestWindow(const RequestWindow&) = delete;
+  RequestWindow& operator=(const RequestWindow&) = delete;
+
+  [[nodiscard]] bool full() const;
+  // Into a free slot (InternalError if full()); `id` comes back from waitAny. The buffers must
+  // stay alive and untouched until the message completes.
+  void send(std::span<const std::byte> data, int dest, int tag, std::size_t id);
+  void recv(std::span<std::byte> data, int source, int tag, std::size_t id);
+  // Completes one message in flight and frees its slot: its id (a receive checked to have filled
+  // its buffer exactly), or kNone if none is in flight.
+  [[nodiscard]] std::size_t waitAny();
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 }  // namespace cl::mpi
