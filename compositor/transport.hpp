@@ -68,7 +68,8 @@ class Transport {
   // (`receiveBytes` of raw rows, or what its header says), with tags `tag` and `tag` + 1.
   // The pieces stay valid until the next exchange. `self`: where the partners are the other
   // members of a group, in order, this rank's place in it — past kExchangeWindow partners the
-  // messages then go in batches of the pairwise schedule (schedule()); −1: all at once.
+  // headers then go in batches of the pairwise schedule (schedule()) and the pieces in its order
+  // through a sliding window of kExchangeWindow receives and as many sends; −1: all at once.
   [[nodiscard]] std::vector<ReceivedPiece> exchange(
       const Band& band, const std::vector<int>& partners,
       const std::vector<std::pair<int, int>>& sendRows, std::size_t receiveBytes, int tag,
