@@ -378,8 +378,6 @@ Row runCase(const mpi::Communicator& world, const Options& o, const std::string&
   return row;
 }
 
-}  // namespace
-
 // --rates: what MPI moves between ranks 0 and 1 by message size, one way and both ways at once
 // (a binary-swap round), by the clock above — real rates, or the platform's model of them (the
 // calibration of its bandwidth factors by size, docs/scale.md).
@@ -398,6 +396,8 @@ void printRates(const mpi::Communicator& world, const std::string& label) {
                   static_cast<double>(bytes) / both / 1e9);
   }
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
   retainFreedMemory();

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <functional>
 #include <memory>
-#include <numeric>
 #include <string>
 
 #include "compositor/fragment.hpp"
@@ -94,24 +93,22 @@ Transport::Outgoing Transport::payload(const Band& b, int r0, int r1) {
   return {outgoing_.back(), false};
 }
 
-std::vector<std::vector<std::size_t>> Transport::schedule(std::size_t n, int self) {
+std::vector<std::vector<Transport::Step>> Transport::schedule(std::size_t n, int self) {
   const std::size_t k = n + 1;
   if (self < 0 || n <= kExchangeWindow) {
-    std::vector<std::size_t> all(n);
-    std::iota(all.begin(), all.end(), std::size_t{0});
+    std::vector<Step> all;
+    for (std::size_t j = 0; j < n; ++j) all.push_back({j, j});
     return {all};
   }
   const auto me = static_cast<std::size_t>(self);
   CL_CHECK_LT(me, k);
   // Member g of the group is partner g, or g − 1 past this rank.
   auto partner = [me](std::size_t g) { return g < me ? g : g - 1; };
-  std::vector<std::vector<std::size_t>> batches;
+  std::vector<std::vector<Step>> batches;
   for (std::size_t s0 = 1; s0 < k; s0 += kExchangeWindow) {
-    std::vector<std::size_t> batch;
-    for (std::size_t s = s0; s < std::min(k, s0 + kExchangeWindow); ++s) {
-      batch.push_back(partner((me + s) % k));      // sent to
-      batch.push_back(partner((me + k - s) % k));  // received from
-    }
+    std::vector<Step> batch;
+    for (std::size_t s = s0; s < std::min(k, s0 + kExchangeWindow); ++s)
+      batch.push_back({partner((me + s) % k), partner((me + k - s) % k)});
     batches.push_back(std::move(batch));
   }
   return batches;
@@ -144,25 +141,19 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
   // My rows are stored before any partner hears they are ready.
   if (anyInPlace) memory_->window().sync();
   // One batch: every partner at once. Past kExchangeWindow partners, the headers go in batches of
-  // the pairwise schedule (schedule(): even entries are sent to, odd ones received from), each
-  // completed before the next, and then the pieces in the schedule's order through a sliding
-  // window of kExchangeWindow receives and as many sends.
-  const std::vector<std::vector<std::size_t>> batches = schedule(n, self);
+  // the pairwise schedule (schedule()), each completed before the next, and then the pieces in
+  // the schedule's order through a sliding window of kExchangeWindow receives and as many sends.
+  const std::vector<std::vector<Step>> batches = schedule(n, self);
   const bool whole = batches.size() == 1;
-  for (const std::vector<std::size_t>& batch : batches) {
-    auto sendsTo = [&](auto&& f) {
-      for (std::size_t i = 0; i < batch.size(); i += whole ? 1 : 2) f(batch[i]);
-    };
-    auto receivesFrom = [&](auto&& f) {
-      for (std::size_t i = whole ? 0 : 1; i < batch.size(); i += whole ? 1 : 2) f(batch[i]);
-    };
+  for (const std::vector<Step>& batch : batches) {
     // Compressed, headers and pieces are posted together: the only wait before the pieces move
     // is for the partners' headers, which travel eagerly. Raw pieces over MPI go without one.
     mpi::RequestSet outbound(comm_);
     mpi::RequestSet headers(comm_);
     bool anyHeader = false;
-    sendsTo([&](std::size_t j) {
-      if (!pieces[j].withHeader) return;
+    for (const Step& step : batch) {
+      const std::size_t j = step.to;
+      if (!pieces[j].withHeader) continue;
       const auto [r0, r1] = sendRows[j];
       const Region a = activeIn(band, r0, r1);
       const std::uint64_t at =
@@ -171,16 +162,18 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
                  sends[j].raw ? 1 : 0,  0};
       outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
       if (whole && !pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
-    });
-    receivesFrom([&](std::size_t j) {
-      if (!pieces[j].withHeader) return;
+    }
+    for (const Step& step : batch) {
+      const std::size_t j = step.from;
+      if (!pieces[j].withHeader) continue;
       anyHeader = true;
       headers.recv(std::as_writable_bytes(std::span(&theirs[j], 1)), partners[j], tag);
-    });
+    }
     if (anyHeader) headers.waitAll();
     if (anyInPlace) memory_->window().sync();  // the partners' stores, now visible here
     mpi::RequestSet data(comm_);
-    receivesFrom([&](std::size_t j) {
+    for (const Step& step : batch) {
+      const std::size_t j = step.from;
       if (pieces[j].withHeader) {
         sizes[j] = theirs[j].bytes;
         pieces[j].active = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
@@ -190,17 +183,17 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
         const std::span<const std::byte> segment = memory_->window().of(partners[j]);
         CL_CHECK_LE(theirs[j].offset + sizes[j], segment.size());
         pieces[j].bytes = segment.subspan(theirs[j].offset, sizes[j]);
-        return;
+        continue;
       }
       received_[j].resize(sizes[j]);
       pieces[j].bytes = received_[j];
       if (whole) data.recv(received_[j], partners[j], tag + 1);
-    });
+    }
     // Raw: the receives posted before the sends (sending first was slower, measured).
     if (whole && !compress_)
-      sendsTo([&](std::size_t j) {
-        if (!pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
-      });
+      for (const Step& step : batch)
+        if (!pieces[step.to].inPlace)
+          outbound.send(sends[step.to].bytes, partners[step.to], tag + 1);
     data.waitAll();
     outbound.waitAll();
   }
@@ -210,10 +203,10 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
     // the window to move, never for a whole batch. (Step s's send and receive depend only on the
     // completion of steps before s − kExchangeWindow, on every rank: no cycle.)
     std::vector<std::size_t> from, to;
-    for (const std::vector<std::size_t>& batch : batches)
-      for (std::size_t i = 0; i < batch.size(); i += 2) {
-        if (!pieces[batch[i]].inPlace) to.push_back(batch[i]);
-        if (!pieces[batch[i + 1]].inPlace) from.push_back(batch[i + 1]);
+    for (const std::vector<Step>& batch : batches)
+      for (const Step& step : batch) {
+        if (!pieces[step.to].inPlace) to.push_back(step.to);
+        if (!pieces[step.from].inPlace) from.push_back(step.from);
       }
     mpi::RequestWindow window(comm_, 2 * kExchangeWindow);
     std::size_t nextFrom = 0, nextTo = 0, receiving = 0, sending = 0;

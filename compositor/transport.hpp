@@ -77,13 +77,16 @@ class Transport {
 
   // At most this many partners' messages in flight at once in a group's exchange.
   static constexpr std::size_t kExchangeWindow = 8;
-  // The batches of an exchange with n partners, this rank at place `self` (−1: none) of the
-  // group of n + 1: one batch of every partner (indices 0 … n − 1) where n ≤ kExchangeWindow or
-  // self < 0; else the pairwise schedule — at step s = 1 … n, send to the member s places after
-  // this one and receive from the one s places before (cyclically), so that every rank sends one
-  // piece and receives one a step — kExchangeWindow steps a batch, each batch's entries the
-  // partner sent to and the partner received from of each step, in turn.
-  [[nodiscard]] static std::vector<std::vector<std::size_t>> schedule(std::size_t n, int self);
+  // One step of an exchange: the partner (index) sent to and the one received from.
+  struct Step {
+    std::size_t to, from;
+  };
+  // The steps of an exchange with n partners, this rank at place `self` (−1: none) of the group
+  // of n + 1, in batches: one batch of every partner, step j with partner j both ways, where
+  // n ≤ kExchangeWindow or self < 0; else the pairwise schedule — at step s = 1 … n, send to the
+  // member s places after this one and receive from the one s places before (cyclically), so that
+  // every rank sends one piece and receives one a step — kExchangeWindow steps a batch.
+  [[nodiscard]] static std::vector<std::vector<Step>> schedule(std::size_t n, int self);
   // The buffer piece j of the last exchange was received into (its storage reused by a band).
   [[nodiscard]] ByteBuffer takeReceived(std::size_t j) { return std::move(received_[j]); }
   // After a round's compositing: tells the partners read in place that their rows are done with,

@@ -8,6 +8,38 @@
 
 namespace cl::mpi {
 
+namespace {
+
+MPI_Request postSend(const Communicator::Impl& comm, std::span<const std::byte> data, int dest,
+                     int tag) {
+  MPI_Request r;
+  detail::check(MPI_Isend(data.data(), detail::toInt(data.size(), "MPI_Isend"), MPI_BYTE, dest, tag,
+                          comm.comm, &r),
+                "MPI_Isend");
+  comm.bytesSent += data.size();
+  return r;
+}
+
+MPI_Request postRecv(const Communicator::Impl& comm, std::span<std::byte> data, int source,
+                     int tag) {
+  MPI_Request r;
+  detail::check(MPI_Irecv(data.data(), detail::toInt(data.size(), "MPI_Irecv"), MPI_BYTE, source,
+                          tag, comm.comm, &r),
+                "MPI_Irecv");
+  return r;
+}
+
+// A completed receive filled exactly its buffer of `expected` bytes.
+void checkReceived(const MPI_Status& status, std::size_t expected) {
+  int received = 0;
+  MPI_Get_count(&status, MPI_BYTE, &received);
+  if (static_cast<std::size_t>(received) != expected)
+    throw InternalError("MPI_Irecv: expected " + std::to_string(expected) + " bytes from rank " +
+                        std::to_string(status.MPI_SOURCE) + ", got " + std::to_string(received));
+}
+
+}  // namespace
+
 struct RequestSet::Impl {
   const Communicator::Impl& comm;
   std::vector<MPI_Request> requests;
@@ -28,21 +60,12 @@ RequestSet::~RequestSet() {
 }
 
 void RequestSet::send(std::span<const std::byte> data, int dest, int tag) {
-  MPI_Request r;
-  detail::check(MPI_Isend(data.data(), detail::toInt(data.size(), "MPI_Isend"), MPI_BYTE, dest, tag,
-                          impl_->comm.comm, &r),
-                "MPI_Isend");
-  impl_->requests.push_back(r);
+  impl_->requests.push_back(postSend(impl_->comm, data, dest, tag));
   impl_->expected.push_back(SIZE_MAX);
-  impl_->comm.bytesSent += data.size();
 }
 
 void RequestSet::recv(std::span<std::byte> data, int source, int tag) {
-  MPI_Request r;
-  detail::check(MPI_Irecv(data.data(), detail::toInt(data.size(), "MPI_Irecv"), MPI_BYTE, source,
-                          tag, impl_->comm.comm, &r),
-                "MPI_Irecv");
-  impl_->requests.push_back(r);
+  impl_->requests.push_back(postRecv(impl_->comm, data, source, tag));
   impl_->expected.push_back(data.size());
 }
 
@@ -52,15 +75,8 @@ void RequestSet::waitAll() {
                                statuses.data());
   impl_->requests.clear();
   detail::check(code, "MPI_Waitall");
-  for (std::size_t i = 0; i < statuses.size(); ++i) {
-    if (impl_->expected[i] == SIZE_MAX) continue;
-    int received = 0;
-    MPI_Get_count(&statuses[i], MPI_BYTE, &received);
-    if (static_cast<std::size_t>(received) != impl_->expected[i])
-      throw InternalError("MPI_Irecv: expected " + std::to_string(impl_->expected[i]) +
-                          " bytes from rank " + std::to_string(statuses[i].MPI_SOURCE) + ", got " +
-                          std::to_string(received));
-  }
+  for (std::size_t i = 0; i < statuses.size(); ++i)
+    if (impl_->expected[i] != SIZE_MAX) checkReceived(statuses[i], impl_->expected[i]);
   impl_->expected.clear();
 }
 
@@ -71,9 +87,14 @@ struct RequestWindow::Impl {
   std::vector<std::size_t> expected;  // bytes, per slot; SIZE_MAX for sends
   std::size_t inFlight = 0;
 
-  std::size_t freeSlot() const {
+  // Puts a posted message in a free slot.
+  void take(MPI_Request r, std::size_t id, std::size_t bytes) {
     for (std::size_t i = 0; i < requests.size(); ++i)
-      if (requests[i] == MPI_REQUEST_NULL) return i;
+      if (requests[i] == MPI_REQUEST_NULL) {
+        requests[i] = r, ids[i] = id, expected[i] = bytes;
+        ++inFlight;
+        return;
+      }
     throw InternalError("mpi::RequestWindow: no free slot");
   }
 };
@@ -92,29 +113,12 @@ RequestWindow::~RequestWindow() {
                 MPI_STATUSES_IGNORE);
 }
 
-bool RequestWindow::full() const {
-  return impl_->inFlight == impl_->requests.size();
-}
-
 void RequestWindow::send(std::span<const std::byte> data, int dest, int tag, std::size_t id) {
-  const std::size_t slot = impl_->freeSlot();
-  detail::check(MPI_Isend(data.data(), detail::toInt(data.size(), "MPI_Isend"), MPI_BYTE, dest, tag,
-                          impl_->comm.comm, &impl_->requests[slot]),
-                "MPI_Isend");
-  impl_->ids[slot] = id;
-  impl_->expected[slot] = SIZE_MAX;
-  ++impl_->inFlight;
-  impl_->comm.bytesSent += data.size();
+  impl_->take(postSend(impl_->comm, data, dest, tag), id, SIZE_MAX);
 }
 
 void RequestWindow::recv(std::span<std::byte> data, int source, int tag, std::size_t id) {
-  const std::size_t slot = impl_->freeSlot();
-  detail::check(MPI_Irecv(data.data(), detail::toInt(data.size(), "MPI_Irecv"), MPI_BYTE, source,
-                          tag, impl_->comm.comm, &impl_->requests[slot]),
-                "MPI_Irecv");
-  impl_->ids[slot] = id;
-  impl_->expected[slot] = data.size();
-  ++impl_->inFlight;
+  impl_->take(postRecv(impl_->comm, data, source, tag), id, data.size());
 }
 
 std::size_t RequestWindow::waitAny() {
@@ -127,14 +131,7 @@ std::size_t RequestWindow::waitAny() {
   if (index == MPI_UNDEFINED) throw InternalError("mpi::RequestWindow: nothing completed");
   const auto slot = static_cast<std::size_t>(index);
   --impl_->inFlight;
-  if (impl_->expected[slot] != SIZE_MAX) {
-    int received = 0;
-    MPI_Get_count(&status, MPI_BYTE, &received);
-    if (static_cast<std::size_t>(received) != impl_->expected[slot])
-      throw InternalError("MPI_Irecv: expected " + std::to_string(impl_->expected[slot]) +
-                          " bytes from rank " + std::to_string(status.MPI_SOURCE) + ", got " +
-                          std::to_string(received));
-  }
+  if (impl_->expected[slot] != SIZE_MAX) checkReceived(status, impl_->expected[slot]);
   return impl_->ids[slot];
 }
 

@@ -37,9 +37,8 @@ class RequestWindow {
   RequestWindow(const RequestWindow&) = delete;
   RequestWindow& operator=(const RequestWindow&) = delete;
 
-  [[nodiscard]] bool full() const;
-  // Into a free slot (InternalError if full()); `id` comes back from waitAny. The buffers must
-  // stay alive and untouched until the message completes.
+  // Into a free slot (InternalError if there is none); `id` comes back from waitAny. The buffers
+  // must stay alive and untouched until the message completes.
   void send(std::span<const std::byte> data, int dest, int tag, std::size_t id);
   void recv(std::span<std::byte> data, int source, int tag, std::size_t id);
   // Completes one message in flight and frees its slot: its id (a receive checked to have filled

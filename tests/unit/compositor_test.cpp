@@ -276,21 +276,23 @@ TEST(Transport, PairwiseScheduleMatchesEveryPairOnceInBoundedBatches) {
         // One batch of every partner, sent to and received from.
         ASSERT_EQ(batches.size(), 1u);
         ASSERT_EQ(batches[0].size(), k - 1);
-        for (std::size_t j = 0; j < k - 1; ++j) EXPECT_EQ(batches[0][j], j);
+        for (std::size_t j = 0; j < k - 1; ++j) {
+          EXPECT_EQ(batches[0][j].to, j);
+          EXPECT_EQ(batches[0][j].from, j);
+        }
         continue;
       }
       for (const auto& batch : batches) {
-        ASSERT_EQ(batch.size() % 2, 0u);
-        EXPECT_LE(batch.size() / 2, kWindow);
+        EXPECT_LE(batch.size(), kWindow);
         sendsTo[me].emplace_back();
         receivesFrom[me].emplace_back();
-        for (std::size_t i = 0; i < batch.size(); i += 2) {
-          ASSERT_LT(batch[i], k - 1);
-          ASSERT_LT(batch[i + 1], k - 1);
-          sendsTo[me].back().push_back(member(batch[i]));
-          receivesFrom[me].back().push_back(member(batch[i + 1]));
-          ++sentTo[member(batch[i])];
-          ++heardFrom[member(batch[i + 1])];
+        for (const Transport::Step& step : batch) {
+          ASSERT_LT(step.to, k - 1);
+          ASSERT_LT(step.from, k - 1);
+          sendsTo[me].back().push_back(member(step.to));
+          receivesFrom[me].back().push_back(member(step.from));
+          ++sentTo[member(step.to)];
+          ++heardFrom[member(step.from)];
         }
       }
       // Every other member once each way.
