@@ -1,6 +1,7 @@
 # Image fragments, compositing operators and strategies, active-pixel encoding, gather. Links mpi
 # (through the communicator interface), never GL.
 add_library(clusterlight_compositor STATIC
+  active_mask.cpp
   bounds_cost.cpp
   depth_select.cpp
   fragment.cpp

@@ -1,5 +1,6 @@
 #include "compositor/run_length.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -62,6 +63,7 @@ class RunWriter {
   }
   // `n` active pixels at `first`. A run may continue across calls whose pixels are not adjacent
   // in memory (the rows of an active rectangle), so the pieces are kept apart from the runs.
+  // `first` nullptr: a writer of the run table alone (see finish).
   void active(const std::byte* first, std::size_t n) {
     if (n == 0) return;
     if (!activeOpen_) {
@@ -70,17 +72,20 @@ class RunWriter {
       activeOpen_ = true;
     }
     runs_.back().second += static_cast<std::uint32_t>(n);
+    activePixels_ += n;
+    if (first == nullptr) return;
     if (!pieces_.empty() && pieces_.back().first + pieces_.back().second * stride_ == first)
       pieces_.back().second += n;
     else
       pieces_.emplace_back(first, n);
-    activePixels_ += n;
   }
   explicit RunWriter(const PixelLayout& layout) : stride_(layout.pixelBytes()) {}
   // The encoding's size so far (the pending inactive run included).
   [[nodiscard]] std::size_t bytes() const {
     return 4 + 8 * (runs_.size() + (pendingSkip_ > 0 ? 1 : 0)) + activePixels_ * stride_;
   }
+  // Appends the encoding to `out`: its run table and the active pixels' bytes, which are left as
+  // the buffer holds them where the runs were given without pixels.
   void finish(ByteBuffer& out) {
     if (pendingSkip_ > 0) runs_.emplace_back(static_cast<std::uint32_t>(pendingSkip_), 0);
     const std::size_t start = out.size();
@@ -166,11 +171,14 @@ void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int widt
   CL_CHECK(encoded);
 }
 
-bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, int width, int height,
-                            const Region& active, std::size_t limit, ByteBuffer& out,
-                            std::size_t* scanned) {
+namespace {
+
+// The encoder's walk over a block of rows: `row(y, writer)` gives the writer row y's pixels within
+// the active rectangle's columns.
+template <class Row>
+bool encodeRowsWithin(const PixelLayout& layout, int width, int height, const Region& active,
+                      std::size_t limit, ByteBuffer& out, std::size_t* scanned, Row&& row) {
   RunWriter w(layout);
-  const std::size_t rowBytes = static_cast<std::size_t>(width) * layout.pixelBytes();
   if (scanned != nullptr) *scanned = 0;
   for (int y = 0; y < height; ++y) {
     if (active.empty() || y < active.y || y >= active.y + active.height) {
@@ -178,8 +186,7 @@ bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, in
       continue;
     }
     w.skip(static_cast<std::size_t>(active.x));
-    scan(layout, rows + y * rowBytes + active.x * layout.pixelBytes(),
-         static_cast<std::size_t>(active.width), w);
+    row(y, w);
     if (scanned != nullptr) *scanned += static_cast<std::size_t>(active.width);
     w.skip(static_cast<std::size_t>(width - active.x - active.width));
     if (w.bytes() > limit) return false;  // not worth it: stop before the rest is read
@@ -187,6 +194,42 @@ bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, in
   if (w.bytes() > limit) return false;
   w.finish(out);
   return true;
+}
+
+}  // namespace
+
+bool encodeActiveRowsWithin(const PixelLayout& layout, const std::byte* rows, int width, int height,
+                            const Region& active, std::size_t limit, ByteBuffer& out,
+                            std::size_t* scanned) {
+  const std::size_t rowBytes = static_cast<std::size_t>(width) * layout.pixelBytes();
+  return encodeRowsWithin(layout, width, height, active, limit, out, scanned,
+                          [&](int y, RunWriter& w) {
+                            scan(layout, rows + y * rowBytes + active.x * layout.pixelBytes(),
+                                 static_cast<std::size_t>(active.width), w);
+                          });
+}
+
+bool encodeMaskWithin(const PixelLayout& layout, const ActiveMask& mask, int width, int height,
+                      const Region& active, std::size_t limit, ByteBuffer& out,
+                      std::size_t* scanned) {
+  const std::vector<ActiveMask::Run>& runs = mask.runs();
+  std::size_t next = 0;  // the first run that may reach into the row
+  return encodeRowsWithin(
+      layout, width, height, active, limit, out, scanned, [&](int y, RunWriter& w) {
+        const std::size_t from =
+            static_cast<std::size_t>(y) * width + static_cast<std::size_t>(active.x);
+        const std::size_t to = from + static_cast<std::size_t>(active.width);
+        while (next < runs.size() && runs[next].first + runs[next].count <= from) ++next;
+        std::size_t at = from;
+        for (std::size_t r = next; r < runs.size() && runs[r].first < to; ++r) {
+          const std::size_t a = std::max(runs[r].first, from);
+          const std::size_t b = std::min(runs[r].first + runs[r].count, to);
+          w.skip(a - at);
+          w.active(nullptr, b - a);
+          at = b;
+        }
+        w.skip(to - at);
+      });
 }
 
 std::size_t activePixels(const PixelLayout& layout, std::span<const std::byte> encoded,

@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "compositor/active_mask.hpp"
 #include "compositor/byte_buffer.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/pixel_layout.hpp"
@@ -30,6 +31,14 @@ void encodeActiveRows(const PixelLayout& layout, const std::byte* rows, int widt
                                           int width, int height, const Region& active,
                                           std::size_t limit, ByteBuffer& out,
                                           std::size_t* scanned = nullptr);
+
+// What encodeActiveRowsWithin gives for rows of which exactly `mask` (the block's pixels, inside
+// `active`) is active, without reading a pixel: the same runs, the same stop past the limit and the
+// same `scanned`; the active pixels' bytes are left as `out` holds them. For a simulation whose
+// pixels hold nothing (compositor/active_mask.hpp).
+[[nodiscard]] bool encodeMaskWithin(const PixelLayout& layout, const ActiveMask& mask, int width,
+                                    int height, const Region& active, std::size_t limit,
+                                    ByteBuffer& out, std::size_t* scanned = nullptr);
 
 // The active pixels an encoding of `count` pixels holds (the sum of its active runs; only its run
 // table is read). Same checks as decode.

@@ -270,6 +270,27 @@ void foldPiece(Rounds& c, bool inFront, std::byte* acc, int r0, int r1,
           static_cast<std::size_t>(a.width));
 }
 
+// A simulation that approximates: the active pixels of frame rows [r0, r1) after a round — the
+// band's own there and every piece's (its run table; a raw piece without one: its active
+// rectangle; a piece without a header: all of it) — in the rows' own coordinates.
+ActiveMask maskAfter(const Rounds& c, const Band& band, int r0, int r1,
+                     const std::vector<ReceivedPiece>& got) {
+  const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * c.width;
+  std::vector<std::pair<ActiveMask, std::size_t>> parts;
+  parts.emplace_back(band.mask.slice(static_cast<std::size_t>(r0 - band.y0) * c.width, pixels), 0);
+  for (const ReceivedPiece& p : got) {
+    if (!p.raw || p.runTable) {
+      parts.emplace_back(ActiveMask::ofRunTable(p.bytes, pixels), 0);
+      continue;
+    }
+    Region a = p.withHeader ? p.active.intersected({0, r0, c.width, r1 - r0})
+                            : Region{0, r0, c.width, r1 - r0};
+    a.y -= r0;
+    parts.emplace_back(ActiveMask::ofRegion(a, c.width), 0);
+  }
+  return ActiveMask::united(parts);
+}
+
 // The fold before the rounds: of each pair (2i, 2i+1) with 2i+1 < 2·fold, the back one hands its
 // whole image forward. `v`: this rank's place in the front-to-back order. Returns whether this
 // rank takes part in the rounds (and sets `w`, its index among those that do).
@@ -290,6 +311,7 @@ bool foldRound(Rounds& c, Band& band, const Plan& plan, const std::vector<int>& 
                                         static_cast<std::size_t>(c.height) * c.rowBytes, tag);
   foldPiece(c, false, band.data, 0, c.height, got[0].bytes, got[0]);
   c.transport.doneReading({rankAt[v + 1]}, got, tag);
+  if (mpi::approximating()) band.mask = maskAfter(c, band, 0, c.height, got);
   band.active =
       allWithHeader(got) ? band.active.joined(got[0].active) : Region{0, 0, c.width, c.height};
   w = v / 2;
@@ -310,6 +332,8 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
   const int m0 = myPart.first, m1 = myPart.second;
   const std::vector<ReceivedPiece> got = c.transport.exchange(
       band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag, digit);
+  ActiveMask mask;  // read before the pieces' storage is reused
+  if (mpi::approximating()) mask = maskAfter(c, band, m0, m1, got);
   std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * c.rowBytes;
   Band next{m0, m1, {0, m0, c.width, m1 - m0}, {}, nullptr};
   std::byte* acc = nullptr;
@@ -361,6 +385,7 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
   for (const ReceivedPiece& p : got) box = box.joined(p.active);
   next.active = allWithHeader(got) ? box : Region{0, m0, c.width, m1 - m0};
   next.data = acc;
+  next.mask = std::move(mask);
   band = std::move(next);
 }
 
@@ -420,6 +445,9 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   std::size_t offset = 0;
   std::tie(band.own, offset) = std::move(mine).takeStorage();
   band.data = band.own.data() + offset;
+  // A simulation that approximates takes the whole active rectangle as active (its pixels hold
+  // nothing to tell otherwise).
+  if (mpi::approximating()) band.mask = ActiveMask::ofRegion(mineActive, W);
   // One all-reduce of two ints sets up both: whether some rank's image is not dense (auto then
   // plans by the active rectangles) and whether some rank's band is in shared memory.
   const bool dense =

@@ -1,6 +1,7 @@
 #include "compositor/transport.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
@@ -8,6 +9,7 @@
 #include "compositor/fragment.hpp"
 #include "compositor/run_length.hpp"
 #include "core/check.hpp"
+#include "core/errors.hpp"
 #include "mpi/simulation.hpp"
 
 namespace cl::compositor {
@@ -79,18 +81,46 @@ Transport::Outgoing Transport::payload(const Band& b, int r0, int r1) {
   const std::size_t bytes = static_cast<std::size_t>(r1 - r0) * rowBytes_;
   if (!compress_) return {{first, bytes}, true};
   const Region active = activeIn(b, r0, r1);
+  const auto limit = static_cast<std::size_t>(bytes * kEncodedShare);
+  if (mpi::approximating()) return approximatedPayload(b, r0, r1, active, limit);
   ByteBuffer encoded;
-  std::size_t scanned = 0;
-  const bool fits =
-      encodeActiveRowsWithin(layout_, first, width_, r1 - r0, active,
-                             static_cast<std::size_t>(bytes * kEncodedShare), encoded, &scanned);
-  // A simulation that approximates runs the encoder (its output is what is sent) but does not
-  // time it on shared buffers: it is charged instead, per pixel it scanned (all of the active
-  // rectangle, or up to the row where the encoding passed the limit).
-  if (mpi::approximating()) chargeEncoding(layout_, scanned);
-  if (!fits) return {{first, bytes}, true};
+  if (!encodeActiveRowsWithin(layout_, first, width_, r1 - r0, active, limit, encoded))
+    return {{first, bytes}, true};
   outgoing_.push_back(std::move(encoded));
   return {outgoing_.back(), false};
+}
+
+// A simulation that approximates: the encoder's output from the band's mask (its pixels hold
+// nothing), charged per pixel the real encoder would have read (all of the active rectangle, or up
+// to the row where the encoding passed the limit). Its run table lies in the buffer's private
+// prefix (mpi/simulation.hpp), which messages carry; a raw piece carries its run table there too.
+Transport::Outgoing Transport::approximatedPayload(const Band& b, int r0, int r1,
+                                                   const Region& active, std::size_t limit) {
+  const std::size_t first = static_cast<std::size_t>(r0 - b.y0) * width_;
+  const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * width_;
+  const ActiveMask mask = b.mask.slice(first, pixels);
+  ByteBuffer out;
+  std::size_t scanned = 0;
+  const bool fits = encodeMaskWithin(layout_, mask, width_, r1 - r0, active, limit, out, &scanned);
+  chargeEncoding(layout_, scanned);
+  const std::vector<std::byte> table = mask.runTable(pixels);
+  const std::size_t room =
+      std::min(fits ? out.size() : pixels * layout_.pixelBytes(), mpi::kPrivateBytes);
+  if (fits && table.size() > room)
+    throw InternalError("simulation: a piece's run table of " + std::to_string(table.size()) +
+                        " bytes passes its buffer's private " + std::to_string(room));
+  if (fits) {
+    outgoing_.push_back(std::move(out));
+    return {outgoing_.back(), false};
+  }
+  // Raw: the rows' bytes (which hold nothing) in a buffer of their own, the run table first where
+  // it fits; where it does not, the receiver takes the piece's active rectangle as all active.
+  ByteBuffer raw;
+  raw.resize(pixels * layout_.pixelBytes());
+  const bool carried = table.size() <= room;
+  if (carried) std::memcpy(raw.data(), table.data(), table.size());
+  outgoing_.push_back(std::move(raw));
+  return {outgoing_.back(), true, carried};
 }
 
 std::vector<std::vector<Transport::Step>> Transport::schedule(std::size_t n, int self) {
@@ -158,8 +188,9 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
       const Region a = activeIn(band, r0, r1);
       const std::uint64_t at =
           pieces[j].inPlace ? *memory_->offsetOf(sends[j].bytes.data(), sends[j].bytes.size()) : 0;
-      ours[j] = {sends[j].bytes.size(), at, a.x, a.y + r0, a.width, a.height,
-                 sends[j].raw ? 1 : 0,  0};
+      ours[j] = {
+          sends[j].bytes.size(),    at, a.x, a.y + r0, a.width, a.height, sends[j].raw ? 1 : 0,
+          sends[j].runTable ? 1 : 0};
       outbound.send(std::as_bytes(std::span(&ours[j], 1)), partners[j], tag);
       if (whole && !pieces[j].inPlace) outbound.send(sends[j].bytes, partners[j], tag + 1);
     }
@@ -178,6 +209,7 @@ std::vector<ReceivedPiece> Transport::exchange(const Band& band, const std::vect
         sizes[j] = theirs[j].bytes;
         pieces[j].active = {theirs[j].x, theirs[j].y, theirs[j].width, theirs[j].height};
         pieces[j].raw = theirs[j].raw != 0;
+        pieces[j].runTable = theirs[j].runTable != 0;
       }
       if (pieces[j].inPlace) {
         const std::span<const std::byte> segment = memory_->window().of(partners[j]);

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "compositor/active_mask.hpp"
 #include "compositor/byte_buffer.hpp"
 #include "compositor/frame_memory.hpp"
 #include "compositor/pixel_layout.hpp"
@@ -24,6 +25,9 @@ struct Band {
   Region active;   // frame coordinates: outside it every pixel of the band is the identity
   ByteBuffer own;  // storage the band lives in (the fragment's, then reused pieces')
   std::byte* data = nullptr;  // rows y0..y1, inside `own`
+  // In a simulation that approximates only: which of the band's pixels are active (its pixels
+  // hold nothing there; compositor/active_mask.hpp).
+  ActiveMask mask;
 };
 
 // The part of the band's active rectangle within frame rows [r0, r1), in the rows' coordinates.
@@ -38,7 +42,9 @@ struct PieceHeader {
   std::uint64_t offset = 0;
   std::int32_t x = 0, y = 0, width = 0, height = 0;
   std::int32_t raw = 1;
-  std::int32_t unused = 0;
+  // In a simulation that approximates: a raw piece's first bytes hold its run table (its pixels
+  // hold nothing; compositor/active_mask.hpp). Always 0 elsewhere.
+  std::int32_t runTable = 0;
 };
 static_assert(sizeof(PieceHeader) == 40, "PieceHeader travels as bytes");
 
@@ -49,6 +55,7 @@ struct ReceivedPiece {
   bool raw = true;                   // raw rows, else the active-pixel encoding
   bool inPlace = false;              // read from the partner's memory on this node
   bool withHeader = false;           // came with a header (its active rectangle is known)
+  bool runTable = false;             // raw, and its first bytes hold its run table (see above)
 };
 
 class Transport {
@@ -103,9 +110,12 @@ class Transport {
   struct Outgoing {
     std::span<const std::byte> bytes;
     bool raw = true;
+    bool runTable = false;  // PieceHeader::runTable
   };
   [[nodiscard]] bool inPlaceWith(int rank) const;
   [[nodiscard]] Outgoing payload(const Band& band, int r0, int r1);
+  [[nodiscard]] Outgoing approximatedPayload(const Band& band, int r0, int r1, const Region& active,
+                                             std::size_t limit);
 
   const mpi::Communicator& comm_;
   const PixelLayout& layout_;

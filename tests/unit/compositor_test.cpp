@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "compositor/active_mask.hpp"
 #include "compositor/bounds_cost.hpp"
 #include "compositor/depth_select.hpp"
 #include "compositor/fragment.hpp"
@@ -129,6 +130,79 @@ TEST(RunLength, RoundTripAndSizes) {
   EXPECT_FALSE(
       encodeActiveRowsWithin(zl, f.bytes().data(), 10, 3, {0, 0, 10, 3}, enc.size() - 1, none));
   EXPECT_EQ(none, ByteBuffer(5, std::byte{1}));
+}
+
+// A simulation's encoder works from a mask of the active pixels instead of the pixels
+// (compositor/active_mask.hpp): on rows painted as a union of rectangles it must give what the
+// pixel encoder gives — the same run table, the same size, the same stop past a limit and the same
+// pixels scanned — and the masks must survive slicing, uniting and a trip through a run table.
+TEST(RunLength, MaskEncoderMatchesThePixelEncoder) {
+  const PixelLayout zl = PixelLayout::floats({"Z", "v"});
+  std::mt19937 rng(7);
+  int compared = 0, stopped = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int w = 1 + static_cast<int>(rng() % 40), h = 1 + static_cast<int>(rng() % 30);
+    Fragment f(w, h, zl);
+    std::vector<std::pair<ActiveMask, std::size_t>> parts;
+    Region box;
+    const int rects = static_cast<int>(rng() % 5);
+    for (int r = 0; r < rects; ++r) {
+      const int x0 = static_cast<int>(rng() % w), y0 = static_cast<int>(rng() % h);
+      const Region a{x0, y0, 1 + static_cast<int>(rng() % (w - x0)),
+                     1 + static_cast<int>(rng() % (h - y0))};
+      for (int y = a.y; y < a.y + a.height; ++y)
+        for (int x = a.x; x < a.x + a.width; ++x) f.set(x, y, 0, 1.0f + static_cast<float>(r));
+      parts.emplace_back(ActiveMask::ofRegion(a, w), 0);
+      box = box.joined(a);
+    }
+    const ActiveMask mask = ActiveMask::united(parts);
+    // Block rows [r0, r1) of the frame, as the transport sends a piece.
+    const int r0 = static_cast<int>(rng() % h), r1 = r0 + 1 + static_cast<int>(rng() % (h - r0));
+    const std::size_t pixels = static_cast<std::size_t>(r1 - r0) * w;
+    const ActiveMask piece = mask.slice(static_cast<std::size_t>(r0) * w, pixels);
+    Region active = box.intersected({0, r0, w, r1 - r0});
+    active.y -= r0;
+    if (active.empty()) active = {0, 0, 0, 0};
+    const std::byte* rows = f.pixel(0, r0);
+    const std::size_t raw = pixels * zl.pixelBytes();
+    for (const std::size_t limit : {raw * 2 / 3, raw / 4, std::size_t{40}}) {
+      ByteBuffer byPixels, byMask;
+      std::size_t scannedPixels = 7, scannedMask = 9;
+      const bool fitsPixels =
+          encodeActiveRowsWithin(zl, rows, w, r1 - r0, active, limit, byPixels, &scannedPixels);
+      const bool fitsMask =
+          encodeMaskWithin(zl, piece, w, r1 - r0, active, limit, byMask, &scannedMask);
+      ASSERT_EQ(fitsPixels, fitsMask) << "trial " << trial << ", limit " << limit;
+      ASSERT_EQ(scannedPixels, scannedMask) << "trial " << trial << ", limit " << limit;
+      ASSERT_EQ(byPixels.size(), byMask.size());
+      if (!fitsPixels) {
+        ++stopped;
+        continue;
+      }
+      const std::vector<std::byte> table = piece.runTable(pixels);
+      ASSERT_LE(table.size(), byPixels.size());
+      EXPECT_EQ(std::memcmp(table.data(), byPixels.data(), table.size()), 0) << "trial " << trial;
+      EXPECT_EQ(std::memcmp(table.data(), byMask.data(), table.size()), 0) << "trial " << trial;
+      EXPECT_EQ(activePixels(zl, byPixels, pixels), piece.pixels());
+      const ActiveMask back = ActiveMask::ofRunTable(byPixels, pixels);
+      ASSERT_EQ(back.runs().size(), piece.runs().size());
+      for (std::size_t i = 0; i < back.runs().size(); ++i) {
+        EXPECT_EQ(back.runs()[i].first, piece.runs()[i].first);
+        EXPECT_EQ(back.runs()[i].count, piece.runs()[i].count);
+      }
+      ++compared;
+    }
+    // Uniting the mask's two halves, the second shifted back in place, gives the mask again.
+    const std::size_t all = static_cast<std::size_t>(w) * h, half = all / 2;
+    const ActiveMask again =
+        ActiveMask::united({{mask.slice(0, half), 0}, {mask.slice(half, all - half), half}});
+    ASSERT_EQ(again.runs().size(), mask.runs().size());
+    EXPECT_EQ(again.pixels(), mask.pixels());
+  }
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(stopped, 50);
+  EXPECT_THROW((void)ActiveMask::ofRunTable(ActiveMask::ofRegion({0, 0, 4, 1}, 4).runTable(4), 3),
+               InternalError);
 }
 
 TEST(RunLength, MalformedDataIsRejected) {
