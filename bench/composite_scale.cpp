@@ -450,8 +450,15 @@ int main(int argc, char** argv) {
           const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
           const int h = static_cast<int>(std::lround(mp * 1e6 / w));
           const std::size_t bytes = static_cast<std::size_t>(w) * h * layout().pixelBytes();
-          const compositor::Plan plan =
-              compositor::planComposite(N, settingsFor(strategy, o, compress), bytes);
+          std::vector<Region> rects;
+          for (int r = 0; r < N; ++r) rects.push_back(coveredBy(r, N, w, h, coverage));
+          // The plan the composite makes: `auto` on images that are not dense plans by the
+          // active rectangles.
+          const compositor::CompositeSettings settings = settingsFor(strategy, o, compress);
+          const compositor::Plan plan = coverage == Coverage::kDense
+                                            ? compositor::planComposite(N, settings, bytes)
+                                            : compositor::planForActiveBounds(
+                                                  N, settings, w, h, layout().pixelBytes(), rects);
           Row row;
           if (o.modelRanks > 0)
             row.plan = compositor::describe(plan);
@@ -483,8 +490,6 @@ int main(int argc, char** argv) {
           double torusModel =
               cost.torus.empty() ? 0.0 : compositor::modelSeconds(plan, bytes, cost) * 1e3;
           if (coverage != Coverage::kDense || compress) {
-            std::vector<Region> rects;
-            for (int r = 0; r < N; ++r) rects.push_back(coveredBy(r, N, w, h, coverage));
             auto bounds = [&](const compositor::CostModel& m) {
               return compositor::boundsModelSeconds(plan, w, h, layout().pixelBytes(), rects,
                                                     compress, m) *
