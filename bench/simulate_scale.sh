@@ -3,7 +3,8 @@
 # bench/platforms/, shared buffers and charged kernels, one table a case into
 # bench/results/scale/<platform>.md (the rows as composite_scale prints them, a header a run with
 # its wall time). Hours on two cores at the largest counts; each case can be run alone:
-#   bench/simulate_scale.sh [CASE...]   (fat-tree-4, fat-tree-64, fat-tree-sparse, bgp, sva)
+#   bench/simulate_scale.sh [CASE...]   (fat-tree-4, fat-tree-64, fat-tree-sparse,
+#   fat-tree-sparse-auto, fat-tree-sparse-64, bgp, sva)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=bench/results/scale
@@ -38,8 +39,21 @@ for c in "${cases[@]}"; do
         run fat-tree-edr $n --megapixels 64 --compress off --strategies binary-swap,radix-k,auto
       done ;;
     fat-tree-sparse)
-      for n in 8 128 1024 4096; do
-        run fat-tree-edr $n --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
+      # 10 % squares, compressed: faithful on shared buffers since the bands carry masks of their
+      # active pixels (compositor/active_mask.hpp). `auto`'s rows in a case of their own.
+      for n in 2 8 32 128 256; do
+        run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k,direct-send
+      done
+      for n in 512 1024 2048 4096; do
+        run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
+      done ;;
+    fat-tree-sparse-auto)
+      for n in 2 8 32 128 256 512 1024 2048 4096; do
+        run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies auto
+      done ;;
+    fat-tree-sparse-64)
+      for n in 32 256 1024 4096; do
+        run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies auto,binary-swap,radix-k
       done ;;
     bgp)
       for n in 4096 8192 16384 32768; do
