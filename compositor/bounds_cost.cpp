@@ -58,19 +58,24 @@ Piece pieceOf(const ModelBand& b, int r0, int r1, int width, std::size_t pixelBy
 
 // The time the round's messages (from, to, bytes) take on the links: with a torus, the busiest
 // link's bytes over β, or the largest piece over a node's loopback (torus_cost.hpp); else every
-// rank's own link, the largest sum a rank sends over β.
+// rank's own link, the largest sum a rank sends over β (summed as the messages come: no list).
 struct Links {
+  Links(const CostModel& m, int ranks)
+      : model(m), sent(m.torus.empty() ? static_cast<std::size_t>(ranks) : 0, 0.0) {}
+  void add(int from, int to, double bytes) {
+    if (model.torus.empty())
+      sent[static_cast<std::size_t>(from)] += bytes;
+    else
+      messages.emplace_back(from, to, bytes);
+  }
+
   const CostModel& model;
+  std::vector<double> sent;
   std::vector<std::tuple<int, int, double>> messages;
 
   double seconds() const {
     double longest = 0.0;
     if (model.torus.empty()) {
-      std::vector<double> sent;
-      for (const auto& [from, to, bytes] : messages) {
-        if (static_cast<int>(sent.size()) <= from) sent.resize(static_cast<std::size_t>(from) + 1);
-        sent[static_cast<std::size_t>(from)] += bytes;
-      }
       for (double b : sent) longest = std::max(longest, b / model.bandwidth);
       return longest;
     }
@@ -93,10 +98,107 @@ struct Links {
   }
 };
 
-// The evaluation's cost a piece (measured on the dev VM, 256–4096 ranks: 41–47 ns) and the share
-// of the composite's predicted time it may take.
-constexpr double kPieceSeconds = 45e-9;
+// The evaluation's cost a piece of the rounds' loop and a unit of oneRoundPieces (measured on the
+// dev VM on 2026-12-20, 256–4096 ranks, 10 % squares, the largest of two runs: 19–25 ns a piece
+// for radix-k 8s, 29–32 for binary swap; 6.5–7.0 ns a unit) and the share of the composite's
+// predicted time the evaluations may take.
+constexpr double kPieceSeconds = 32e-9;
+constexpr double kOneRoundUnitSeconds = 7e-9;
 constexpr double kPlanningShare = 0.05;
+
+// The band of frame rows split P ways (partRows) that holds row y: the last whose first row is at
+// or before y (empty bands, where P > height, start where the next one does).
+int bandOf(int y, int P, int height) {
+  const long n = (static_cast<long>(y) + 1) * P;
+  return static_cast<int>((n + height - 1) / height) - 1;
+}
+
+// The one-round plan (direct send, or any plan of one factor) on a crossbar, in O(P + height +
+// the bands the rectangles reach) instead of P² pieces: a rank's pieces outside its rectangle's
+// rows are empty and priced by their heights alone (q or q + 1 rows, counted from the rows
+// before them), and what a rank composites is read from prefix sums of the rectangles' widths a
+// row. The same pieces and sums as the rounds' loop below (Plans.OneRoundModelEqualsEveryPiece).
+double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
+                       const std::vector<ModelBand>& bands, bool compress, const CostModel& model) {
+  const int P = static_cast<int>(bands.size());
+  const double alpha = model.latency, gamma = model.compute;
+  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  const int q = height / P;
+  // The empty pieces for bands [j0, j1): their bytes on the wire. The bands are q or q + 1 rows
+  // high; of `count` bands holding `rows` rows, rows − count·q are q + 1 high.
+  auto rowsBefore = [&](int j) { return partRows(0, height, P, j).first; };
+  const ModelBand none{0, height, Region{0, 0, 0, 0}};
+  const double emptyQ = pieceOf(none, 0, q, width, pixelBytes, compress).bytes;
+  const double emptyQ1 = pieceOf(none, 0, q + 1, width, pixelBytes, compress).bytes;
+  auto emptyBytes = [&](int j0, int j1) {
+    if (j1 <= j0) return 0.0;
+    const long count = j1 - j0, rows = rowsBefore(j1) - rowsBefore(j0);
+    const long high = rows - count * q;
+    return static_cast<double>(count - high) * emptyQ + static_cast<double>(high) * emptyQ1;
+  };
+  // Per row, the sum of the rectangles' widths, and its prefix sums.
+  std::vector<double> widths(static_cast<std::size_t>(height) + 1, 0.0);
+  for (const ModelBand& b : bands)
+    if (!b.active.empty()) {
+      widths[static_cast<std::size_t>(b.active.y)] += b.active.width;
+      widths[static_cast<std::size_t>(b.active.y + b.active.height)] -= b.active.width;
+    }
+  std::vector<double> prefix(static_cast<std::size_t>(height) + 1, 0.0);
+  double running = 0.0;
+  for (int y = 0; y < height; ++y) {
+    running += widths[static_cast<std::size_t>(y)];
+    prefix[static_cast<std::size_t>(y) + 1] = prefix[static_cast<std::size_t>(y)] + running;
+  }
+  double work = 0.0, sent = 0.0;
+  for (int i = 0; i < P; ++i) {
+    const ModelBand& mine = bands[static_cast<std::size_t>(i)];
+    const auto [m0, m1] = partRows(0, height, P, i);
+    double out = 0.0, scanned = 0.0;
+    int j0 = P, j1 = P;  // the bands the rectangle's rows reach
+    if (!mine.active.empty() && compress) {
+      j0 = bandOf(mine.active.y, P, height);
+      j1 = bandOf(mine.active.y + mine.active.height - 1, P, height) + 1;
+    } else if (!compress) {
+      j0 = 0;  // raw rows: every piece is its band's rows
+    }
+    for (int j = j0; j < j1; ++j) {
+      if (j == i) continue;
+      const auto [r0, r1] = partRows(0, height, P, j);
+      const Piece p = pieceOf(mine, r0, r1, width, pixelBytes, compress);
+      out += p.bytes;
+      scanned += p.scanned;
+    }
+    out += emptyBytes(0, std::min(i, j0)) + emptyBytes(std::min(std::max(i + 1, j1), P), P);
+    if (i < j0) out += emptyBytes(i + 1, j0);
+    if (i >= j1) out += emptyBytes(j1, i);
+    // What this rank composites: every other rectangle's pixels in its part.
+    double composited = 0.0;
+    if (compress) {
+      const Region own = within(mine, m0, m1);
+      composited = (prefix[static_cast<std::size_t>(m1)] - prefix[static_cast<std::size_t>(m0)] -
+                    static_cast<double>(own.area())) *
+                   static_cast<double>(pixelBytes);
+    } else {
+      composited = static_cast<double>(P - 1) * (m1 - m0) * width * static_cast<double>(pixelBytes);
+    }
+    work = std::max(work, scanned * encode + composited * gamma);
+    sent = std::max(sent, out);
+  }
+  return (P - 1) * alpha + work + sent / model.bandwidth;
+}
+
+// The bands oneRoundSeconds walks: the pieces it prices one at a time (for the planning budget).
+double oneRoundPieces(int height, std::span<const Region> active, bool compress) {
+  const int P = static_cast<int>(active.size());
+  double n = static_cast<double>(P) + height;
+  for (const Region& a : active) {
+    if (!compress)
+      n += P;
+    else if (!a.empty())
+      n += bandOf(a.y + a.height - 1, P, height) - bandOf(a.y, P, height) + 1;
+  }
+  return n;
+}
 
 }  // namespace
 
@@ -110,17 +212,19 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   const double encode = model.encode > 0.0 ? model.encode : gamma;
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = {0, height, active[u].intersected({0, 0, width, height})};
+  if (plan.fold == 0 && plan.factors.size() == 1 && P > 1 && model.torus.empty())
+    return oneRoundSeconds(width, height, pixelBytes, bands, compress, model);
   double total = 0.0;
   // The fold: the back one of each of the first `fold` pairs hands its whole image forward.
   std::vector<int> survivors;
   double foldTime = 0.0;
-  Links foldLinks{model, {}};
+  Links foldLinks(model, P);
   for (int u = 0; u < P; ++u) {
     if (u < 2 * plan.fold && u % 2 == 1) continue;
     if (u < 2 * plan.fold) {
       const Piece p = pieceOf(bands[u + 1], 0, height, width, pixelBytes, compress);
       foldTime = std::max(foldTime, alpha + p.composited * gamma + p.scanned * encode);
-      foldLinks.messages.emplace_back(u + 1, u, p.bytes);
+      foldLinks.add(u + 1, u, p.bytes);
       bands[u].active = compress ? bands[u].active.joined(p.active) : Region{0, 0, width, height};
     }
     survivors.push_back(u);
@@ -135,7 +239,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     }
     std::vector<ModelBand> next(bands);
     double round = 0.0;
-    Links links{model, {}};
+    Links links(model, P);
     for (int w = 0; w < W; ++w) {
       const int digit = (w / stride) % k;
       const ModelBand& mine = bands[survivors[w]];
@@ -147,7 +251,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
         const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
         const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
         const int partner = survivors[w + (j - digit) * stride];
-        links.messages.emplace_back(survivors[w], partner, out.bytes);
+        links.add(survivors[w], partner, out.bytes);
         work += out.scanned * encode;
         // What partner j sends this rank: its rows of my part (the group's bands are the same
         // rows).
@@ -176,24 +280,26 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
     return boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
                               settings.model);
   };
-  // The model prices every piece of a plan (direct send's N², radix-k's (k − 1)·N a round): the
-  // candidates are evaluated, the dense model's pick first, while their pieces cost at most
-  // kPlanningShare of the dense model's time for the composite; past it, the dense pick stands.
-  const auto pieces = [&](const Plan& p) {
+  // The model prices every piece of a plan (radix-k's (k − 1)·N a round; a plan of one round the
+  // bands its rectangles reach): the candidates are evaluated, the dense model's pick first, while
+  // their evaluations cost at most kPlanningShare of the dense model's time for the composite;
+  // past it, the dense pick stands.
+  const auto evaluation = [&](const Plan& p) {
+    if (p.fold == 0 && p.factors.size() == 1 && settings.model.torus.empty())
+      return oneRoundPieces(height, active, settings.compress) * kOneRoundUnitSeconds;
     double n = 0.0;
     for (int k : p.factors) n += static_cast<double>(std::max(k - 1, 0)) * ranks;
-    return n + static_cast<double>(p.fold);
+    return (n + static_cast<double>(p.fold)) * kPieceSeconds;
   };
-  const double allowed =
-      kPlanningShare * modelSeconds(dense, bytes, settings.model) / kPieceSeconds;
-  double spent = pieces(dense);
+  const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
+  double spent = evaluation(dense);
   if (spent > allowed) return dense;
   Plan best = dense;
   double bestSeconds = cost(dense);
   for (const Plan& p : autoCandidates(ranks)) {
     if (p == dense) continue;
-    if (spent + pieces(p) > allowed) continue;
-    spent += pieces(p);
+    if (spent + evaluation(p) > allowed) continue;
+    spent += evaluation(p);
     if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;
   }
   return best;

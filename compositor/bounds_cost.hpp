@@ -22,7 +22,8 @@
 namespace cl::compositor {
 
 // Seconds for `plan` on `width` × `height` frames of `pixelBytes` a pixel, the ranks' active
-// rectangles given in the front-to-back order (one a rank of the plan).
+// rectangles given in the front-to-back order (one a rank of the plan). A plan of one round on a
+// crossbar is priced without visiting its empty pieces (direct send's N² at thousands of ranks).
 [[nodiscard]] double boundsModelSeconds(const Plan& plan, int width, int height,
                                         std::size_t pixelBytes, std::span<const Region> active,
                                         bool compress, const CostModel& model);

@@ -479,6 +479,44 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
               modelSeconds(two, bytes, m) + half * 2.0 / 3.0 * 3e-10, 1e-12);
 }
 
+// A plan of one round on a crossbar is priced without visiting its empty pieces; a factor of 1
+// added after it (a round that does nothing) takes the rounds' loop over every piece: the same time
+// for rectangles anywhere (empty ones, ones past the frame, whole rows), compressed and raw, with
+// more ranks than rows (empty bands) and fewer.
+TEST(Plans, OneRoundModelEqualsEveryPiece) {
+  CostModel m;
+  m.latency = 1.5e-6, m.bandwidth = 3e9, m.compute = 1.7e-10, m.encode = 2.9e-10;
+  std::mt19937 rng(11);
+  int compared = 0;
+  for (const auto& [W, H] : {std::pair{64, 48}, std::pair{37, 5}, std::pair{300, 200}})
+    for (int ranks : {2, 3, 7, 16, 61, 128})
+      for (bool compress : {true, false})
+        for (int trial = 0; trial < 6; ++trial) {
+          std::vector<Region> boxes;
+          for (int r = 0; r < ranks; ++r) {
+            const int kind = static_cast<int>(rng() % 6);
+            const int x = static_cast<int>(rng() % W), y = static_cast<int>(rng() % H);
+            if (kind == 0)
+              boxes.push_back({0, 0, 0, 0});
+            else if (kind == 1)
+              boxes.push_back({0, y, W, 1 + static_cast<int>(rng() % (H - y))});
+            else if (kind == 2)
+              boxes.push_back({x - 5, y - 3, W, H});  // past the frame: clipped
+            else
+              boxes.push_back({x, y, 1 + static_cast<int>(rng() % (W - x)),
+                               1 + static_cast<int>(rng() % (H - y))});
+          }
+          const double fast = boundsModelSeconds(Plan{Strategy::kDirectSend, 0, {ranks}}, W, H, 12,
+                                                 boxes, compress, m);
+          const double slow = boundsModelSeconds(Plan{Strategy::kDirectSend, 0, {ranks, 1}}, W, H,
+                                                 12, boxes, compress, m);
+          ASSERT_NEAR(fast, slow, 1e-12 * slow)
+              << W << "x" << H << ", " << ranks << " ranks, compress " << compress;
+          ++compared;
+        }
+  EXPECT_EQ(compared, 3 * 6 * 2 * 6);
+}
+
 TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
   CompositeSettings settings;
   settings.model.latency = 2e-6, settings.model.bandwidth = 5e9, settings.model.compute = 1e-10;
