@@ -48,7 +48,9 @@ for c in "${cases[@]}"; do
         run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
       done ;;
     fat-tree-sparse-auto)
-      for n in 2 8 32 128 256 512 1024 2048 4096; do
+      # (Past 256 ranks auto's picks are direct send at 512 and 1024, which SimGrid takes hours
+      # over, and the radix-k rows above at 2048 and 4096: composite_scale --model-ranks N.)
+      for n in 2 8 32 128 256; do
         run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies auto
       done ;;
     fat-tree-sparse-64)

@@ -1,11 +1,15 @@
 #include "compositor/bounds_cost.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <tuple>
 #include <vector>
 
 #include "compositor/torus_cost.hpp"
 #include "core/check.hpp"
+#include "mpi/requests.hpp"
 
 namespace cl::compositor {
 
@@ -280,6 +284,15 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
     return boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
                               settings.model);
   };
+  if (settings.model.torus.empty()) {
+    // The candidates planByRehearsal weighs, each priced whole here: the same pick.
+    Plan best = dense;
+    double bestSeconds = cost(dense);
+    for (const Plan& p : rehearsalCandidates(ranks, settings, bytes))
+      if (const double t = p == dense ? bestSeconds : cost(p); t < bestSeconds)
+        best = p, bestSeconds = t;
+    return best;
+  }
   // The model prices every piece of a plan (radix-k's (k − 1)·N a round; a plan of one round the
   // bands its rectangles reach): the candidates are evaluated, the dense model's pick first, while
   // their evaluations cost at most kPlanningShare of the dense model's time for the composite;
@@ -301,6 +314,181 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
     if (spent + evaluation(p) > allowed) continue;
     spent += evaluation(p);
     if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;
+  }
+  return best;
+}
+
+namespace {
+
+// A fold front's band after the fold: its own rectangle and its back neighbour's piece's.
+ModelBand afterFold(std::span<const Region> active, int u, int fold, int width, int height,
+                    std::size_t pixelBytes, bool compress) {
+  ModelBand b{0, height, active[u].intersected({0, 0, width, height})};
+  if (u < 2 * fold && u % 2 == 0) {
+    const ModelBand back{0, height, active[u + 1].intersected({0, 0, width, height})};
+    const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
+    b.active = compress ? b.active.joined(p.active) : Region{0, 0, width, height};
+  }
+  return b;
+}
+
+}  // namespace
+
+std::vector<double> boundsModelTerms(const mpi::Communicator& comm, const Plan& plan, int v,
+                                     const std::vector<int>& rankAt, int width, int height,
+                                     std::size_t pixelBytes, std::span<const Region> active,
+                                     bool compress, const CostModel& model, int tag) {
+  const int P = static_cast<int>(active.size());
+  CL_CHECK_EQ(static_cast<int>(rankAt.size()), P);
+  const double alpha = model.latency, gamma = model.compute;
+  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  std::vector<double> terms;
+  ModelBand mine{0, height, active[v].intersected({0, 0, width, height})};
+  // The fold: a front composites its back neighbour's image (both charged to it, as the model's
+  // fold), the back sends it and takes no further part.
+  bool taking = true;
+  int w = v;
+  if (plan.fold > 0) {
+    double time = 0.0, sent = 0.0;
+    if (v < 2 * plan.fold) {
+      const ModelBand back{0, height, active[v | 1].intersected({0, 0, width, height})};
+      const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
+      if (v % 2 == 0) {
+        time = alpha + p.composited * gamma + p.scanned * encode;
+        mine = afterFold(active, v, plan.fold, width, height, pixelBytes, compress);
+        w = v / 2;
+      } else {
+        sent = p.bytes;
+        taking = false;
+      }
+    } else {
+      w = v - plan.fold;
+    }
+    terms.push_back(time);
+    terms.push_back(sent);
+  }
+  // Survivor index → place in the order.
+  auto placeOf = [&](int s) { return s < plan.fold ? 2 * s : s + plan.fold; };
+  int stride = 1;
+  bool first = true;
+  for (int k : plan.factors) {
+    if (k <= 1) {
+      stride *= std::max(k, 1);
+      continue;
+    }
+    if (!taking) {
+      terms.push_back(0.0);
+      terms.push_back(0.0);
+      stride *= k;
+      continue;
+    }
+    const int digit = (w / stride) % k;
+    // The partners' bands: known from the start in the first round, else by a message each way.
+    std::vector<ModelBand> theirs(static_cast<std::size_t>(k), mine);
+    if (first) {
+      for (int j = 0; j < k; ++j)
+        if (j != digit)
+          theirs[j] = afterFold(active, placeOf(w + (j - digit) * stride), plan.fold, width, height,
+                                pixelBytes, compress);
+    } else {
+      std::array<std::int32_t, 4> out{mine.active.x, mine.active.y, mine.active.width,
+                                      mine.active.height};
+      std::vector<std::array<std::int32_t, 4>> in(static_cast<std::size_t>(k));
+      mpi::RequestSet messages(comm);
+      for (int j = 0; j < k; ++j) {
+        if (j == digit) continue;
+        const int partner = rankAt[placeOf(w + (j - digit) * stride)];
+        messages.recv(std::as_writable_bytes(std::span(in[j])), partner, tag);
+        messages.send(std::as_bytes(std::span(out)), partner, tag);
+      }
+      messages.waitAll();
+      for (int j = 0; j < k; ++j)
+        if (j != digit) theirs[j].active = {in[j][0], in[j][1], in[j][2], in[j][3]};
+    }
+    double work = 0.0, sent = 0.0;
+    const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
+    Region box = within(mine, m0, m1);
+    for (int j = 0; j < k; ++j) {
+      if (j == digit) continue;
+      const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
+      const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
+      sent += out.bytes;
+      work += out.scanned * encode;
+      const Piece in = pieceOf(theirs[j], m0, m1, width, pixelBytes, compress);
+      work += in.composited * gamma;
+      box = box.joined(in.active);
+    }
+    terms.push_back((k - 1) * alpha + work);
+    terms.push_back(sent);
+    mine = {m0, m1, compress ? box : Region{0, m0, width, m1 - m0}};
+    stride *= k;
+    first = false;
+  }
+  return terms;
+}
+
+double secondsFromTerms(std::span<const double> maxima, const CostModel& model) {
+  CL_CHECK_EQ(maxima.size() % 2, 0u);
+  double total = 0.0;
+  for (std::size_t i = 0; i < maxima.size(); i += 2)
+    total += maxima[i] + maxima[i + 1] / model.bandwidth;
+  return total;
+}
+
+std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
+                                      std::size_t bytes) {
+  const Plan dense = planComposite(ranks, settings, bytes);
+  if (settings.strategy != Strategy::kAuto || ranks == 1) return {dense};
+  // A rank's share of a candidate: two pieces priced per partner a round, and a message each way
+  // per partner in the rounds past the first; the candidates are rehearsed, the dense pick first,
+  // while that and the all-reduce of their terms cost at most kPlanningShare of the dense model's
+  // time for the composite.
+  const auto cost = [&](const Plan& p) {
+    double pieces = static_cast<double>(p.fold > 0), messages = 0.0;
+    bool first = true;
+    for (int k : p.factors) {
+      if (k <= 1) continue;
+      pieces += 2.0 * (k - 1);
+      if (!first) messages += 2.0 * (k - 1);
+      first = false;
+    }
+    return pieces * kPieceSeconds + messages * settings.model.latency;
+  };
+  const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
+  std::vector<Plan> candidates{dense};
+  double spent = cost(dense) + 2.0 * std::ceil(std::log2(ranks)) * settings.model.latency;
+  for (const Plan& p : autoCandidates(ranks))
+    if (!(p == dense) && spent + cost(p) <= allowed) {
+      candidates.push_back(p);
+      spent += cost(p);
+    }
+  return candidates;
+}
+
+Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& settings, int v,
+                     const std::vector<int>& rankAt, int width, int height, std::size_t pixelBytes,
+                     std::span<const Region> active, int tag) {
+  CL_CHECK(settings.model.torus.empty());
+  const std::size_t bytes = static_cast<std::size_t>(width) * height * pixelBytes;
+  const std::vector<Plan> candidates = rehearsalCandidates(comm.size(), settings, bytes);
+  const Plan& dense = candidates.front();
+  if (candidates.size() == 1) return dense;
+  std::vector<double> all;
+  std::vector<std::size_t> starts;
+  for (const Plan& p : candidates) {
+    starts.push_back(all.size());
+    const std::vector<double> t = boundsModelTerms(comm, p, v, rankAt, width, height, pixelBytes,
+                                                   active, settings.compress, settings.model, tag);
+    all.insert(all.end(), t.begin(), t.end());
+  }
+  starts.push_back(all.size());
+  comm.allreduce(std::span<double>(all), mpi::ReduceOp::kMax);
+  Plan best = dense;
+  double bestSeconds = 0.0;
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const double t = secondsFromTerms(
+        std::span<const double>(all).subspan(starts[c], starts[c + 1] - starts[c]), settings.model);
+    if (c == 0 || t < bestSeconds) best = candidates[c], bestSeconds = t;
   }
   return best;
 }

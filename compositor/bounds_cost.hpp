@@ -14,10 +14,12 @@
 // compositor/torus_cost.hpp routes them) or the largest piece over a node's loopback.
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "compositor/composite_settings.hpp"
 #include "compositor/strategy.hpp"
 #include "core/region.hpp"
+#include "mpi/communicator.hpp"
 
 namespace cl::compositor {
 
@@ -29,11 +31,39 @@ namespace cl::compositor {
                                         bool compress, const CostModel& model);
 
 // planComposite for images with these active rectangles (front-to-back order): kAuto takes the
-// cheapest of autoCandidates by boundsModelSeconds — those whose evaluation fits 5 % of the dense
+// cheapest by boundsModelSeconds of rehearsalCandidates on a crossbar (planByRehearsal's pick,
+// priced whole here), and on a torus of autoCandidates whose evaluation here fits 5 % of the dense
 // model's time for the composite, the dense model's pick first (on small frames it stands alone);
 // other strategies are planComposite's.
 [[nodiscard]] Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width,
                                        int height, std::size_t pixelBytes,
                                        std::span<const Region> active);
+
+// The same model's terms for this rank alone, by a rehearsal of the plan on rectangles: the rank
+// at place `v` of the front-to-back order (`rankAt`: place → rank; `active`: every place's
+// rectangle, all-gathered) follows its own band through the fold and the rounds, learning its
+// partners' bands by 16 bytes each way a round past the first (tag `tag`; collective over comm).
+// Returns, for the fold if any and every round, this rank's seconds of latency, compositing and
+// encoding, and its bytes sent: with each the maximum over the ranks, secondsFromTerms is
+// boundsModelSeconds on a crossbar (no torus: link sharing needs every message of a round).
+[[nodiscard]] std::vector<double> boundsModelTerms(const mpi::Communicator& comm, const Plan& plan,
+                                                   int v, const std::vector<int>& rankAt, int width,
+                                                   int height, std::size_t pixelBytes,
+                                                   std::span<const Region> active, bool compress,
+                                                   const CostModel& model, int tag);
+[[nodiscard]] double secondsFromTerms(std::span<const double> maxima, const CostModel& model);
+
+// The plans a plan by rehearsal weighs, the dense model's pick first: the others of
+// autoCandidates while every rank's rehearsal of them (its pieces and messages) and the all-reduce
+// fit 5 % of the dense model's time for the composite.
+[[nodiscard]] std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
+                                                    std::size_t bytes);
+
+// planForActiveBounds on a crossbar by rehearsal (collective over comm): a rank prices its own
+// pieces of each candidate — about 2(k − 1) a round, not the whole plan's — and one all-reduce of
+// the terms picks the plan, so that the candidates fit the planning budget at thousands of ranks.
+[[nodiscard]] Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& settings,
+                                   int v, const std::vector<int>& rankAt, int width, int height,
+                                   std::size_t pixelBytes, std::span<const Region> active, int tag);
 
 }  // namespace cl::compositor

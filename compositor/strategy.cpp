@@ -406,10 +406,11 @@ namespace {
 // The plan: kAuto's by the dense model where every rank's image is dense (`anySparse` false: the
 // caller's set-up all-reduce asked), else by the model that follows every rank's active
 // rectangle (an all-gather of them, 16 bytes a rank, taken in the composite's front-to-back
-// order).
+// order) — on a crossbar rehearsed by every rank for its own pieces, on a torus (link sharing
+// needs every message) evaluated whole by each.
 Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, int W, int H,
              std::size_t pixelBytes, const Region& active, bool anySparse,
-             const std::vector<int>& rankAt) {
+             const std::vector<int>& rankAt, int v) {
   const int P = comm.size();
   const Region full{0, 0, W, H};
   if (settings.strategy != Strategy::kAuto || P == 1 || !anySparse)
@@ -421,6 +422,8 @@ Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, i
     const std::int32_t* b = &boxes[4 * static_cast<std::size_t>(rankAt[u])];
     inOrder[u] = {b[0], b[1], b[2], b[3]};
   }
+  if (settings.model.torus.empty())
+    return planByRehearsal(comm, settings, v, rankAt, W, H, pixelBytes, inOrder, tags::kRehearsal);
   return planForActiveBounds(P, settings, W, H, pixelBytes, inOrder);
 }
 
@@ -456,7 +459,7 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   std::array<std::int32_t, 2> any = {dense ? 0 : 1, shareable ? 1 : 0};
   comm.allreduce(std::span<std::int32_t>(any), mpi::ReduceOp::kMax);
   const Plan plan =
-      planFor(comm, settings, W, H, layout.pixelBytes(), mineActive, any[0] != 0, rankAt);
+      planFor(comm, settings, W, H, layout.pixelBytes(), mineActive, any[0] != 0, rankAt, v);
   Transport transport(comm, layout, W, H, band, settings.compress, shareable, any[1] != 0);
   Rounds rounds{op, layout, W, H, rowBytes, transport};
   rounds.kernel = operatorName(op) + ":" + std::to_string(layout.pixelBytes()) + ":";

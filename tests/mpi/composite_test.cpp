@@ -15,6 +15,7 @@
 #include <numeric>
 #include <random>
 
+#include "compositor/bounds_cost.hpp"
 #include "compositor/frame_memory.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/strategy.hpp"
@@ -331,6 +332,63 @@ TEST(Composite, LargePiecesFoldedInBlocksMatchTheSerialComposite) {
             (void)checkCase(comm, source ? "shared" : "heap", settings, op, half, 1023, 120, kase,
                             ++seed, source, worstHalfOver);
           }
+}
+
+// `auto` on sparse images plans on a crossbar by a rehearsal in which every rank prices only its
+// own pieces (compositor/bounds_cost.hpp): with each term's maximum over the ranks, the sum must be
+// the model priced whole, for every candidate plan (folds included), compressed and raw, in rank
+// order and in reverse; and its pick must be the whole model's over the same candidates.
+TEST(Composite, RehearsedModelEqualsTheWholeModel) {
+  const mpi::Communicator comm = mpi::Communicator::world();
+  const int P = comm.size();
+  CostModel m;
+  m.latency = 1.7e-6, m.bandwidth = 4e9, m.compute = 1.5e-10, m.encode = 2.5e-10;
+  std::mt19937 rng(23);  // the same rectangles on every rank
+  int compared = 0;
+  for (const auto& [W, H] : {std::pair{96, 64}, std::pair{40, 6}})
+    for (bool reverse : {false, true})
+      for (int trial = 0; trial < 3; ++trial) {
+        std::vector<Region> boxes;
+        for (int r = 0; r < P; ++r) {
+          const int x = static_cast<int>(rng() % W), y = static_cast<int>(rng() % H);
+          boxes.push_back(rng() % 4 == 0 ? Region{0, 0, 0, 0}
+                                         : Region{x, y, 1 + static_cast<int>(rng() % (W - x)),
+                                                  1 + static_cast<int>(rng() % (H - y))});
+        }
+        std::vector<int> rankAt(static_cast<std::size_t>(P));
+        std::iota(rankAt.begin(), rankAt.end(), 0);
+        if (reverse) std::reverse(rankAt.begin(), rankAt.end());
+        const int v =
+            static_cast<int>(std::find(rankAt.begin(), rankAt.end(), comm.rank()) - rankAt.begin());
+        std::vector<Plan> plans = autoCandidates(P);
+        if (P >= 3) plans.push_back(Plan{Strategy::kRadixK, 1, {P - 1}});  // a fold, one round
+        for (const Plan& plan : plans) {
+          int covered = plan.fold;
+          int product = 1;
+          for (int k : plan.factors) product *= k;
+          if (covered + product != P) continue;
+          for (bool compress : {true, false}) {
+            std::vector<double> terms =
+                boundsModelTerms(comm, plan, v, rankAt, W, H, 12, boxes, compress, m, 77);
+            comm.allreduce(std::span<double>(terms), mpi::ReduceOp::kMax);
+            const double whole = boundsModelSeconds(plan, W, H, 12, boxes, compress, m);
+            EXPECT_NEAR(secondsFromTerms(terms, m), whole, 1e-12 * whole)
+                << P << " ranks, " << describe(plan) << ", compress " << compress << ", reverse "
+                << reverse;
+            ++compared;
+          }
+        }
+        CompositeSettings settings;
+        settings.model = m;
+        const int bigW = 4096, bigH = 2048;
+        std::vector<Region> big;
+        for (const Region& b : boxes)
+          big.push_back({b.x * 40, b.y * 30, b.width * 40, b.height * 30});
+        const Plan rehearsed = planByRehearsal(comm, settings, v, rankAt, bigW, bigH, 12, big, 78);
+        EXPECT_EQ(rehearsed, planForActiveBounds(P, settings, bigW, bigH, 12, big))
+            << describe(rehearsed);
+      }
+  EXPECT_GE(compared, 2 * 2 * 3 * 2);
 }
 
 TEST(Composite, CompressionSendsLessOnSparseImages) {
