@@ -102,12 +102,12 @@ struct Links {
   }
 };
 
-// The evaluation's cost a piece of the rounds' loop and a unit of oneRoundPieces (measured on the
-// dev VM on 2026-12-20, 256–4096 ranks, 10 % squares, the largest of two runs: 19–25 ns a piece
-// for radix-k 8s, 29–32 for binary swap; 6.5–7.0 ns a unit) and the share of the composite's
-// predicted time the evaluations may take.
+// The cost of pricing a piece: in a rehearsal (no message list; measured on the dev VM on
+// 2026-12-20, 256–4096 ranks, 10 % squares, the largest of two runs: 19–25 ns for radix-k 8s,
+// 29–32 for binary swap) and in the whole evaluation on a torus (the list and its routing: 41–47
+// ns, 2026-12-18); and the share of the composite's predicted time the planning may take.
 constexpr double kPieceSeconds = 32e-9;
-constexpr double kOneRoundUnitSeconds = 7e-9;
+constexpr double kTorusPieceSeconds = 45e-9;
 constexpr double kPlanningShare = 0.05;
 
 // The band of frame rows split P ways (partRows) that holds row y: the last whose first row is at
@@ -189,19 +189,6 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     sent = std::max(sent, out);
   }
   return (P - 1) * alpha + work + sent / model.bandwidth;
-}
-
-// The bands oneRoundSeconds walks: the pieces it prices one at a time (for the planning budget).
-double oneRoundPieces(int height, std::span<const Region> active, bool compress) {
-  const int P = static_cast<int>(active.size());
-  double n = static_cast<double>(P) + height;
-  for (const Region& a : active) {
-    if (!compress)
-      n += P;
-    else if (!a.empty())
-      n += bandOf(a.y + a.height - 1, P, height) - bandOf(a.y, P, height) + 1;
-  }
-  return n;
 }
 
 }  // namespace
@@ -293,16 +280,13 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
         best = p, bestSeconds = t;
     return best;
   }
-  // The model prices every piece of a plan (radix-k's (k − 1)·N a round; a plan of one round the
-  // bands its rectangles reach): the candidates are evaluated, the dense model's pick first, while
-  // their evaluations cost at most kPlanningShare of the dense model's time for the composite;
-  // past it, the dense pick stands.
+  // On a torus the model prices every piece of a plan (radix-k's (k − 1)·N a round): the
+  // candidates are evaluated, the dense model's pick first, while their evaluations cost at most
+  // kPlanningShare of the dense model's time for the composite; past it, the dense pick stands.
   const auto evaluation = [&](const Plan& p) {
-    if (p.fold == 0 && p.factors.size() == 1 && settings.model.torus.empty())
-      return oneRoundPieces(height, active, settings.compress) * kOneRoundUnitSeconds;
     double n = 0.0;
     for (int k : p.factors) n += static_cast<double>(std::max(k - 1, 0)) * ranks;
-    return (n + static_cast<double>(p.fold)) * kPieceSeconds;
+    return (n + static_cast<double>(p.fold)) * kTorusPieceSeconds;
   };
   const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
   double spent = evaluation(dense);
