@@ -4,7 +4,7 @@
 # bench/results/scale/<platform>.md (the rows as composite_scale prints them, a header a run with
 # its wall time). Hours on two cores at the largest counts; each case can be run alone:
 #   bench/simulate_scale.sh [CASE...]   (fat-tree-4, fat-tree-64, fat-tree-sparse,
-#   fat-tree-sparse-auto, fat-tree-sparse-64, bgp, sva)
+#   fat-tree-sparse-direct, fat-tree-sparse-auto, fat-tree-sparse-64, bgp, sva)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 out=bench/results/scale
@@ -47,6 +47,9 @@ for c in "${cases[@]}"; do
       for n in 512 1024 2048 4096; do
         run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
       done ;;
+    fat-tree-sparse-direct)
+      # Direct send at 512 ranks, auto's pick there (SimGrid: about 4× the 256-rank run's minutes).
+      run fat-tree-edr 512 --huge-pages --megapixels 4 --coverage sparse --compress on --strategies direct-send ;;
     fat-tree-sparse-auto)
       # (Past 256 ranks auto's picks are direct send at 512 and 1024, which SimGrid takes hours
       # over, and the radix-k rows above at 2048 and 4096: composite_scale --model-ranks N.)
