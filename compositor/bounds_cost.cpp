@@ -60,6 +60,35 @@ Piece pieceOf(const ModelBand& b, int r0, int r1, int width, std::size_t pixelBy
   return p;
 }
 
+// One rank's share of a radix round (digit `digit` of k): its pieces out, to the group's other
+// parts (`sentTo(j, piece)` for each), and in, `theirs(j)`'s band's rows of its own part.
+struct RankRound {
+  double work = 0.0;  // seconds of compositing and encoding
+  double sent = 0.0;  // bytes
+  ModelBand next;
+};
+template <class Theirs, class SentTo>
+RankRound rankRound(const ModelBand& mine, int k, int digit, Theirs&& theirs, SentTo&& sentTo,
+                    int width, std::size_t pixelBytes, bool compress, double gamma, double encode) {
+  RankRound r;
+  const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
+  Region box = within(mine, m0, m1);
+  for (int j = 0; j < k; ++j) {
+    if (j == digit) continue;
+    const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
+    const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
+    sentTo(j, out);
+    r.sent += out.bytes;
+    r.work += out.scanned * encode;
+    // What member j sends this rank: its rows of my part (the group's bands are the same rows).
+    const Piece in = pieceOf(theirs(j), m0, m1, width, pixelBytes, compress);
+    r.work += in.composited * gamma;
+    box = box.joined(in.active);
+  }
+  r.next = {m0, m1, compress ? box : Region{0, m0, width, m1 - m0}};
+  return r;
+}
+
 // The time the round's messages (from, to, bytes) take on the links: with a torus, the busiest
 // link's bytes over β, or the largest piece over a node's loopback (torus_cost.hpp); else every
 // rank's own link, the largest sum a rank sends over β (summed as the messages come: no list).
@@ -233,26 +262,14 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     Links links(model, P);
     for (int w = 0; w < W; ++w) {
       const int digit = (w / stride) % k;
-      const ModelBand& mine = bands[survivors[w]];
-      double work = 0.0;  // seconds of compositing and encoding
-      const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
-      Region box = within(mine, m0, m1);
-      for (int j = 0; j < k; ++j) {
-        if (j == digit) continue;
-        const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
-        const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
-        const int partner = survivors[w + (j - digit) * stride];
-        links.add(survivors[w], partner, out.bytes);
-        work += out.scanned * encode;
-        // What partner j sends this rank: its rows of my part (the group's bands are the same
-        // rows).
-        const ModelBand& theirs = bands[partner];
-        const Piece in = pieceOf(theirs, m0, m1, width, pixelBytes, compress);
-        work += in.composited * gamma;
-        box = box.joined(in.active);
-      }
-      round = std::max(round, (k - 1) * alpha + work);
-      next[survivors[w]] = {m0, m1, compress ? box : Region{0, m0, width, m1 - m0}};
+      auto partner = [&](int j) { return survivors[w + (j - digit) * stride]; };
+      const RankRound r = rankRound(
+          bands[survivors[w]], k, digit,
+          [&](int j) -> const ModelBand& { return bands[partner(j)]; },
+          [&](int j, const Piece& p) { links.add(survivors[w], partner(j), p.bytes); }, width,
+          pixelBytes, compress, gamma, encode);
+      round = std::max(round, (k - 1) * alpha + r.work);
+      next[survivors[w]] = r.next;
     }
     bands = std::move(next);
     total += round + links.seconds();
@@ -389,22 +406,12 @@ std::vector<double> boundsModelTerms(const mpi::Communicator& comm, const Plan& 
       for (int j = 0; j < k; ++j)
         if (j != digit) theirs[j].active = {in[j][0], in[j][1], in[j][2], in[j][3]};
     }
-    double work = 0.0, sent = 0.0;
-    const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
-    Region box = within(mine, m0, m1);
-    for (int j = 0; j < k; ++j) {
-      if (j == digit) continue;
-      const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
-      const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
-      sent += out.bytes;
-      work += out.scanned * encode;
-      const Piece in = pieceOf(theirs[j], m0, m1, width, pixelBytes, compress);
-      work += in.composited * gamma;
-      box = box.joined(in.active);
-    }
-    terms.push_back((k - 1) * alpha + work);
-    terms.push_back(sent);
-    mine = {m0, m1, compress ? box : Region{0, m0, width, m1 - m0}};
+    const RankRound r = rankRound(
+        mine, k, digit, [&](int j) -> const ModelBand& { return theirs[j]; },
+        [](int, const Piece&) {}, width, pixelBytes, compress, gamma, encode);
+    terms.push_back((k - 1) * alpha + r.work);
+    terms.push_back(r.sent);
+    mine = r.next;
     stride *= k;
     first = false;
   }

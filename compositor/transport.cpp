@@ -1,6 +1,7 @@
 #include "compositor/transport.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -103,18 +104,21 @@ Transport::Outgoing Transport::approximatedPayload(const Band& b, int r0, int r1
   std::size_t scanned = 0;
   const bool fits = encodeMaskWithin(layout_, mask, width_, r1 - r0, active, limit, out, &scanned);
   chargeEncoding(layout_, scanned);
-  const std::vector<std::byte> table = mask.runTable(pixels);
-  const std::size_t room =
-      std::min(fits ? out.size() : pixels * layout_.pixelBytes(), mpi::kPrivateBytes);
-  if (fits && table.size() > room)
-    throw InternalError("simulation: a piece's run table of " + std::to_string(table.size()) +
-                        " bytes passes its buffer's private " + std::to_string(room));
   if (fits) {
+    std::uint32_t runs = 0;
+    std::memcpy(&runs, out.data(), 4);
+    const std::size_t table = 4 + 8 * static_cast<std::size_t>(runs);
+    const std::size_t room = std::min(out.size(), mpi::kPrivateBytes);
+    if (table > room)
+      throw InternalError("simulation: a piece's run table of " + std::to_string(table) +
+                          " bytes passes its buffer's private " + std::to_string(room));
     outgoing_.push_back(std::move(out));
     return {outgoing_.back(), false};
   }
   // Raw: the rows' bytes (which hold nothing) in a buffer of their own, the run table first where
   // it fits; where it does not, the receiver takes the piece's active rectangle as all active.
+  const std::vector<std::byte> table = mask.runTable(pixels);
+  const std::size_t room = std::min(pixels * layout_.pixelBytes(), mpi::kPrivateBytes);
   ByteBuffer raw;
   raw.resize(pixels * layout_.pixelBytes());
   const bool carried = table.size() <= room;
