@@ -15,103 +15,174 @@ namespace cl::compositor {
 
 namespace {
 
+// A band of rows [y0, y1): the bounding box of its active pixels and how many there are (a rank's
+// rectangle is all active; after a round, the union of its contributions, estimated by Union).
 struct ModelBand {
   int y0 = 0, y1 = 0;
   Region active;
+  double pixels = 0.0;
 };
+
+// A rank's band at the start: its rectangle, clipped to the frame, all active.
+ModelBand startBand(const Region& r, int width, int height) {
+  const Region a = r.intersected({0, 0, width, height});
+  return {0, height, a, static_cast<double>(a.area())};
+}
 
 // The active rectangle of `b` within rows [r0, r1) (frame coordinates).
 Region within(const ModelBand& b, int r0, int r1) {
   return b.active.intersected(Region{b.active.x, r0, b.active.width, r1 - r0});
 }
 
+// The active pixels of `b` inside `a` (a part of its box): its pixels taken as spread evenly over
+// its box.
+double pixelsIn(const ModelBand& b, const Region& a) {
+  const double box = static_cast<double>(b.active.area());
+  return box > 0.0 ? b.pixels * static_cast<double>(a.area()) / box : 0.0;
+}
+
+// The active pixels of a part of `area` pixels after a round: the union of its own and its
+// pieces', estimated as the union of independent sets spread at random over the part — each
+// pixel free of all of them with probability Π (1 − pixels/area) — and at most their bounding
+// box. (The compositor's bands keep the exact union, compositor/active_mask.hpp; overlapping
+// images composite to one pixel each, so the sum of the contributions would overcount.)
+struct Union {
+  explicit Union(double partArea) : area(partArea) {}
+  void add(double pixels) {
+    if (area > 0.0) free *= std::max(0.0, 1.0 - pixels / area);
+  }
+  [[nodiscard]] double pixels(const Region& box) const {
+    return std::min(static_cast<double>(box.area()), area * (1.0 - free));
+  }
+  double area, free = 1.0;
+};
+
 struct Piece {
   double bytes = 0.0;       // on the wire
   double composited = 0.0;  // bytes the receiver composites
   double scanned = 0.0;     // bytes the sender's encoder scans
+  double pixels = 0.0;      // its active pixels
   Region active;            // what the receiver's band takes (whole rows if raw without a header)
 };
 
 Piece pieceOf(const ModelBand& b, int r0, int r1, int width, std::size_t pixelBytes,
               bool compress) {
-  const double raw = static_cast<double>(r1 - r0) * width * static_cast<double>(pixelBytes);
+  const double px = static_cast<double>(pixelBytes);
+  const double raw = static_cast<double>(r1 - r0) * width * px;
   const Region a = within(b, r0, r1);
   Piece p;
   if (!compress) {
     // Raw rows by message carry no header: the receiver composites and keeps them whole.
     p.bytes = p.composited = raw;
+    p.pixels = static_cast<double>(r1 - r0) * width;
     p.active = Region{0, r0, width, r1 - r0};
     return p;
   }
-  const double pixels = static_cast<double>(a.area());
+  // The encoder reads the box; its output is the active pixels.
+  const double box = static_cast<double>(a.area()) * px;
+  p.pixels = pixelsIn(b, a);
   const double runs = a.empty() ? 1.0 : (a.width == width ? 1.0 : a.height) + 1.0;
-  const double encoded = 4.0 + 8.0 * runs + pixels * static_cast<double>(pixelBytes);
+  const double encoded = 4.0 + 8.0 * runs + p.pixels * px;
   p.active = a;
-  p.composited = pixels * static_cast<double>(pixelBytes);
   if (encoded > raw * 2.0 / 3.0) {
-    // Sent raw, with a header that keeps its active rectangle; the encoder stopped scanning where
-    // its output passed 2/3 of the raw rows.
+    // Sent raw, with a header that keeps its active rectangle (the receiver composites all of
+    // it); the encoder stopped scanning where its output passed 2/3 of the raw rows.
     p.bytes = raw;
-    p.scanned = std::min(p.composited, raw * 2.0 / 3.0);
+    p.composited = box;
+    p.scanned = p.pixels > 0.0 ? std::min(box, raw * 2.0 / 3.0 * box / (p.pixels * px)) : box;
   } else {
     p.bytes = encoded;
-    p.scanned = p.composited;
+    p.composited = p.pixels * px;
+    p.scanned = box;
   }
   return p;
 }
 
-// One rank's share of a radix round (digit `digit` of k): its pieces out, to the group's other
-// parts (`sentTo(j, piece)` for each), and in, `theirs(j)`'s band's rows of its own part.
+// What a band sends in a radix round (digit `digit` of k): its encoder's seconds and its pieces'
+// bytes, the pieces to the group's other parts (`sentTo(j, piece)` for each).
+struct SendSide {
+  double encode = 0.0;  // seconds
+  double sent = 0.0;    // bytes
+};
+template <class SentTo>
+SendSide sendSide(const ModelBand& b, int k, int digit, SentTo&& sentTo, int width,
+                  std::size_t pixelBytes, bool compress, double encode) {
+  SendSide s;
+  for (int j = 0; j < k; ++j) {
+    if (j == digit) continue;
+    const auto [r0, r1] = partRows(b.y0, b.y1, k, j);
+    const Piece out = pieceOf(b, r0, r1, width, pixelBytes, compress);
+    sentTo(j, out);
+    s.sent += out.bytes;
+    s.encode += out.scanned * encode;
+  }
+  return s;
+}
+SendSide sendSide(const ModelBand& b, int k, int digit, int width, std::size_t pixelBytes,
+                  bool compress, double encode) {
+  return sendSide(
+      b, k, digit, [](int, const Piece&) {}, width, pixelBytes, compress, encode);
+}
+
+// One rank's share of a radix round: its send side, and in, `theirs(j)`'s band's rows of its own
+// part (digit `digit`).
 struct RankRound {
-  double work = 0.0;  // seconds of compositing and encoding
-  double sent = 0.0;  // bytes
+  SendSide out;
+  double composite = 0.0;  // seconds
+  double received = 0.0;   // bytes
   ModelBand next;
 };
+template <class Theirs>
+void receiveSide(RankRound& r, const ModelBand& mine, int k, int digit, Theirs&& theirs, int width,
+                 std::size_t pixelBytes, bool compress, double gamma) {
+  const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
+  Region box = within(mine, m0, m1);
+  Union active(static_cast<double>(m1 - m0) * width);
+  active.add(pixelsIn(mine, box));
+  for (int j = 0; j < k; ++j) {
+    if (j == digit) continue;
+    // What member j sends this rank: its rows of my part (the group's bands are the same rows).
+    const Piece in = pieceOf(theirs(j), m0, m1, width, pixelBytes, compress);
+    r.composite += in.composited * gamma;
+    r.received += in.bytes;
+    box = box.joined(in.active);
+    active.add(in.pixels);
+  }
+  if (!compress) box = Region{0, m0, width, m1 - m0};
+  r.next = {m0, m1, box, active.pixels(box)};
+}
 template <class Theirs, class SentTo>
 RankRound rankRound(const ModelBand& mine, int k, int digit, Theirs&& theirs, SentTo&& sentTo,
                     int width, std::size_t pixelBytes, bool compress, double gamma, double encode) {
   RankRound r;
-  const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
-  Region box = within(mine, m0, m1);
-  for (int j = 0; j < k; ++j) {
-    if (j == digit) continue;
-    const auto [r0, r1] = partRows(mine.y0, mine.y1, k, j);
-    const Piece out = pieceOf(mine, r0, r1, width, pixelBytes, compress);
-    sentTo(j, out);
-    r.sent += out.bytes;
-    r.work += out.scanned * encode;
-    // What member j sends this rank: its rows of my part (the group's bands are the same rows).
-    const Piece in = pieceOf(theirs(j), m0, m1, width, pixelBytes, compress);
-    r.work += in.composited * gamma;
-    box = box.joined(in.active);
-  }
-  r.next = {m0, m1, compress ? box : Region{0, m0, width, m1 - m0}};
+  r.out = sendSide(mine, k, digit, sentTo, width, pixelBytes, compress, encode);
+  receiveSide(r, mine, k, digit, theirs, width, pixelBytes, compress, gamma);
   return r;
 }
 
-// The time the round's messages (from, to, bytes) take on the links: with a torus, the busiest
-// link's bytes over β, or the largest piece over a node's loopback (torus_cost.hpp); else every
-// rank's own link, the largest sum a rank sends over β (summed as the messages come: no list).
-struct Links {
-  Links(const CostModel& m, int ranks)
-      : model(m), sent(m.torus.empty() ? static_cast<std::size_t>(ranks) : 0, 0.0) {}
-  void add(int from, int to, double bytes) {
-    if (model.torus.empty())
-      sent[static_cast<std::size_t>(from)] += bytes;
-    else
-      messages.emplace_back(from, to, bytes);
-  }
+// When a member of a round's group is done (a crossbar: every rank its own link each way). Each
+// member's pieces are ready when it has encoded them (`ready`: its clock + its encoder); its
+// receives are posted then too. The round ends for a member once every member's sends have left
+// over its own uplink (`released`: the group's latest ready + sent/β) and its own downlink has
+// taken its pieces, which it cannot start before the group's last member is ready (`lastReady`);
+// then (k − 1)·α and its compositing.
+double roundEnd(double released, double lastReady, const RankRound& r, int k,
+                const CostModel& model) {
+  return std::max(released, lastReady + r.received / model.bandwidth) + (k - 1) * model.latency +
+         r.composite;
+}
+
+// The time a round's messages (from, to, bytes) take on a torus: the busiest link's bytes over β,
+// or the largest piece over a node's loopback (torus_cost.hpp).
+struct TorusLinks {
+  explicit TorusLinks(const CostModel& m) : model(m) {}
+  void add(int from, int to, double bytes) { messages.emplace_back(from, to, bytes); }
 
   const CostModel& model;
-  std::vector<double> sent;
   std::vector<std::tuple<int, int, double>> messages;
 
   double seconds() const {
     double longest = 0.0;
-    if (model.torus.empty()) {
-      for (double b : sent) longest = std::max(longest, b / model.bandwidth);
-      return longest;
-    }
     const int cores = std::max(model.ranksPerNode, 1), dims = static_cast<int>(model.torus.size());
     std::vector<double> load;
     for (const auto& [from, to, bytes] : messages) {
@@ -131,10 +202,10 @@ struct Links {
   }
 };
 
-// The cost of pricing a piece: in a rehearsal (no message list; measured on the dev VM on
-// 2026-12-20, 256–4096 ranks, 10 % squares, the largest of two runs: 19–25 ns for radix-k 8s,
-// 29–32 for binary swap) and in the whole evaluation on a torus (the list and its routing: 41–47
-// ns, 2026-12-18); and the share of the composite's predicted time the planning may take.
+// The cost of pricing a piece: in a rehearsal (measured on the dev VM on 2026-12-20, 256–4096
+// ranks, 10 % squares, the largest of two runs: 19–25 ns for radix-k 8s, 29–32 for binary swap)
+// and in the whole evaluation on a torus (the message list and its routing: 41–47 ns,
+// 2026-12-18); and the share of the composite's predicted time the planning may take.
 constexpr double kPieceSeconds = 32e-9;
 constexpr double kTorusPieceSeconds = 45e-9;
 constexpr double kPlanningShare = 0.05;
@@ -148,26 +219,26 @@ int bandOf(int y, int P, int height) {
 
 // The one-round plan (direct send, or any plan of one factor) on a crossbar, in O(P + height +
 // the bands the rectangles reach) instead of P² pieces: a rank's pieces outside its rectangle's
-// rows are empty and priced by their heights alone (q or q + 1 rows, counted from the rows
-// before them), and what a rank composites is read from prefix sums of the rectangles' widths a
-// row. The same pieces and sums as the rounds' loop below (Plans.OneRoundModelEqualsEveryPiece).
+// rows are empty and priced by their rows alone, what a rank receives is its band's empty pieces
+// counted plus the pieces of the rectangles that reach it, and what it composites is read from
+// prefix sums of the rectangles' widths a row. The same pieces, sums and clocks as the rounds'
+// loop below (Plans.OneRoundModelEqualsEveryPiece).
 double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
                        const std::vector<ModelBand>& bands, bool compress, const CostModel& model) {
   const int P = static_cast<int>(bands.size());
-  const double alpha = model.latency, gamma = model.compute;
+  const double gamma = model.compute, beta = model.bandwidth;
   const double encode = model.encode > 0.0 ? model.encode : gamma;
-  const int q = height / P;
-  // The empty pieces for bands [j0, j1): their bytes on the wire. The bands are q or q + 1 rows
-  // high; of `count` bands holding `rows` rows, rows − count·q are q + 1 high.
-  auto rowsBefore = [&](int j) { return partRows(0, height, P, j).first; };
-  const ModelBand none{0, height, Region{0, 0, 0, 0}};
-  const double emptyQ = pieceOf(none, 0, q, width, pixelBytes, compress).bytes;
-  const double emptyQ1 = pieceOf(none, 0, q + 1, width, pixelBytes, compress).bytes;
+  const ModelBand none{0, height, Region{0, 0, 0, 0}, 0.0};
+  // Every band's empty piece (a header and one run, or raw where that passes 2/3 of its rows).
+  std::vector<double> empty(static_cast<std::size_t>(P));
+  for (int j = 0; j < P; ++j) {
+    const auto [r0, r1] = partRows(0, height, P, j);
+    empty[j] = pieceOf(none, r0, r1, width, pixelBytes, compress).bytes;
+  }
+  std::vector<double> emptyPrefix(static_cast<std::size_t>(P) + 1, 0.0);
+  for (int j = 0; j < P; ++j) emptyPrefix[j + 1] = emptyPrefix[j] + empty[j];
   auto emptyBytes = [&](int j0, int j1) {
-    if (j1 <= j0) return 0.0;
-    const long count = j1 - j0, rows = rowsBefore(j1) - rowsBefore(j0);
-    const long high = rows - count * q;
-    return static_cast<double>(count - high) * emptyQ + static_cast<double>(high) * emptyQ1;
+    return j1 > j0 ? emptyPrefix[j1] - emptyPrefix[j0] : 0.0;
   };
   // Per row, the sum of the rectangles' widths, and its prefix sums.
   std::vector<double> widths(static_cast<std::size_t>(height) + 1, 0.0);
@@ -182,10 +253,12 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     running += widths[static_cast<std::size_t>(y)];
     prefix[static_cast<std::size_t>(y) + 1] = prefix[static_cast<std::size_t>(y)] + running;
   }
-  double work = 0.0, sent = 0.0;
+  // Each band's pieces from the rectangles that reach it, and how many reach it.
+  std::vector<double> received(static_cast<std::size_t>(P), 0.0);
+  std::vector<int> reaching(static_cast<std::size_t>(P), 0);
+  double released = 0.0, lastReady = 0.0;
   for (int i = 0; i < P; ++i) {
     const ModelBand& mine = bands[static_cast<std::size_t>(i)];
-    const auto [m0, m1] = partRows(0, height, P, i);
     double out = 0.0, scanned = 0.0;
     int j0 = P, j1 = P;  // the bands the rectangle's rows reach
     if (!mine.active.empty() && compress) {
@@ -200,10 +273,20 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
       const Piece p = pieceOf(mine, r0, r1, width, pixelBytes, compress);
       out += p.bytes;
       scanned += p.scanned;
+      received[j] += p.bytes;
+      ++reaching[j];
     }
     out += emptyBytes(0, std::min(i, j0)) + emptyBytes(std::min(std::max(i + 1, j1), P), P);
     if (i < j0) out += emptyBytes(i + 1, j0);
     if (i >= j1) out += emptyBytes(j1, i);
+    const double ready = scanned * encode;
+    released = std::max(released, ready + out / beta);
+    lastReady = std::max(lastReady, ready);
+  }
+  double end = 0.0;
+  for (int w = 0; w < P; ++w) {
+    const ModelBand& mine = bands[static_cast<std::size_t>(w)];
+    const auto [m0, m1] = partRows(0, height, P, w);
     // What this rank composites: every other rectangle's pixels in its part.
     double composited = 0.0;
     if (compress) {
@@ -214,38 +297,42 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     } else {
       composited = static_cast<double>(P - 1) * (m1 - m0) * width * static_cast<double>(pixelBytes);
     }
-    work = std::max(work, scanned * encode + composited * gamma);
-    sent = std::max(sent, out);
+    RankRound r;
+    r.received = received[w] + static_cast<double>(P - 1 - reaching[w]) * empty[w];
+    r.composite = composited * gamma;
+    end = std::max(end, roundEnd(released, lastReady, r, P, model));
   }
-  return (P - 1) * alpha + work + sent / model.bandwidth;
+  return end;
 }
 
-}  // namespace
+// A fold front's band after its back neighbour's whole image `p` has come.
+void absorb(ModelBand& front, const Piece& p, int width, int height, bool compress) {
+  Union active(static_cast<double>(width) * height);
+  active.add(front.pixels);
+  active.add(p.pixels);
+  front.active = compress ? front.active.joined(p.active) : Region{0, 0, width, height};
+  front.pixels = active.pixels(front.active);
+}
 
-double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
-                          std::span<const Region> active, bool compress, const CostModel& model) {
-  int product = 1;
-  for (int k : plan.factors) product *= std::max(k, 1);
-  const int P = plan.fold + product;
-  CL_CHECK_EQ(static_cast<int>(active.size()), P);
+// On a torus: a round lasts (k − 1)·α + the busiest rank's compositing and encoding, + the time
+// its messages take on the torus's links (TorusLinks); the fold likewise.
+double torusSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
+                    std::vector<ModelBand> bands, bool compress, const CostModel& model) {
+  const int P = static_cast<int>(bands.size());
   const double alpha = model.latency, gamma = model.compute;
   const double encode = model.encode > 0.0 ? model.encode : gamma;
-  std::vector<ModelBand> bands(static_cast<std::size_t>(P));
-  for (int u = 0; u < P; ++u) bands[u] = {0, height, active[u].intersected({0, 0, width, height})};
-  if (plan.fold == 0 && plan.factors.size() == 1 && P > 1 && model.torus.empty())
-    return oneRoundSeconds(width, height, pixelBytes, bands, compress, model);
   double total = 0.0;
   // The fold: the back one of each of the first `fold` pairs hands its whole image forward.
   std::vector<int> survivors;
   double foldTime = 0.0;
-  Links foldLinks(model, P);
+  TorusLinks foldLinks(model);
   for (int u = 0; u < P; ++u) {
     if (u < 2 * plan.fold && u % 2 == 1) continue;
     if (u < 2 * plan.fold) {
       const Piece p = pieceOf(bands[u + 1], 0, height, width, pixelBytes, compress);
       foldTime = std::max(foldTime, alpha + p.composited * gamma + p.scanned * encode);
       foldLinks.add(u + 1, u, p.bytes);
-      bands[u].active = compress ? bands[u].active.joined(p.active) : Region{0, 0, width, height};
+      absorb(bands[u], p, width, height, compress);
     }
     survivors.push_back(u);
   }
@@ -259,7 +346,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     }
     std::vector<ModelBand> next(bands);
     double round = 0.0;
-    Links links(model, P);
+    TorusLinks links(model);
     for (int w = 0; w < W; ++w) {
       const int digit = (w / stride) % k;
       auto partner = [&](int j) { return survivors[w + (j - digit) * stride]; };
@@ -268,7 +355,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
           [&](int j) -> const ModelBand& { return bands[partner(j)]; },
           [&](int j, const Piece& p) { links.add(survivors[w], partner(j), p.bytes); }, width,
           pixelBytes, compress, gamma, encode);
-      round = std::max(round, (k - 1) * alpha + r.work);
+      round = std::max(round, (k - 1) * alpha + r.out.encode + r.composite);
       next[survivors[w]] = r.next;
     }
     bands = std::move(next);
@@ -276,6 +363,79 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
     stride *= k;
   }
   return total;
+}
+
+// A fold front's clock after the fold: its back neighbour encodes its whole image and sends it, the
+// front composites it (α for the message); 0 for the other ranks. The back's piece goes to the
+// front's band.
+double foldClock(const ModelBand& back, ModelBand& front, int width, int height,
+                 std::size_t pixelBytes, bool compress, const CostModel& model) {
+  const double encode = model.encode > 0.0 ? model.encode : model.compute;
+  const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
+  absorb(front, p, width, height, compress);
+  return p.scanned * encode + p.bytes / model.bandwidth + model.latency +
+         p.composited * model.compute;
+}
+
+}  // namespace
+
+double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
+                          std::span<const Region> active, bool compress, const CostModel& model) {
+  int product = 1;
+  for (int k : plan.factors) product *= std::max(k, 1);
+  const int P = plan.fold + product;
+  CL_CHECK_EQ(static_cast<int>(active.size()), P);
+  const double gamma = model.compute, beta = model.bandwidth;
+  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  std::vector<ModelBand> bands(static_cast<std::size_t>(P));
+  for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
+  if (!model.torus.empty())
+    return torusSeconds(plan, width, height, pixelBytes, std::move(bands), compress, model);
+  if (plan.fold == 0 && plan.factors.size() == 1 && P > 1)
+    return oneRoundSeconds(width, height, pixelBytes, bands, compress, model);
+  // Every survivor's clock through the fold and the rounds (roundEnd).
+  std::vector<int> survivors;
+  std::vector<double> clock(static_cast<std::size_t>(P), 0.0);
+  for (int u = 0; u < P; ++u) {
+    if (u < 2 * plan.fold && u % 2 == 1) continue;
+    if (u < 2 * plan.fold)
+      clock[u] = foldClock(bands[u + 1], bands[u], width, height, pixelBytes, compress, model);
+    survivors.push_back(u);
+  }
+  const int W = static_cast<int>(survivors.size());
+  int stride = 1;
+  for (int k : plan.factors) {
+    if (k <= 1) {
+      stride *= std::max(k, 1);
+      continue;
+    }
+    std::vector<ModelBand> next(bands);
+    std::vector<RankRound> rounds(static_cast<std::size_t>(W));
+    // The groups' latest release and ready times, a group by its members' other digits.
+    const int groups = W / k;
+    std::vector<double> released(static_cast<std::size_t>(groups), 0.0), lastReady(released);
+    auto groupOf = [&](int w) { return (w / (stride * k)) * stride + w % stride; };
+    for (int w = 0; w < W; ++w) {
+      const int digit = (w / stride) % k;
+      auto partner = [&](int j) { return survivors[w + (j - digit) * stride]; };
+      rounds[w] = rankRound(
+          bands[survivors[w]], k, digit,
+          [&](int j) -> const ModelBand& { return bands[partner(j)]; }, [](int, const Piece&) {},
+          width, pixelBytes, compress, gamma, encode);
+      const double ready = clock[survivors[w]] + rounds[w].out.encode;
+      released[groupOf(w)] = std::max(released[groupOf(w)], ready + rounds[w].out.sent / beta);
+      lastReady[groupOf(w)] = std::max(lastReady[groupOf(w)], ready);
+      next[survivors[w]] = rounds[w].next;
+    }
+    for (int w = 0; w < W; ++w)
+      clock[survivors[w]] =
+          roundEnd(released[groupOf(w)], lastReady[groupOf(w)], rounds[w], k, model);
+    bands = std::move(next);
+    stride *= k;
+  }
+  double end = 0.0;
+  for (int s : survivors) end = std::max(end, clock[s]);
+  return end;
 }
 
 Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width, int height,
@@ -321,53 +481,46 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
 
 namespace {
 
-// A fold front's band after the fold: its own rectangle and its back neighbour's piece's.
-ModelBand afterFold(std::span<const Region> active, int u, int fold, int width, int height,
-                    std::size_t pixelBytes, bool compress) {
-  ModelBand b{0, height, active[u].intersected({0, 0, width, height})};
+// A place's band and clock after the fold (afterFold): a front's has its back neighbour's piece
+// and foldClock's time, every other place its own rectangle and 0.
+struct Start {
+  ModelBand band;
+  double clock = 0.0;
+};
+Start afterFold(std::span<const Region> active, int u, int fold, int width, int height,
+                std::size_t pixelBytes, bool compress, const CostModel& model) {
+  Start s{startBand(active[u], width, height), 0.0};
   if (u < 2 * fold && u % 2 == 0) {
-    const ModelBand back{0, height, active[u + 1].intersected({0, 0, width, height})};
-    const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
-    b.active = compress ? b.active.joined(p.active) : Region{0, 0, width, height};
+    const ModelBand back = startBand(active[u + 1], width, height);
+    s.clock = foldClock(back, s.band, width, height, pixelBytes, compress, model);
   }
-  return b;
+  return s;
 }
+
+// What a member tells its group in a rehearsal's round past the first: its band, and when its
+// pieces are ready and when they have all left.
+struct Announcement {
+  std::int32_t x = 0, y = 0, width = 0, height = 0;
+  double pixels = 0.0, ready = 0.0, released = 0.0;
+};
 
 }  // namespace
 
-std::vector<double> boundsModelTerms(const mpi::Communicator& comm, const Plan& plan, int v,
-                                     const std::vector<int>& rankAt, int width, int height,
-                                     std::size_t pixelBytes, std::span<const Region> active,
-                                     bool compress, const CostModel& model, int tag) {
+double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
+                        const std::vector<int>& rankAt, int width, int height,
+                        std::size_t pixelBytes, std::span<const Region> active, bool compress,
+                        const CostModel& model, int tag) {
   const int P = static_cast<int>(active.size());
   CL_CHECK_EQ(static_cast<int>(rankAt.size()), P);
-  const double alpha = model.latency, gamma = model.compute;
+  CL_CHECK(model.torus.empty());
+  const double gamma = model.compute, beta = model.bandwidth;
   const double encode = model.encode > 0.0 ? model.encode : gamma;
-  std::vector<double> terms;
-  ModelBand mine{0, height, active[v].intersected({0, 0, width, height})};
-  // The fold: a front composites its back neighbour's image (both charged to it, as the model's
-  // fold), the back sends it and takes no further part.
-  bool taking = true;
-  int w = v;
-  if (plan.fold > 0) {
-    double time = 0.0, sent = 0.0;
-    if (v < 2 * plan.fold) {
-      const ModelBand back{0, height, active[v | 1].intersected({0, 0, width, height})};
-      const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
-      if (v % 2 == 0) {
-        time = alpha + p.composited * gamma + p.scanned * encode;
-        mine = afterFold(active, v, plan.fold, width, height, pixelBytes, compress);
-        w = v / 2;
-      } else {
-        sent = p.bytes;
-        taking = false;
-      }
-    } else {
-      w = v - plan.fold;
-    }
-    terms.push_back(time);
-    terms.push_back(sent);
-  }
+  // The fold: a front composites its back neighbour's image; the back sends it and takes no
+  // further part (its clock is below its front's).
+  const bool taking = !(v < 2 * plan.fold && v % 2 == 1);
+  Start mine = afterFold(active, v, plan.fold, width, height, pixelBytes, compress, model);
+  const int w = v < 2 * plan.fold ? v / 2 : v - plan.fold;
+  const int survivors = P - plan.fold;
   // Survivor index → place in the order.
   auto placeOf = [&](int s) { return s < plan.fold ? 2 * s : s + plan.fold; };
   int stride = 1;
@@ -377,77 +530,116 @@ std::vector<double> boundsModelTerms(const mpi::Communicator& comm, const Plan& 
       stride *= std::max(k, 1);
       continue;
     }
-    if (!taking) {
-      terms.push_back(0.0);
-      terms.push_back(0.0);
-      stride *= k;
-      continue;
-    }
     const int digit = (w / stride) % k;
-    // The partners' bands: known from the start in the first round, else by a message each way.
-    std::vector<ModelBand> theirs(static_cast<std::size_t>(k), mine);
-    if (first) {
+    RankRound r;
+    double released = 0.0, lastReady = 0.0;
+    if (k == survivors) {
+      // One group of every survivor (direct send): its latest times by an all-reduce, which the
+      // back ranks of a fold join with nothing.
+      std::array<double, 2> times{0.0, 0.0};
+      if (taking) {
+        std::vector<ModelBand> theirs(static_cast<std::size_t>(k), mine.band);
+        for (int j = 0; j < k; ++j)
+          if (j != digit)
+            theirs[j] = afterFold(active, placeOf(w + (j - digit) * stride), plan.fold, width,
+                                  height, pixelBytes, compress, model)
+                            .band;
+        r = rankRound(
+            mine.band, k, digit, [&](int j) -> const ModelBand& { return theirs[j]; },
+            [](int, const Piece&) {}, width, pixelBytes, compress, gamma, encode);
+        const double ready = mine.clock + r.out.encode;
+        times = {ready + r.out.sent / beta, ready};
+      }
+      comm.allreduce(std::span<double>(times), mpi::ReduceOp::kMax);
+      released = times[0], lastReady = times[1];
+    } else if (!taking) {
+      stride *= k;
+      first = false;
+      continue;
+    } else {
+      // The partners' bands and times: in the first round from the all-gathered rectangles (each
+      // partner's send side priced here), later by a message each way.
+      std::vector<ModelBand> theirs(static_cast<std::size_t>(k), mine.band);
+      std::vector<Announcement> heard(static_cast<std::size_t>(k));
+      r.out = sendSide(mine.band, k, digit, width, pixelBytes, compress, encode);
+      const double ready = mine.clock + r.out.encode;
+      if (first) {
+        for (int j = 0; j < k; ++j) {
+          if (j == digit) continue;
+          const Start s = afterFold(active, placeOf(w + (j - digit) * stride), plan.fold, width,
+                                    height, pixelBytes, compress, model);
+          theirs[j] = s.band;
+          const SendSide out = sendSide(s.band, k, j, width, pixelBytes, compress, encode);
+          heard[j].ready = s.clock + out.encode;
+          heard[j].released = heard[j].ready + out.sent / beta;
+        }
+      } else {
+        const Announcement said{mine.band.active.x,       mine.band.active.y,
+                                mine.band.active.width,   mine.band.active.height,
+                                mine.band.pixels,         ready,
+                                ready + r.out.sent / beta};
+        mpi::RequestSet messages(comm);
+        for (int j = 0; j < k; ++j) {
+          if (j == digit) continue;
+          const int partner = rankAt[placeOf(w + (j - digit) * stride)];
+          messages.recv(std::as_writable_bytes(std::span(&heard[j], 1)), partner, tag);
+          messages.send(std::as_bytes(std::span(&said, 1)), partner, tag);
+        }
+        messages.waitAll();
+        for (int j = 0; j < k; ++j)
+          if (j != digit)
+            theirs[j].active = {heard[j].x, heard[j].y, heard[j].width, heard[j].height},
+            theirs[j].pixels = heard[j].pixels;
+      }
+      // What this rank receives and composites, now that it knows its partners' bands.
+      receiveSide(
+          r, mine.band, k, digit, [&](int j) -> const ModelBand& { return theirs[j]; }, width,
+          pixelBytes, compress, gamma);
+      released = ready + r.out.sent / beta, lastReady = ready;
       for (int j = 0; j < k; ++j)
         if (j != digit)
-          theirs[j] = afterFold(active, placeOf(w + (j - digit) * stride), plan.fold, width, height,
-                                pixelBytes, compress);
-    } else {
-      std::array<std::int32_t, 4> out{mine.active.x, mine.active.y, mine.active.width,
-                                      mine.active.height};
-      std::vector<std::array<std::int32_t, 4>> in(static_cast<std::size_t>(k));
-      mpi::RequestSet messages(comm);
-      for (int j = 0; j < k; ++j) {
-        if (j == digit) continue;
-        const int partner = rankAt[placeOf(w + (j - digit) * stride)];
-        messages.recv(std::as_writable_bytes(std::span(in[j])), partner, tag);
-        messages.send(std::as_bytes(std::span(out)), partner, tag);
-      }
-      messages.waitAll();
-      for (int j = 0; j < k; ++j)
-        if (j != digit) theirs[j].active = {in[j][0], in[j][1], in[j][2], in[j][3]};
+          released = std::max(released, heard[j].released),
+          lastReady = std::max(lastReady, heard[j].ready);
     }
-    const RankRound r = rankRound(
-        mine, k, digit, [&](int j) -> const ModelBand& { return theirs[j]; },
-        [](int, const Piece&) {}, width, pixelBytes, compress, gamma, encode);
-    terms.push_back((k - 1) * alpha + r.work);
-    terms.push_back(r.sent);
-    mine = r.next;
+    if (taking) {
+      mine.clock = roundEnd(released, lastReady, r, k, model);
+      mine.band = r.next;
+    }
     stride *= k;
     first = false;
   }
-  return terms;
-}
-
-double secondsFromTerms(std::span<const double> maxima, const CostModel& model) {
-  CL_CHECK_EQ(maxima.size() % 2, 0u);
-  double total = 0.0;
-  for (std::size_t i = 0; i < maxima.size(); i += 2)
-    total += maxima[i] + maxima[i + 1] / model.bandwidth;
-  return total;
+  return taking ? mine.clock : 0.0;
 }
 
 std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
                                       std::size_t bytes) {
   const Plan dense = planComposite(ranks, settings, bytes);
   if (settings.strategy != Strategy::kAuto || ranks == 1) return {dense};
-  // A rank's share of a candidate: two pieces priced per partner a round, and a message each way
-  // per partner in the rounds past the first; the candidates are rehearsed, the dense pick first,
-  // while that and the all-reduce of their terms cost at most kPlanningShare of the dense model's
-  // time for the composite.
+  // A rank's share of a candidate: two pieces priced per partner a round; in the first round the
+  // partners' send sides too ((k − 1)² pieces), or, where the round is one group of every rank,
+  // an all-reduce; a message each way per partner in the rounds past the first. The candidates
+  // are rehearsed, the dense pick first, while that and the all-reduce of their clocks cost at
+  // most kPlanningShare of the dense model's time for the composite.
+  const double reduce = 2.0 * std::ceil(std::log2(ranks)) * settings.model.latency;
   const auto cost = [&](const Plan& p) {
-    double pieces = static_cast<double>(p.fold > 0), messages = 0.0;
+    double pieces = static_cast<double>(p.fold > 0), messages = 0.0, reductions = 0.0;
     bool first = true;
     for (int k : p.factors) {
       if (k <= 1) continue;
       pieces += 2.0 * (k - 1);
-      if (!first) messages += 2.0 * (k - 1);
+      if (k == ranks - p.fold)
+        reductions += reduce;
+      else if (first)
+        pieces += static_cast<double>(k - 1) * (k - 1);
+      else
+        messages += 2.0 * (k - 1);
       first = false;
     }
-    return pieces * kPieceSeconds + messages * settings.model.latency;
+    return pieces * kPieceSeconds + messages * settings.model.latency + reductions;
   };
   const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
   std::vector<Plan> candidates{dense};
-  double spent = cost(dense) + 2.0 * std::ceil(std::log2(ranks)) * settings.model.latency;
+  double spent = cost(dense) + reduce;
   for (const Plan& p : autoCandidates(ranks))
     if (!(p == dense) && spent + cost(p) <= allowed) {
       candidates.push_back(p);
@@ -464,24 +656,15 @@ Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& set
   const std::vector<Plan> candidates = rehearsalCandidates(comm.size(), settings, bytes);
   const Plan& dense = candidates.front();
   if (candidates.size() == 1) return dense;
-  std::vector<double> all;
-  std::vector<std::size_t> starts;
-  for (const Plan& p : candidates) {
-    starts.push_back(all.size());
-    const std::vector<double> t = boundsModelTerms(comm, p, v, rankAt, width, height, pixelBytes,
-                                                   active, settings.compress, settings.model, tag);
-    all.insert(all.end(), t.begin(), t.end());
-  }
-  starts.push_back(all.size());
-  comm.allreduce(std::span<double>(all), mpi::ReduceOp::kMax);
-  Plan best = dense;
-  double bestSeconds = 0.0;
-  for (std::size_t c = 0; c < candidates.size(); ++c) {
-    const double t = secondsFromTerms(
-        std::span<const double>(all).subspan(starts[c], starts[c + 1] - starts[c]), settings.model);
-    if (c == 0 || t < bestSeconds) best = candidates[c], bestSeconds = t;
-  }
-  return best;
+  std::vector<double> ends;
+  for (const Plan& p : candidates)
+    ends.push_back(boundsModelClock(comm, p, v, rankAt, width, height, pixelBytes, active,
+                                    settings.compress, settings.model, tag));
+  comm.allreduce(std::span<double>(ends), mpi::ReduceOp::kMax);
+  std::size_t best = 0;
+  for (std::size_t c = 1; c < candidates.size(); ++c)
+    if (ends[c] < ends[best]) best = c;
+  return candidates[best];
 }
 
 }  // namespace cl::compositor

@@ -2,16 +2,27 @@
 // The α-β-γ model of compositor/strategy.hpp for images that are not dense: every rank's active
 // rectangle followed through a plan's fold and rounds as the compositor follows it (a band's
 // active rectangle is the bounding box of its contributions' within its rows; without compression
-// a piece is whole rows and its band becomes all active). A piece costs what the transport sends:
-// compressed, the run-length encoding of its active rectangle, taken as fully active (4 bytes, 8 a
-// run — a run a row, or one for rectangles as wide as the frame — and the pixels), or its raw rows
-// where the encoding would pass 2/3 of them (compositor/transport.cpp); received pieces cost γ a
-// byte composited inside their active rectangles, and a rank's encoding model.encode a byte scanned
-// (γ where that is 0) — up to 2/3 of the rows' bytes where the encoding does not fit (the encoder
-// stops where its output passes them). A round lasts (k − 1)·α + the busiest rank's compositing and
-// encoding, + the time its messages take on the links: each rank's bytes sent over its own link at
-// β, or, where the model names a torus, the busiest torus link's bytes at β (routed as
-// compositor/torus_cost.hpp routes them) or the largest piece over a node's loopback.
+// a piece is whole rows and its band becomes all active), with the number of active pixels in it:
+// a rank's rectangle is all active; after a round, the union of the band's own and its pieces'
+// pixels, estimated as if each were spread at random over the band (the compositor's masks hold
+// the exact union: a box that bounds two squares is not all active). A piece costs what the
+// transport sends: compressed, the run-length encoding of its share of the band's active pixels,
+// taken as spread evenly over the box (4 bytes, 8 a run — a run a row, or one for rectangles as
+// wide as the frame — and the pixels), or its raw rows where the encoding would pass 2/3 of them
+// (compositor/transport.cpp); received pieces cost γ a byte composited (an encoded piece's active
+// pixels, a raw one's box), and a rank's encoding model.encode a byte of the box scanned (γ where
+// that is 0) — up to where the output passes 2/3 of the rows' bytes where the encoding does not
+// fit (the encoder stops there).
+// On a crossbar (every rank its own link each way, at β) each rank keeps a clock through the
+// rounds: its pieces are ready once it has encoded them; its round ends once every member of its
+// group has sent all its pieces (the latest ready + bytes sent / β) and its own link has received
+// its pieces, which starts when the group's last member is ready (its receives are posted after
+// its encoding too) — then (k − 1)·α and its compositing. The plan's time is the latest clock.
+// A rank waits for its own partners only, so unequal images cost what their chains of partners
+// cost, not each round's slowest rank; and a band that receives more than it sends pays for it.
+// Where the model names a torus, a round lasts (k − 1)·α + the busiest rank's compositing and
+// encoding + the busiest torus link's bytes at β (routed as compositor/torus_cost.hpp routes
+// them) or the largest piece over a node's loopback.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -39,19 +50,17 @@ namespace cl::compositor {
                                        int height, std::size_t pixelBytes,
                                        std::span<const Region> active);
 
-// The same model's terms for this rank alone, by a rehearsal of the plan on rectangles: the rank
-// at place `v` of the front-to-back order (`rankAt`: place → rank; `active`: every place's
-// rectangle, all-gathered) follows its own band through the fold and the rounds, learning its
-// partners' bands by 16 bytes each way a round past the first (tag `tag`; collective over comm).
-// Returns, for the fold if any and every round, this rank's seconds of latency, compositing and
-// encoding, and its bytes sent: with each the maximum over the ranks, secondsFromTerms is
-// boundsModelSeconds on a crossbar (no torus: link sharing needs every message of a round).
-[[nodiscard]] std::vector<double> boundsModelTerms(const mpi::Communicator& comm, const Plan& plan,
-                                                   int v, const std::vector<int>& rankAt, int width,
-                                                   int height, std::size_t pixelBytes,
-                                                   std::span<const Region> active, bool compress,
-                                                   const CostModel& model, int tag);
-[[nodiscard]] double secondsFromTerms(std::span<const double> maxima, const CostModel& model);
+// The same model for this rank alone, by a rehearsal of the plan on rectangles (a crossbar): the
+// rank at place `v` of the front-to-back order (`rankAt`: place → rank; `active`: every place's
+// rectangle, all-gathered) follows its own band and clock through the fold and the rounds. In the
+// first round it knows its partners' bands and times from the rectangles (where the round is one
+// group of every rank, the group's latest times by an all-reduce); in later rounds it hears them,
+// 40 bytes each way a partner (tag `tag`). Collective over comm. Returns when this rank is done:
+// the maximum over the ranks is boundsModelSeconds.
+[[nodiscard]] double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
+                                      const std::vector<int>& rankAt, int width, int height,
+                                      std::size_t pixelBytes, std::span<const Region> active,
+                                      bool compress, const CostModel& model, int tag);
 
 // The plans a plan by rehearsal weighs, the dense model's pick first: the others of
 // autoCandidates while every rank's rehearsal of them (its pieces and messages) and the all-reduce
@@ -60,8 +69,9 @@ namespace cl::compositor {
                                                     std::size_t bytes);
 
 // planForActiveBounds on a crossbar by rehearsal (collective over comm): a rank prices its own
-// pieces of each candidate — about 2(k − 1) a round, not the whole plan's — and one all-reduce of
-// the terms picks the plan, so that the candidates fit the planning budget at thousands of ranks.
+// pieces of each candidate — about 2(k − 1) a round, and its first round's partners' sends, not
+// the whole plan's — and one all-reduce of the clocks picks the plan, so that the candidates fit
+// the planning budget at thousands of ranks.
 [[nodiscard]] Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& settings,
                                    int v, const std::vector<int>& rankAt, int width, int height,
                                    std::size_t pixelBytes, std::span<const Region> active, int tag);

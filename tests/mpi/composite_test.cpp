@@ -334,9 +334,9 @@ TEST(Composite, LargePiecesFoldedInBlocksMatchTheSerialComposite) {
           }
 }
 
-// `auto` on sparse images plans on a crossbar by a rehearsal in which every rank prices only its
-// own pieces (compositor/bounds_cost.hpp): with each term's maximum over the ranks, the sum must be
-// the model priced whole, for every candidate plan (folds included), compressed and raw, in rank
+// `auto` on sparse images plans on a crossbar by a rehearsal in which every rank follows only its
+// own band and clock (compositor/bounds_cost.hpp): the latest clock over the ranks must be the
+// model priced whole, for every candidate plan (folds included), compressed and raw, in rank
 // order and in reverse; and its pick must be the whole model's over the same candidates.
 TEST(Composite, RehearsedModelEqualsTheWholeModel) {
   const mpi::Communicator comm = mpi::Communicator::world();
@@ -368,11 +368,10 @@ TEST(Composite, RehearsedModelEqualsTheWholeModel) {
           for (int k : plan.factors) product *= k;
           if (covered + product != P) continue;
           for (bool compress : {true, false}) {
-            std::vector<double> terms =
-                boundsModelTerms(comm, plan, v, rankAt, W, H, 12, boxes, compress, m, 77);
-            comm.allreduce(std::span<double>(terms), mpi::ReduceOp::kMax);
+            double end = boundsModelClock(comm, plan, v, rankAt, W, H, 12, boxes, compress, m, 77);
+            end = comm.allreduce(end, mpi::ReduceOp::kMax);
             const double whole = boundsModelSeconds(plan, W, H, 12, boxes, compress, m);
-            EXPECT_NEAR(secondsFromTerms(terms, m), whole, 1e-12 * whole)
+            EXPECT_NEAR(end, whole, 1e-12 * whole)
                 << P << " ranks, " << describe(plan) << ", compress " << compress << ", reverse "
                 << reverse;
             ++compared;

@@ -461,21 +461,33 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
   const Plan two{Strategy::kBinarySwap, 0, {2}};
   const std::vector<Region> squares{{8, 8, 16, 16}, {0, 0, 0, 0}};
   EXPECT_NEAR(boundsModelSeconds(two, W, H, px, squares, true, m), 1e-6 + 12.0 / 1e9, 1e-15);
-  // Rank 1's square in the top half too: rank 1 sends it (16 rows: 4 + 8·17 + 16·16·12 bytes) and
-  // rank 0 composites it (γ a byte); rank 0 scans nothing of its bottom half.
+  // Rank 1's square in the top half too: rank 1 encodes it (γ a byte scanned, model.encode being
+  // 0) and sends it (16 rows: 4 + 8·17 + 16·16·12 bytes), and rank 0 composites it (γ a byte)
+  // once it has come: one chain of the three; rank 0 scans nothing of its bottom half.
   const std::vector<Region> both{{8, 8, 16, 16}, {8, 8, 16, 16}};
   const double piece = 4.0 + 8.0 * 17 + 16.0 * 16 * 12;
+  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, both, true, m),
+              1e-6 + 16.0 * 16 * 12 * 1e-10 + piece / 1e9 + 16.0 * 16 * 12 * 1e-10, 1e-15);
+  // Direct send on three ranks of 20-row bands, ranks 1 and 2 with the same square in band 0:
+  // rank 0 sends only empty pieces but its link takes two squares in, after its partners have
+  // encoded theirs — that chain, not the most any rank sends, is the composite's time.
+  const Plan three{Strategy::kDirectSend, 0, {3}};
+  const int H3 = 60;
+  const std::vector<Region> twoSquares{{0, 0, 0, 0}, {0, 0, 16, 16}, {0, 0, 16, 16}};
+  const double scan = 16.0 * 16 * 12 * 1e-10;
+  const double expected = scan + 2.0 * piece / 1e9 + 2e-6 + 2.0 * scan;
+  EXPECT_NEAR(boundsModelSeconds(three, W, H3, px, twoSquares, true, m), expected, 1e-15);
+  // The same through the rounds' loop (a factor of 1 after the round).
   EXPECT_NEAR(
-      boundsModelSeconds(two, W, H, px, both, true, m),
-      1e-6 + std::max(12.0 / 1e9 + 16.0 * 16 * 12 * 1e-10, piece / 1e9 + 16.0 * 16 * 12 * 1e-10),
-      1e-15);
+      boundsModelSeconds(Plan{Strategy::kDirectSend, 0, {3, 1}}, W, H3, px, twoSquares, true, m),
+      expected, 1e-15);
   // Dense and compressed: each half goes raw, after the encoder has read it up to 2/3 of its
   // bytes (encode a byte scanned): the plain round plus that scan.
-  CostModel scan = m;
-  scan.encode = 3e-10;
+  CostModel scanning = m;
+  scanning.encode = 3e-10;
   const std::vector<Region> dense2(2, Region{0, 0, W, H});
   const double half = bytes / 2.0;
-  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, dense2, true, scan),
+  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, dense2, true, scanning),
               modelSeconds(two, bytes, m) + half * 2.0 / 3.0 * 3e-10, 1e-12);
 }
 
