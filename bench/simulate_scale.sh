@@ -57,8 +57,13 @@ for c in "${cases[@]}"; do
         run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies auto
       done ;;
     fat-tree-sparse-64)
-      for n in 32 256 1024 4096; do
-        run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies auto,binary-swap,radix-k
+      # (Past 256 ranks `auto` plans direct send, which SimGrid takes hours over:
+      # composite_scale --model-ranks N.)
+      for n in 32 256; do
+        run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies direct-send,binary-swap,radix-k,auto
+      done
+      for n in 1024 4096; do
+        run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies binary-swap,radix-k
       done ;;
     bgp)
       for n in 4096 8192 16384 32768; do

@@ -3,11 +3,11 @@
 // simulated rank in this one process, one after another, and times each rank's computation by
 // running it: at thousands of ranks compositing 64 Mpx that is terabytes of memory and hours of
 // work. With approximation on (SMPI builds only, `setApproximation(true)` on every rank):
-//  - large buffers (at least kSharedThreshold bytes) are SMPI shared allocations: past their first
+//  - buffers of at least kSharedThreshold bytes are SMPI shared allocations: past their first
 //    kPrivateBytes (kept private: the run table of an encoded piece, up to 8192 runs), every rank's
-//    buffers map
-//    one physical block of the platform's size (smpi/shared-malloc-blocksize), and messages do
-//    not copy those parts;
+//    buffers map one physical block of the platform's size (smpi/shared-malloc-blocksize), and
+//    messages do not copy those parts (pieces of a few hundred KB too: at thousands of ranks the
+//    sum of every rank's pieces, private, would not fit);
 //  - a compositing kernel over `units` items does not run: it is charged units × its time per item
 //    on this machine, measured once per kernel for the whole simulation by running the same
 //    kernel on kCalibrationUnits items of private memory (the fastest of five runs), with SMPI's
@@ -25,8 +25,8 @@
 namespace cl::mpi {
 
 inline constexpr std::size_t kCalibrationUnits = std::size_t{1} << 22;
-inline constexpr std::size_t kSharedThreshold = std::size_t{1} << 20;
 inline constexpr std::size_t kPrivateBytes = std::size_t{64} << 10;
+inline constexpr std::size_t kSharedThreshold = 2 * kPrivateBytes;
 
 // This machine's monotonic clock in seconds, also under SMPI (where clock_gettime, std::chrono and
 // MPI_Wtime give the simulated clock).
