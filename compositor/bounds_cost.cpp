@@ -210,6 +210,16 @@ constexpr double kPieceSeconds = 32e-9;
 constexpr double kTorusPieceSeconds = 45e-9;
 constexpr double kPlanningShare = 0.05;
 
+// Plans in the order of their planning cost, cheapest first (ties in their given order), so that
+// under a budget one costly candidate (direct send's N − 1 pieces a rank) does not crowd out
+// several cheap ones.
+template <class Cost>
+std::vector<Plan> cheapestFirst(std::vector<Plan> plans, Cost&& cost) {
+  std::stable_sort(plans.begin(), plans.end(),
+                   [&](const Plan& a, const Plan& b) { return cost(a) < cost(b); });
+  return plans;
+}
+
 // The band of frame rows split P ways (partRows) that holds row y: the last whose first row is at
 // or before y (empty bands, where P > height, start where the next one does).
 int bandOf(int y, int P, int height) {
@@ -470,7 +480,7 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   if (spent > allowed) return dense;
   Plan best = dense;
   double bestSeconds = cost(dense);
-  for (const Plan& p : autoCandidates(ranks)) {
+  for (const Plan& p : cheapestFirst(autoCandidates(ranks), evaluation)) {
     if (p == dense) continue;
     if (spent + evaluation(p) > allowed) continue;
     spent += evaluation(p);
@@ -640,7 +650,7 @@ std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settin
   const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
   std::vector<Plan> candidates{dense};
   double spent = cost(dense) + reduce;
-  for (const Plan& p : autoCandidates(ranks))
+  for (const Plan& p : cheapestFirst(autoCandidates(ranks), cost))
     if (!(p == dense) && spent + cost(p) <= allowed) {
       candidates.push_back(p);
       spent += cost(p);

@@ -44,8 +44,8 @@ namespace cl::compositor {
 // planComposite for images with these active rectangles (front-to-back order): kAuto takes the
 // cheapest by boundsModelSeconds of rehearsalCandidates on a crossbar (planByRehearsal's pick,
 // priced whole here), and on a torus of autoCandidates whose evaluation here fits 5 % of the dense
-// model's time for the composite, the dense model's pick first (on small frames it stands alone);
-// other strategies are planComposite's.
+// model's time for the composite, the dense model's pick first, the others cheapest to evaluate
+// first (on small frames the dense pick stands alone); other strategies are planComposite's.
 [[nodiscard]] Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width,
                                        int height, std::size_t pixelBytes,
                                        std::span<const Region> active);
@@ -63,8 +63,8 @@ namespace cl::compositor {
                                       bool compress, const CostModel& model, int tag);
 
 // The plans a plan by rehearsal weighs, the dense model's pick first: the others of
-// autoCandidates while every rank's rehearsal of them (its pieces and messages) and the all-reduce
-// fit 5 % of the dense model's time for the composite.
+// autoCandidates, cheapest to rehearse first, while every rank's rehearsal of them (its pieces and
+// messages) and the all-reduce fit 5 % of the dense model's time for the composite.
 [[nodiscard]] std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
                                                     std::size_t bytes);
 
