@@ -98,6 +98,11 @@ Piece pieceOf(const ModelBand& b, int r0, int r1, int width, std::size_t pixelBy
   return p;
 }
 
+// Seconds a byte the encoder scans: model.encode, or γ where that is 0.
+double encodeCost(const CostModel& model) {
+  return model.encode > 0.0 ? model.encode : model.compute;
+}
+
 // What a band sends in a radix round (digit `digit` of k): its encoder's seconds and its pieces'
 // bytes, the pieces to the group's other parts (`sentTo(j, piece)` for each).
 struct SendSide {
@@ -237,7 +242,7 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
                        const std::vector<ModelBand>& bands, bool compress, const CostModel& model) {
   const int P = static_cast<int>(bands.size());
   const double gamma = model.compute, beta = model.bandwidth;
-  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  const double encode = encodeCost(model);
   const ModelBand none{0, height, Region{0, 0, 0, 0}, 0.0};
   // Every band's empty piece (a header and one run, or raw where that passes 2/3 of its rows).
   std::vector<double> empty(static_cast<std::size_t>(P));
@@ -324,13 +329,45 @@ void absorb(ModelBand& front, const Piece& p, int width, int height, bool compre
   front.pixels = active.pixels(front.active);
 }
 
+// The rounds of `plan` over the survivors' bands (indices into `bands`), factors of 1 skipped:
+// every member's share of a round (rankRound, its pieces out given to `sent(from, to, bytes)`),
+// handed to `visit(k, stride, shares)` before the bands move on to the round's parts.
+template <class Sent, class Visit>
+void forEachRound(const Plan& plan, const std::vector<int>& survivors,
+                  std::vector<ModelBand>& bands, int width, std::size_t pixelBytes, bool compress,
+                  const CostModel& model, Sent&& sent, Visit&& visit) {
+  const int W = static_cast<int>(survivors.size());
+  int stride = 1;
+  for (int k : plan.factors) {
+    if (k <= 1) {
+      stride *= std::max(k, 1);
+      continue;
+    }
+    std::vector<ModelBand> next(bands);
+    std::vector<RankRound> shares(static_cast<std::size_t>(W));
+    for (int w = 0; w < W; ++w) {
+      const int digit = (w / stride) % k;
+      auto partner = [&](int j) { return survivors[w + (j - digit) * stride]; };
+      shares[w] = rankRound(
+          bands[survivors[w]], k, digit,
+          [&](int j) -> const ModelBand& { return bands[partner(j)]; },
+          [&](int j, const Piece& p) { sent(survivors[w], partner(j), p.bytes); }, width,
+          pixelBytes, compress, model.compute, encodeCost(model));
+      next[survivors[w]] = shares[w].next;
+    }
+    visit(k, stride, shares);
+    bands = std::move(next);
+    stride *= k;
+  }
+}
+
 // On a torus: a round lasts (k − 1)·α + the busiest rank's compositing and encoding, + the time
 // its messages take on the torus's links (TorusLinks); the fold likewise.
 double torusSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
                     std::vector<ModelBand> bands, bool compress, const CostModel& model) {
   const int P = static_cast<int>(bands.size());
   const double alpha = model.latency, gamma = model.compute;
-  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  const double encode = encodeCost(model);
   double total = 0.0;
   // The fold: the back one of each of the first `fold` pairs hands its whole image forward.
   std::vector<int> survivors;
@@ -347,31 +384,17 @@ double torusSeconds(const Plan& plan, int width, int height, std::size_t pixelBy
     survivors.push_back(u);
   }
   if (plan.fold > 0) total += foldTime + foldLinks.seconds();
-  const int W = static_cast<int>(survivors.size());
-  int stride = 1;
-  for (int k : plan.factors) {
-    if (k <= 1) {
-      stride *= std::max(k, 1);
-      continue;
-    }
-    std::vector<ModelBand> next(bands);
-    double round = 0.0;
-    TorusLinks links(model);
-    for (int w = 0; w < W; ++w) {
-      const int digit = (w / stride) % k;
-      auto partner = [&](int j) { return survivors[w + (j - digit) * stride]; };
-      const RankRound r = rankRound(
-          bands[survivors[w]], k, digit,
-          [&](int j) -> const ModelBand& { return bands[partner(j)]; },
-          [&](int j, const Piece& p) { links.add(survivors[w], partner(j), p.bytes); }, width,
-          pixelBytes, compress, gamma, encode);
-      round = std::max(round, (k - 1) * alpha + r.out.encode + r.composite);
-      next[survivors[w]] = r.next;
-    }
-    bands = std::move(next);
-    total += round + links.seconds();
-    stride *= k;
-  }
+  TorusLinks links(model);
+  forEachRound(
+      plan, survivors, bands, width, pixelBytes, compress, model,
+      [&](int from, int to, double bytes) { links.add(from, to, bytes); },
+      [&](int k, int, const std::vector<RankRound>& shares) {
+        double round = 0.0;
+        for (const RankRound& r : shares)
+          round = std::max(round, (k - 1) * alpha + r.out.encode + r.composite);
+        total += round + links.seconds();
+        links.messages.clear();
+      });
   return total;
 }
 
@@ -380,7 +403,7 @@ double torusSeconds(const Plan& plan, int width, int height, std::size_t pixelBy
 // front's band.
 double foldClock(const ModelBand& back, ModelBand& front, int width, int height,
                  std::size_t pixelBytes, bool compress, const CostModel& model) {
-  const double encode = model.encode > 0.0 ? model.encode : model.compute;
+  const double encode = encodeCost(model);
   const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
   absorb(front, p, width, height, compress);
   return p.scanned * encode + p.bytes / model.bandwidth + model.latency +
@@ -395,8 +418,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   for (int k : plan.factors) product *= std::max(k, 1);
   const int P = plan.fold + product;
   CL_CHECK_EQ(static_cast<int>(active.size()), P);
-  const double gamma = model.compute, beta = model.bandwidth;
-  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  const double beta = model.bandwidth;
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
   if (!model.torus.empty())
@@ -412,37 +434,22 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
       clock[u] = foldClock(bands[u + 1], bands[u], width, height, pixelBytes, compress, model);
     survivors.push_back(u);
   }
-  const int W = static_cast<int>(survivors.size());
-  int stride = 1;
-  for (int k : plan.factors) {
-    if (k <= 1) {
-      stride *= std::max(k, 1);
-      continue;
-    }
-    std::vector<ModelBand> next(bands);
-    std::vector<RankRound> rounds(static_cast<std::size_t>(W));
-    // The groups' latest release and ready times, a group by its members' other digits.
-    const int groups = W / k;
-    std::vector<double> released(static_cast<std::size_t>(groups), 0.0), lastReady(released);
-    auto groupOf = [&](int w) { return (w / (stride * k)) * stride + w % stride; };
-    for (int w = 0; w < W; ++w) {
-      const int digit = (w / stride) % k;
-      auto partner = [&](int j) { return survivors[w + (j - digit) * stride]; };
-      rounds[w] = rankRound(
-          bands[survivors[w]], k, digit,
-          [&](int j) -> const ModelBand& { return bands[partner(j)]; }, [](int, const Piece&) {},
-          width, pixelBytes, compress, gamma, encode);
-      const double ready = clock[survivors[w]] + rounds[w].out.encode;
-      released[groupOf(w)] = std::max(released[groupOf(w)], ready + rounds[w].out.sent / beta);
-      lastReady[groupOf(w)] = std::max(lastReady[groupOf(w)], ready);
-      next[survivors[w]] = rounds[w].next;
-    }
-    for (int w = 0; w < W; ++w)
-      clock[survivors[w]] =
-          roundEnd(released[groupOf(w)], lastReady[groupOf(w)], rounds[w], k, model);
-    bands = std::move(next);
-    stride *= k;
-  }
+  forEachRound(
+      plan, survivors, bands, width, pixelBytes, compress, model, [](int, int, double) {},
+      [&](int k, int stride, const std::vector<RankRound>& shares) {
+        // The groups' latest release and ready times, a group by its members' other digits.
+        const int W = static_cast<int>(shares.size());
+        std::vector<double> released(static_cast<std::size_t>(W / k), 0.0), lastReady(released);
+        auto groupOf = [&](int w) { return (w / (stride * k)) * stride + w % stride; };
+        for (int w = 0; w < W; ++w) {
+          const double ready = clock[survivors[w]] + shares[w].out.encode;
+          released[groupOf(w)] = std::max(released[groupOf(w)], ready + shares[w].out.sent / beta);
+          lastReady[groupOf(w)] = std::max(lastReady[groupOf(w)], ready);
+        }
+        for (int w = 0; w < W; ++w)
+          clock[survivors[w]] =
+              roundEnd(released[groupOf(w)], lastReady[groupOf(w)], shares[w], k, model);
+      });
   double end = 0.0;
   for (int s : survivors) end = std::max(end, clock[s]);
   return end;
@@ -524,7 +531,7 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
   CL_CHECK_EQ(static_cast<int>(rankAt.size()), P);
   CL_CHECK(model.torus.empty());
   const double gamma = model.compute, beta = model.bandwidth;
-  const double encode = model.encode > 0.0 ? model.encode : gamma;
+  const double encode = encodeCost(model);
   // The fold: a front composites its back neighbour's image; the back sends it and takes no
   // further part (its clock is below its front's).
   const bool taking = !(v < 2 * plan.fold && v % 2 == 1);
