@@ -44,8 +44,11 @@ for c in "${cases[@]}"; do
       for n in 2 8 32 128 256; do
         run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k,direct-send
       done
-      for n in 512 1024 2048 4096; do
-        run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
+      run fat-tree-edr 512 --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
+      # From 1024 every send rendezvous: SimGrid's detached small sends cost it time quadratic in
+      # their number (scripts/simulate --rendezvous; 4096 ranks in 33 minutes).
+      for n in 1024 2048 4096; do
+        run fat-tree-edr $n --rendezvous --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
       done ;;
     fat-tree-sparse-direct)
       # Direct send at 512 ranks, auto's pick there (SimGrid: about 4× the 256-rank run's minutes).
@@ -62,9 +65,8 @@ for c in "${cases[@]}"; do
       for n in 32 256; do
         run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies direct-send,binary-swap,radix-k,auto
       done
-      for n in 1024 4096; do
-        run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies binary-swap,radix-k
-      done ;;
+      run fat-tree-edr 1024 --huge-pages --megapixels 64 --coverage sparse --compress on --strategies binary-swap,radix-k
+      run fat-tree-edr 4096 --rendezvous --huge-pages --megapixels 64 --coverage sparse --compress on --strategies radix-k,binary-swap ;;
     bgp)
       for n in 4096 8192 16384 32768; do
         run bgp-torus $n --megapixels 64 --compress off --strategies binary-swap,radix-k
