@@ -51,8 +51,9 @@ for c in "${cases[@]}"; do
         run fat-tree-edr $n --rendezvous --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
       done ;;
     fat-tree-sparse-direct)
-      # Direct send at 512 ranks, auto's pick there (SimGrid: about 4× the 256-rank run's minutes).
-      run fat-tree-edr 512 --huge-pages --megapixels 4 --coverage sparse --compress on --strategies direct-send ;;
+      # Direct send at 512 ranks, auto's pick there: 7.5 minutes with every send rendezvous (with
+      # detached sends a run was stopped after 65), which reads direct send about 15 % faster.
+      run fat-tree-edr 512 --rendezvous --huge-pages --megapixels 4 --coverage sparse --compress on --strategies direct-send ;;
     fat-tree-sparse-auto)
       # (Past 256 ranks auto's picks are direct send at 512 and 1024, which SimGrid takes hours
       # over, and the radix-k rows above at 2048 and 4096: composite_scale --model-ranks N.)
