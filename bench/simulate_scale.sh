@@ -46,7 +46,7 @@ for c in "${cases[@]}"; do
       done
       run fat-tree-edr 512 --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
       # From 1024 every send rendezvous: SimGrid's detached small sends cost it time quadratic in
-      # their number (scripts/simulate --rendezvous; 4096 ranks in 33 minutes).
+      # their number (scripts/simulate --rendezvous; 4096 ranks in 3.6 minutes, docs/scale.md).
       for n in 1024 2048 4096; do
         run fat-tree-edr $n --rendezvous --huge-pages --megapixels 4 --coverage sparse --compress on --strategies binary-swap,radix-k
       done ;;
@@ -55,14 +55,14 @@ for c in "${cases[@]}"; do
       # detached sends a run was stopped after 65), which reads direct send about 15 % faster.
       run fat-tree-edr 512 --rendezvous --huge-pages --megapixels 4 --coverage sparse --compress on --strategies direct-send ;;
     fat-tree-sparse-auto)
-      # (Past 256 ranks auto's picks are direct send at 512 and 1024, which SimGrid takes hours
-      # over, and the radix-k rows above at 2048 and 4096: composite_scale --model-ranks N.)
+      # (Past 256 ranks auto's picks are direct send at 512, the fat-tree-sparse-direct case, and
+      # the radix-k rows above from 1024: composite_scale --model-ranks N.)
       for n in 2 8 32 128 256; do
         run fat-tree-edr $n --huge-pages --megapixels 4 --coverage sparse --compress on --strategies auto
       done ;;
     fat-tree-sparse-64)
-      # (Past 256 ranks `auto` plans direct send, which SimGrid takes hours over:
-      # composite_scale --model-ranks N.)
+      # (Past 256 ranks `auto` plans direct send, not simulated here: composite_scale
+      # --model-ranks N.)
       for n in 32 256; do
         run fat-tree-edr $n --huge-pages --megapixels 64 --coverage sparse --compress on --strategies direct-send,binary-swap,radix-k,auto
       done
