@@ -8,7 +8,8 @@
 // pass's time (median of 3 after a warm-up; the pass ends with glFinish). Then the ambient
 // transfers (obscurance, interreflection, multibounce) against the interreflection reference.
 // Writes OUT/ao_quality.csv and, with gnuplot, OUT/ao_quality.png (error against fetches).
-// Each setting once with one depth layer and once with two (ao.second_layer).
+// Each setting with one depth layer, with two (ao.second_layer) and with two and the march
+// (ao.steps).
 //   build/bench/ao_quality [OUT folder] [scale] [scenes] [R factors] [p]
 //   scale < 1 shrinks the images, for a quick run; scenes: comma-separated names (default all);
 //   R factors: comma-separated multiples of each scene's ao.radius (default 1); p: the falloff
@@ -104,17 +105,20 @@ struct Row {
 };
 
 // The settings every method runs in: "raw" shows the estimator alone (one sample pattern for
-// every pixel, no blur), "pipeline" the defaults (4×4 interleaved rotations, 5×5 blur); each
-// also with the second depth layer (ao.second_layer) for the methods that read it.
+// every pixel, no blur), "pipeline" the defaults' interleaved rotations and blur; each with one
+// depth layer, with the second (ao.second_layer) for the methods that read it, and with both
+// layers and the march (ao.steps, the defaults) for the containment tests. The first two with
+// one test a direction (steps = 1): the first round's estimator.
 struct Setting {
   const char* name;
-  int interleave, blur;
-  bool secondLayer;
+  bool pipeline, secondLayer, march;
 };
-constexpr Setting kSettings[] = {{"raw", 1, 0, false},
-                                 {"pipeline", 4, 2, false},
-                                 {"raw+layer2", 1, 0, true},
-                                 {"pipeline+layer2", 4, 2, true}};
+constexpr Setting kSettings[] = {{"raw", false, false, false},
+                                 {"pipeline", true, false, false},
+                                 {"raw+layer2", false, true, false},
+                                 {"pipeline+layer2", true, true, false},
+                                 {"raw+layer2+march", false, true, true},
+                                 {"pipeline+layer2+march", true, true, true}};
 
 }  // namespace
 
@@ -190,10 +194,16 @@ int main(int argc, char** argv) {
           Config c = base;
           c.ao.method = kAoMethods.parse(method);
           c.ao.secondLayer = setting.secondLayer;
-          // vao and gtao do not read the second layer: their rows would repeat.
+          // vao and gtao do not read the second layer, nor vao-slope the steps: their rows would
+          // repeat.
           if (setting.secondLayer && !c.ao.readsSecondLayer()) continue;
-          c.ao.interleave = setting.interleave;
-          c.ao.blurRadius = setting.blur;
+          const bool marches =
+              c.ao.method == AoMethod::kUniform || c.ao.method == AoMethod::kImportance;
+          if (setting.march && !marches) continue;
+          const AoSettings defaults;
+          c.ao.steps = setting.march ? defaults.steps : 1;
+          c.ao.interleave = setting.pipeline ? defaults.interleave : 1;
+          c.ao.blurRadius = setting.pipeline ? defaults.blurRadius : 0;
           // The method's own limit (N = 256): RMSE against it is the noise at N, the rest bias.
           c.ao.samples = 256;
           compositor::Image converged;
@@ -284,7 +294,8 @@ int main(int argc, char** argv) {
   }
   {
     std::ofstream gp(out + "/ao_quality.gp");
-    // A row per scene (its first R), the raw estimators with one and with two depth layers.
+    // A row per scene (its first R): the first round's estimator raw (one layer, one test a
+    // direction) and the defaults (two layers, the march, interleave and blur).
     gp << "set terminal pngcairo size 1200," << 300 * scenes.size() << " font ',9'\nset output '"
        << out
        << "/ao_quality.png'\nset termoption noenhanced\nset datafile separator ','\n"
@@ -293,7 +304,7 @@ int main(int argc, char** argv) {
           "set multiplot layout "
        << scenes.size() << ",2\n";
     for (const auto& [name, path] : scenes)
-      for (const char* setting : {"raw", "raw+layer2"}) {
+      for (const char* setting : {"raw", "pipeline+layer2+march"}) {
         double radius = 0.0;
         for (const Row& r : rows)
           if (r.scene == name) {

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """Summarises bench/ao_quality's output (its stdout, saved to a file) per scene and R: the issue-19
-criteria and the thesis claims, as markdown tables (docs/ao.md).
-  bench/ao_summary.py ao_quality.log"""
+criteria against the first round's estimator and the thesis claims, as markdown tables (docs/ao.md).
+The first round's rows (one depth layer, one test a direction, 4×4 interleave and 5×5 blur) come
+from a CSV of an earlier run, bench/results/ao_quality_first_round.csv.
+  bench/ao_summary.py ao_quality.log [first_round.csv]"""
+import csv
+import os
 import sys
-from collections import defaultdict
 
 rows = {}
 transfers = {}
@@ -22,6 +25,13 @@ for line in open(sys.argv[1]):
         except ValueError:
             pass
 
+first = {}
+first_path = sys.argv[2] if len(sys.argv) > 2 else os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "results", "ao_quality_first_round.csv")
+for r in csv.DictReader(open(first_path)):
+    first[(r["scene"], float(r["radius"]), r["setting"], r["method"], int(r["samples"]))] = {
+        "rmse": float(r["rmse_ao"]), "ms": float(r["ms"])}
+
 scenes = []
 for k in rows:
     if (k[0], k[1]) not in scenes:
@@ -37,19 +47,38 @@ def falls(values):
     return all(b <= a for a, b in zip(values, values[1:]))
 
 
-print("| scene | R | importance raw N=16: RMSE 1 layer | 2 layers | ratio | pipeline 1 layer | 2 layers "
-      "| ratio | p99 (raw, 2 layers) | p99 (pipeline, 2 layers) | mean error (raw, 2 layers) "
-      "| raw 2 layers N=4→32 | falls |")
+DEFAULTS, RAW = "pipeline+layer2+march", "raw+layer2+march"
+print("| scene | R | first round N=16: raw | pipeline | the defaults N=16: RMSE | ratio to the first "
+      "round's pipeline | p99 | mean error | raw, two layers + march: RMSE | ratio | N=4→32 | falls "
+      "| raw, two layers, one test a direction: ratio |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+met = {"ratio": 0, "p99": 0, "raw ratio": 0, "falls": 0}
 for scene, r in scenes:
-    a, b = get(scene, r, "raw", "importance", 16), get(scene, r, "raw+layer2", "importance", 16)
-    pa, pb = get(scene, r, "pipeline", "importance", 16), get(scene, r, "pipeline+layer2", "importance", 16)
-    seq = [get(scene, r, "raw+layer2", "importance", n) for n in (4, 8, 16, 32)]
-    print(f"| {scene} | {r:g} | {a:.4f} | {b:.4f} | {b / a:.2f} | {pa:.4f} | {pb:.4f} | {pb / pa:.2f} "
-          f"| {get(scene, r, 'raw+layer2', 'importance', 16, 'p99'):.3f} "
-          f"| {get(scene, r, 'pipeline+layer2', 'importance', 16, 'p99'):.3f} "
-          f"| {get(scene, r, 'raw+layer2', 'importance', 16, 'mean'):+.4f} "
-          f"| {' / '.join(f'{v:.4f}' for v in seq)} | {'yes' if falls(seq) else 'no'} |")
+    fr = first.get((scene, r, "raw", "importance", 16), {"rmse": float("nan")})["rmse"]
+    fp = first.get((scene, r, "pipeline", "importance", 16), {"rmse": float("nan")})["rmse"]
+    d = get(scene, r, DEFAULTS, "importance", 16)
+    raw = get(scene, r, RAW, "importance", 16)
+    seq = [get(scene, r, RAW, "importance", n) for n in (4, 8, 16, 32)]
+    p99 = get(scene, r, DEFAULTS, "importance", 16, "p99")
+    layer2 = get(scene, r, "raw+layer2", "importance", 16)
+    met["ratio"] += d / fp <= 0.7
+    met["p99"] += p99 <= 0.10
+    met["raw ratio"] += raw / fr <= 0.7
+    met["falls"] += falls(seq)
+    print(f"| {scene} | {r:g} | {fr:.4f} | {fp:.4f} | {d:.4f} | {d / fp:.2f} | {p99:.3f} "
+          f"| {get(scene, r, DEFAULTS, 'importance', 16, 'mean'):+.4f} | {raw:.4f} | {raw / fr:.2f} "
+          f"| {' / '.join(f'{v:.4f}' for v in seq)} | {'yes' if falls(seq) else 'no'} "
+          f"| {layer2 / fr:.2f} |")
+print(f"\nOf {len(scenes)} rows: the defaults at most 0.7× the first round's pipeline on {met['ratio']}, "
+      f"p99 ≤ 0.10 on {met['p99']}; raw at most 0.7× the first round's raw on {met['raw ratio']}, "
+      f"falling from N = 4 to 32 on {met['falls']}.")
+ms = [(get(s, r, DEFAULTS, "importance", 16, "ms"),
+       first.get((s, r, "pipeline", "importance", 16), {"ms": float("nan")})["ms"],
+       get(s, r, "pipeline", "importance", 16, "ms")) for s, r in scenes]
+print("AO pass at N = 16 (ambient and blur), median over the rows: the defaults "
+      f"{sorted(m[0] for m in ms)[len(ms) // 2]:.1f} ms; one layer, one test a direction with "
+      f"this run's interleave and blur {sorted(m[2] for m in ms)[len(ms) // 2]:.1f} ms; the first "
+      f"round's pipeline in its own run {sorted(m[1] for m in ms)[len(ms) // 2]:.1f} ms.")
 
 print()
 print("| scene | R | GTAO raw vs O_ref N=4/8/16/32 | non-increasing | vs V_ref | non-increasing "
@@ -64,13 +93,13 @@ for scene, r in scenes:
           f"| {' / '.join(f'{x:.4f}' for x in pv)} | {'yes' if falls(pv) else 'no'} |")
 
 print()
-print("| scene | R | 2.1 importance < uniform, raw N=4/8/16 vs O_ref: one layer | holds | two layers "
+print("| scene | R | 2.1 importance < uniform, raw N=4/8/16 vs O_ref: one layer | holds | two layers + march "
       "| holds | 2.2 vao-slope < vao, raw N=16 vs V_ref: one layer | two layers | holds (both) "
       "| 2.3 interreflection < obscurance (importance N=16, T) | holds |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for scene, r in scenes:
     cells = []
-    for setting in ("raw", "raw+layer2"):
+    for setting in ("raw", RAW):
         imp = [get(scene, r, setting, "importance", n) for n in (4, 8, 16)]
         uni = [get(scene, r, setting, "uniform", n) for n in (4, 8, 16)]
         cells.append((" / ".join(f"{i:.4f}<{u:.4f}" for i, u in zip(imp, uni)),

@@ -179,6 +179,7 @@ AoSettings readAo(ConfigReader& r) {
   a.transfer = r.choice("ao.transfer", a.transfer, kAoTransfers);
   a.radius = static_cast<float>(r.real("ao.radius", a.radius, AoSettings::kRadiusRange));
   a.samples = static_cast<int>(r.integer("ao.samples", a.samples, AoSettings::kSamplesRange));
+  a.steps = static_cast<int>(r.integer("ao.steps", a.steps, AoSettings::kStepsRange));
   a.falloffExponent = static_cast<float>(
       r.real("ao.falloff_exponent", a.falloffExponent, AoSettings::kFalloffExponentRange));
   a.interleave =

@@ -9,7 +9,7 @@ AoBlock aoBlock(const AoSettings& s, int imageHeight) {
   b.shape = glm::vec4(s.radius, s.falloffExponent, s.bias,
                       static_cast<float>(s.reachPixels(imageHeight)));
   b.counts = glm::ivec4(s.samples, s.interleave, s.blurRadius, static_cast<int>(s.method));
-  b.layers = glm::ivec4(s.readsSecondLayer() ? 1 : 0, 0, 0, 0);
+  b.layers = glm::ivec4(s.readsSecondLayer() ? 1 : 0, std::min(s.steps, s.samples), 0, 0);
   return b;
 }
 

@@ -12,7 +12,7 @@ namespace cl {
 struct alignas(16) AoBlock {
   glm::vec4 shape{0.0f};  // x: R, y: p, z: bias (world units), w: max screen radius (pixels)
   glm::ivec4 counts{0};   // x: N, y: interleave n, z: blur radius, w: method
-  glm::ivec4 layers{0};   // x: 1 with the second depth layer
+  glm::ivec4 layers{0};   // x: 1 with the second depth layer, y: steps per direction
 };
 static_assert(sizeof(AoBlock) == 48, "std140 layout of AoParams");
 inline constexpr unsigned kAoParamsBinding = 1;
@@ -27,8 +27,8 @@ struct GtaoSplit {
 
 // Texel fetches per pixel, as the shaders' loops make them: the centre's depth and normal, a depth
 // and a normal per sample (GTAO: 2·S·T samples; samples that project off the image or beyond the
-// reach are not fetched, so this is an upper bound), and the blur's depth, normal and raw
-// obscurance per tap.
+// reach are not fetched, nor the march's tests after a blocked one, so this is an upper bound),
+// and the blur's depth, normal and raw obscurance per tap.
 [[nodiscard]] int aoFetchesPerPixel(const AoSettings& s);
 
 }  // namespace cl

@@ -41,11 +41,19 @@ struct AoSettings {
   static constexpr Range kRadiusRange{0, 1e4, true};
   int samples = 16;  // N: containment tests / line samples / horizon fetches
   static constexpr Range kSamplesRange{1, 256};
+  // Containment tests (uniform, importance) marched along each direction: ⌈N/steps⌉ directions
+  // of `steps` distances each, a direction blocked from its first occluded test on (the first hit
+  // along the ray, as the ray-traced obscurance counts it) or where two successive tests lie on
+  // either side of one surface; 1: every test its own direction, a point beyond a solid thinner
+  // than R free. Default 4: with the 2×2 interleave and 3×3 blur, below the first round's error
+  // on 28 of the fidelity suite's 30 scene × R rows at 0.7× (docs/ao.md), in less time.
+  int steps = 4;
+  static constexpr Range kStepsRange{1, 16};
   float falloffExponent = 0.5f;  // μ(d) = min(1, (d/R)^p)
   static constexpr Range kFalloffExponentRange{0, 16, true};
-  int interleave = 4;  // n×n pattern of per-pixel rotations; 1 = off
+  int interleave = 2;  // n×n pattern of per-pixel rotations; 1 = off
   static constexpr Range kInterleaveRange{1, 8};
-  int blurRadius = 2;  // depth- and normal-aware (2r+1)² blur; 0 = off
+  int blurRadius = 1;  // depth- and normal-aware (2r+1)² blur; 0 = off
   static constexpr Range kBlurRadiusRange{0, 8};
   // Reach limit, a fraction of the image height: R is shortened where it would project larger,
   // and samples beyond it read nothing, so every read stays within a bounded halo (tiles and

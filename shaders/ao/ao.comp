@@ -1,7 +1,8 @@
 #version 450 core
 // Screen-space obscurance O of each pixel of a region (GL window coordinates), one method chosen
 // by AO_METHOD (node/passes/ao_params.hpp):
-//  1 uniform, 2 importance (thesis 2.1): containment tests of points x + rω within R;
+//  1 uniform, 2 importance (thesis 2.1): containment tests of points x + rω within R, marched
+//    outwards along each direction ω (ao.steps);
 //  3 vao: line samples through a sphere centred on x (volumetric obscurance, the classic);
 //  4 vao-slope (thesis 2.2): line samples through the tangent sphere, centre x + R·n;
 //  5 gtao: horizon search in slices (Jimenez et al. 2016).
@@ -51,14 +52,17 @@ vec3 rayThrough(vec2 w) {
 // compared with the plane's depth half a texel away, and an open plane reads as occluded at
 // grazing angles. Two fetches (depth, normal) per sample. Kept within 25 % of d, where the
 // tangent plane would be extrapolated across a silhouette.
-float surfaceDepth(vec2 w, ivec2 t, float d, out float slope) {
-  vec3 m = viewNormal(t);
+float surfaceDepth(vec2 w, vec3 m, vec3 o, float d, out float slope) {
   float denominator = dot(m, rayThrough(w));
   // How fast the ray goes behind the tangent plane, along its normal, per unit of view depth.
   slope = max(-denominator, 1e-4);
   if (abs(denominator) < 1e-4) return d;
-  float at = dot(m, viewPosition(t, d)) / denominator;
+  float at = dot(m, o) / denominator;
   return at > 0.0 ? clamp(at, 0.75 * d, 1.25 * d) : d;
+}
+
+float surfaceDepth(vec2 w, ivec2 t, float d, out float slope) {
+  return surfaceDepth(w, viewNormal(t), viewPosition(t, d), d, slope);
 }
 
 float surfaceDepth(vec2 w, ivec2 t, float d) {
@@ -91,24 +95,32 @@ float solidEnd(ivec2 t, float front, float slope, out float next) {
   return front + radius / slope;
 }
 
-// Thesis 2.1's containment test: is view-space point q outside the solid the depth buffer shows?
-// In front of the surface it projects onto (within the bias), or behind its solid (solidEnd) and,
-// with two layers, not within the next solid — taken R thick along the view axis from the next
-// surface (its normal is not stored).
-bool isFree(vec3 q) {
-  if (q.z >= 0.0) return true;
+// Thesis 2.1's containment test of view-space point q against the solid the depth buffer shows:
+// kInFront — in front of the surface it projects onto (within the bias), or nothing known there;
+// kInside — within that surface's solid (solidEnd) or, with two layers, within the next solid,
+// taken R thick along the view axis from the next surface (its normal is not stored); kBehind —
+// behind the solid and outside the next. The texel's tangent plane (normal `m` through `o`, view
+// space) and the depth where the sample's ray meets it (`front`) are given back for the march.
+const int kInFront = 0, kInside = 1, kBehind = 2;
+int containment(vec3 q, out vec3 m, out vec3 o, out float front) {
+  m = vec3(0.0);
+  o = vec3(0.0);
+  front = 0.0;
+  if (q.z >= 0.0) return kInFront;
   ivec2 t;
   vec2 w = projectToWindow(q);
-  if (!readable(w, t)) return true;
+  if (!readable(w, t)) return kInFront;
   float d = texelFetch(viewDepth, t, 0).r;
-  if (d <= 0.0) return true;
+  if (d <= 0.0) return kInFront;
+  m = viewNormal(t);
+  o = viewPosition(t, d);
   float slope;
-  float front = surfaceDepth(w, t, d, slope);
+  front = surfaceDepth(w, m, o, d, slope);
   float z = -q.z;
-  if (z <= front + bias) return true;
+  if (z <= front + bias) return kInFront;
   float next;
-  if (z <= solidEnd(t, front, slope, next)) return false;
-  return next <= 0.0 || z <= next + bias || z > next + radius;
+  if (z <= solidEnd(t, front, slope, next)) return kInside;
+  return next <= 0.0 || z <= next + bias || z > next + radius ? kBehind : kInside;
 }
 
 // The same for the line through view-space (xy, ·) parallel to the view axis: its view depth
@@ -126,29 +138,70 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
   int N = ao.counts.x;
   float rot = rj.x, jit = rj.y;
 #if AO_METHOD == 1 || AO_METHOD == 2
+  // D directions, K distances along each (ao.steps), stratified; the last direction takes what
+  // is left of N. Along a direction the tests go outwards and the first occluded one blocks the
+  // rest (and is the last fetched): the estimand is then the ray's first hit, as O_ref's, rather
+  // than each point's containment alone (a point beyond a solid thinner than R is free, the ray
+  // to it is not). K = 1: every test its own direction, nothing marched.
   mat3 tbn = frameAround(n);
   float p = ao.shape.y;
+  int K = max(ao.layers.y, 1);
+  int D = (N + K - 1) / K;
   float freeSum = 0.0, weightSum = 0.0;
-  for (int i = 0; i < N; ++i) {
-    float u1 = (float(i) + jit) / float(N);
-    float u2 = fract(float(i) * 0.7548776662 + rot);
-    float u3 = fract(float(i) * 0.5698402910 + rot + jit);
+  for (int g = 0; g < D; ++g) {
+    int k = min(K, N - g * K);
+    float u1 = (float(g) + jit) / float(D);
+    float u2 = fract(float(g) * 0.7548776662 + rot);
+    float u3 = fract(float(g) * 0.5698402910 + rot + jit);
 #if AO_METHOD == 2
-    // Cosine-distributed direction, distance by μ' (r = R·u^(1/p)): every test weighs 1.
+    // Cosine-distributed direction, distances by μ' (r = R·u^(1/p)): every test weighs the same.
     float s = sqrt(u1);
     vec3 w = vec3(s * cos(kTwoPi * u2), s * sin(kTwoPi * u2), sqrt(max(1.0 - u1, 0.0)));
-    float r = R * pow(max(u3, 1e-7), 1.0 / p);
-    float weight = 1.0;
 #else
-    // Uniform direction (cos θ = u1) and distance (r = R·u3): weight (cos θ/π)·μ'(r) / pdf
+    // Uniform direction (cos θ = u1) and distance (r = R·u): weight (cos θ/π)·μ'(r) / pdf
     // = 2p·cos θ·(r/R)^(p−1), normalised by the weights' sum.
     float c = u1, s = sqrt(max(1.0 - c * c, 0.0));
     vec3 w = vec3(s * cos(kTwoPi * u2), s * sin(kTwoPi * u2), c);
-    float r = R * max(u3, 1e-7);
-    float weight = 2.0 * p * c * pow(r / R, p - 1.0);
 #endif
-    weightSum += weight;
-    if (isFree(x + r * (tbn * w))) freeSum += weight;
+    vec3 dir = tbn * w;
+    bool blocked = false;
+    // The previous test's state and surface: a test behind a solid after one in front of it, or
+    // in front after one behind, both on one plane, means the segment between them went through
+    // the solid (a slab thinner than the steps), and blocks the direction as a test inside would.
+    int stateBefore = kInside;
+    float frontBefore = 0.0;
+    vec2 windowBefore = vec2(0.0);
+    for (int j = 0; j < k; ++j) {
+      float u = (float(j) + u3) / float(k);
+#if AO_METHOD == 2
+      float r = R * pow(max(u, 1e-7), 1.0 / p);
+      float weight = 1.0 / float(k);
+#else
+      float r = R * max(u, 1e-7);
+      float weight = 2.0 * p * c * pow(r / R, p - 1.0) / float(k);
+#endif
+      weightSum += weight;
+      if (!blocked) {
+        vec3 q = x + r * dir, m, o;
+        float front;
+        int state = containment(q, m, o, front);
+        if (state == kInside) blocked = true;
+        bool across = (state == kInFront && stateBefore == kBehind) ||
+                      (state == kBehind && stateBefore == kInFront);
+        if (across && front > 0.0 && frontBefore > 0.0) {
+          // This test's tangent plane met by the previous test's ray, against the previous
+          // test's own surface there: one surface (within the bias and 1 % of the depth), not a
+          // silhouette between two.
+          float slope;
+          float plane = surfaceDepth(windowBefore, m, o, frontBefore, slope);
+          blocked = abs(plane - frontBefore) <= bias + 0.01 * frontBefore;
+        }
+        stateBefore = state;
+        frontBefore = front;
+        windowBefore = projectToWindow(q);
+      }
+      if (!blocked) freeSum += weight;
+    }
   }
   return weightSum > 0.0 ? freeSum / weightSum : 1.0;
 #elif AO_METHOD == 3 || AO_METHOD == 4
@@ -296,8 +349,16 @@ void main() {
     vec3 x = viewPosition(p0, d);
     vec3 n = viewNormal(p0);
     maxPixels = ao.shape.w;
-    // R shortened where it would project beyond the reach limit.
+#if AO_METHOD == 1 || AO_METHOD == 2
+    // The containment tests keep R and its μ: a test beyond the reach limit reads nothing and is
+    // free, and a direction blocked before it stays blocked (the march). Shortening R would
+    // rescale μ and open every hit.
+    float R = ao.shape.x;
+#else
+    // R shortened where it would project beyond the reach limit: the line samples' sphere and
+    // GTAO's steps are laid out across R.
     float R = min(ao.shape.x, maxPixels / pixelsPerUnit(d));
+#endif
     bias = ao.shape.z * R;
     radius = R;
     x += n * (1e-4 * d);  // off the surface by the depth buffer's own precision

@@ -22,7 +22,10 @@ void main() {
   float O = 1.0;
   if (d > 0.0) {
     vec3 n = texelFetch(worldNormal, p, 0).xyz;
-    int r = ao.counts.z;
+    int r = ao.counts.z, period = ao.counts.y;
+    // Where the window is one pixel wider than a whole number of interleave periods, its two
+    // end columns (rows) show the same rotation: each at half weight, every rotation counts once.
+    float ends = (period > 1 && (2 * r + 1) % period == 1) ? 0.5 : 1.0;
     float sum = 0.0, weights = 0.0;
     for (int j = -r; j <= r; ++j)
       for (int i = -r; i <= r; ++i) {
@@ -33,7 +36,7 @@ void main() {
         float z = (dq - d) / (0.05 * d);
         float c = max(dot(n, texelFetch(worldNormal, q, 0).xyz), 0.0);
         float c2 = c * c, c4 = c2 * c2;
-        float w = exp(-z * z) * c4 * c4;
+        float w = exp(-z * z) * c4 * c4 * (abs(i) == r ? ends : 1.0) * (abs(j) == r ? ends : 1.0);
         sum += w * texelFetch(rawAo, q, 0).r;
         weights += w;
       }

@@ -2,7 +2,7 @@
 layout(std140, binding = 1) uniform AoParams {
   vec4 shape;    // x: R (world), y: falloff exponent p, z: bias (fraction of R), w: reach (px)
   ivec4 counts;  // x: N, y: interleave n, z: blur radius, w: method
-  ivec4 layers;  // x: 1 with the second depth layer (viewDepthBack)
+  ivec4 layers;  // x: 1 with the second depth layer (viewDepthBack), y: steps per direction
 }
 ao;
 

@@ -262,20 +262,22 @@ TEST(Ambient, SecondLayerHoldsTheWallAboveAGrazingFloor) {
   // view axis) frees it and the wall reads too open. The second layer shows that nothing behind
   // the floor faces away from the eye — the floor is solid below — and the tests count those
   // samples occluded. The floor's pixels must keep their values with it (the wall is a box: its
-  // back faces end it).
+  // back faces end it). One test a direction (ao.steps = 1): the thickness alone; then the
+  // defaults (two layers and the march).
   const double R = 1.0, p = 0.5;
   for (const char* method : {"uniform", "importance", "vao-slope"}) {
     const bool volumetric = std::string(method) == "vao-slope";
     auto expected = [&](double s) {
       return volumetric ? edgeVolume(s, R) : edgeObscurance(s, R, p);
     };
-    EdgeError wall[2], floor[2];
-    for (int layer = 0; layer < 2; ++layer) {
+    EdgeError wall[3], floor[3];
+    for (int layer = 0; layer < 3; ++layer) {
       // The concave edge's scene, the camera low and far: the floor at the crease seen at 6°.
       Config config = withAo(kConcaveEdge, method, 256, true,
                              {"camera.position=[8.0, 0.85, 0.0]", "camera.look_at=[0.0, 0.5, 0.0]",
                               "camera.fov_y=40.0"});
-      config.ao.secondLayer = layer == 1;
+      config.ao.secondLayer = layer >= 1;
+      if (layer < 2) config.ao.steps = 1;
       const compositor::Image image = testing::renderConfig(config);
       wall[layer] = edgeError(config, image, "ao", expected, EdgeFace::kWall);
       floor[layer] = edgeError(config, image, "ao", expected, EdgeFace::kFloor);
@@ -283,12 +285,14 @@ TEST(Ambient, SecondLayerHoldsTheWallAboveAGrazingFloor) {
     }
     std::printf(
         "concave edge, %s (N = 256), wall: mean |error| %.4f (bias %+.4f) one layer, %.4f (bias "
-        "%+.4f) two layers; floor %.4f / %.4f\n",
-        method, wall[0].meanAbs, wall[0].bias, wall[1].meanAbs, wall[1].bias, floor[0].meanAbs,
-        floor[1].meanAbs);
+        "%+.4f) two layers, %.4f (bias %+.4f) the defaults; floor %.4f / %.4f / %.4f\n",
+        method, wall[0].meanAbs, wall[0].bias, wall[1].meanAbs, wall[1].bias, wall[2].meanAbs,
+        wall[2].bias, floor[0].meanAbs, floor[1].meanAbs, floor[2].meanAbs);
     EXPECT_LT(wall[1].meanAbs, 0.03) << method;
     EXPECT_LT(wall[1].meanAbs, 0.5 * wall[0].meanAbs) << method;
     EXPECT_LT(floor[1].meanAbs, 0.03) << method;
+    EXPECT_LT(wall[2].meanAbs, 0.03) << method;
+    EXPECT_LT(floor[2].meanAbs, 0.03) << method;
   }
 }
 
@@ -305,7 +309,7 @@ TEST(Ambient, SecondLayerSeesTheCreaseBehindAColumn) {
     Config config = withAo(std::string(kConcaveEdge) +
                                "[[object]]\ntype = \"box\"\nsize = [0.3, 3.0, 0.3]\n"
                                "translate = [2.5, 1.5, 0.0]\n",
-                           "importance", 256, true);
+                           "importance", 256, true, {"ao.steps=1"});
     config.ao.secondLayer = layer == 1;
     const compositor::Image image = testing::renderConfig(config);
     auto column = [&](int x, int y) {
@@ -336,6 +340,39 @@ TEST(Ambient, SecondLayerSeesTheCreaseBehindAColumn) {
       beside[1].pixels, beside[0].meanAbs, beside[0].bias, beside[1].meanAbs, beside[1].bias);
   EXPECT_LT(beside[1].meanAbs, 0.01);
   EXPECT_LT(beside[1].meanAbs, 0.5 * beside[0].meanAbs);
+}
+
+TEST(Ambient, MarchBlocksTheRayThroughAThinWall) {
+  // The concave edge with a wall 3 cm thick: the floor's obscurance is the same O(s) (the first
+  // hit along a ray is on the wall's face however thin it is), but most points a test reaches
+  // behind the wall lie beyond its back faces and are free — the ray to them is not. Marching
+  // the tests outwards along each direction (ao.steps) blocks a direction from its first test
+  // inside the wall on, or where two successive tests lie in front of and behind its face. The
+  // floor pixels 0.02 R–1.2 R from the wall against the closed form at N = 256, one test a
+  // direction against 4 and 8 steps.
+  const double R = 1.0, p = 0.5;
+  std::string thin = kConcaveEdge;
+  const std::string box = "size = [2.0, 6.0, 40.0]\n  translate = [-1.0, 3.0, 0.0]";
+  thin.replace(thin.find(box), box.size(),
+               "size = [0.03, 6.0, 40.0]\n  translate = [-0.015, 3.0, 0.0]");
+  for (const char* method : {"uniform", "importance"}) {
+    EdgeError e[3];
+    const int steps[3] = {1, 4, 8};
+    for (int i = 0; i < 3; ++i) {
+      const Config config =
+          withAo(thin, method, 256, true, {"ao.steps=" + std::to_string(steps[i])});
+      const compositor::Image image = testing::renderConfig(config);
+      e[i] = edgeError(config, image, "ao", [&](double s) { return edgeObscurance(s, R, p); });
+      ASSERT_GT(e[i].pixels, 1000);
+    }
+    std::printf(
+        "thin wall, %s (N = 256): mean |error| %.4f (bias %+.4f) one test a direction, %.4f "
+        "(%+.4f) 4 steps, %.4f (%+.4f) 8 steps\n",
+        method, e[0].meanAbs, e[0].bias, e[1].meanAbs, e[1].bias, e[2].meanAbs, e[2].bias);
+    EXPECT_LT(e[1].meanAbs, 0.03) << method;
+    EXPECT_LT(e[1].meanAbs, 0.5 * e[0].meanAbs) << method;
+    EXPECT_LE(e[2].meanAbs, e[1].meanAbs + 0.002) << method;
+  }
 }
 
 }  // namespace
