@@ -55,10 +55,12 @@ struct AoSettings {
   static constexpr Range kInterleaveRange{1, 8};
   int blurRadius = 1;  // depth- and normal-aware (2r+1)² blur; 0 = off
   static constexpr Range kBlurRadiusRange{0, 8};
-  // Reach limit, a fraction of the image height: R is shortened where it would project larger,
-  // and samples beyond it read nothing, so every read stays within a bounded halo (tiles and
-  // bricks read across their borders).
-  float maxScreenFraction = 0.2f;
+  // Reach limit, a fraction of the image height: samples beyond it read nothing (the line samples
+  // and GTAO shorten R where it would project larger), so every read stays within a bounded halo
+  // (tiles and bricks read across their borders). 0.3: at 0.2 the fidelity suite's largest R
+  // projected past it on three views (docs/ao.md); the larger halo cost about 1 % of a 2-rank
+  // frame.
+  float maxScreenFraction = 0.3f;
   static constexpr Range kMaxScreenFractionRange{0, 1, true};
   float bias = 0.01f;  // containment-test tolerance, a fraction of R
   static constexpr Range kBiasRange{0, 0.5};
