@@ -41,12 +41,13 @@ struct AoSettings {
   static constexpr Range kRadiusRange{0, 1e4, true};
   int samples = 16;  // N: containment tests / line samples / horizon fetches
   static constexpr Range kSamplesRange{1, 256};
-  // Containment tests (uniform, importance) marched along each direction: ⌈N/steps⌉ directions
-  // of `steps` distances each, a direction blocked from its first occluded test on (the first hit
-  // along the ray, as the ray-traced obscurance counts it) or where two successive tests lie on
-  // either side of one surface; 1: every test its own direction, a point beyond a solid thinner
-  // than R free. Default 4: with the 2×2 interleave and 3×3 blur, below the first round's error
-  // on 28 of the fidelity suite's 30 scene × R rows at 0.7× (docs/ao.md), in less time.
+  // Containment tests (uniform, importance) marched along each direction: ⌈N/K⌉ directions of
+  // K = min(steps, N/4) distances each (at least four directions), a direction blocked from its
+  // first occluded test on (the first hit along the ray, as the ray-traced obscurance counts it)
+  // or where two successive tests lie on either side of one surface; 1: every test its own
+  // direction, a point beyond a solid thinner than R free. Default 4: with the 2×2 interleave and
+  // 3×3 blur, at most 0.7× the first round's error on 29 of the fidelity suite's 30 scene × R
+  // rows (docs/ao.md), in less time.
   int steps = 4;
   static constexpr Range kStepsRange{1, 16};
   float falloffExponent = 0.5f;  // μ(d) = min(1, (d/R)^p)

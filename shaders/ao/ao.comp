@@ -138,8 +138,8 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
   int N = ao.counts.x;
   float rot = rj.x, jit = rj.y;
 #if AO_METHOD == 1 || AO_METHOD == 2
-  // D directions, K distances along each (ao.steps), stratified; the last direction takes what
-  // is left of N. Along a direction the tests go outwards and the first occluded one blocks the
+  // D directions, K distances along each (ao.steps, at most N/4: node/passes/ao_params.cpp),
+  // stratified; the last direction takes what is left of N. Along a direction the tests go outwards and the first occluded one blocks the
   // rest (and is the last fetched): the estimand is then the ray's first hit, as O_ref's, rather
   // than each point's containment alone (a point beyond a solid thinner than R is free, the ray
   // to it is not). K = 1: every test its own direction, nothing marched.
