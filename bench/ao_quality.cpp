@@ -197,9 +197,7 @@ int main(int argc, char** argv) {
           // vao and gtao do not read the second layer, nor vao-slope the steps: their rows would
           // repeat.
           if (setting.secondLayer && !c.ao.readsSecondLayer()) continue;
-          const bool marches =
-              c.ao.method == AoMethod::kUniform || c.ao.method == AoMethod::kImportance;
-          if (setting.march && !marches) continue;
+          if (setting.march && !c.ao.marches()) continue;
           const AoSettings defaults;
           c.ao.steps = setting.march ? defaults.steps : 1;
           c.ao.interleave = setting.pipeline ? defaults.interleave : 1;

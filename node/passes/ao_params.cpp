@@ -9,10 +9,7 @@ AoBlock aoBlock(const AoSettings& s, int imageHeight) {
   b.shape = glm::vec4(s.radius, s.falloffExponent, s.bias,
                       static_cast<float>(s.reachPixels(imageHeight)));
   b.counts = glm::ivec4(s.samples, s.interleave, s.blurRadius, static_cast<int>(s.method));
-  // The march's steps a direction, at most N/4: at least four directions (with fewer, at N = 4
-  // and 8, the suite's error was higher on most rows than with four; docs/ao.md).
-  b.layers = glm::ivec4(s.readsSecondLayer() ? 1 : 0,
-                        std::clamp(s.steps, 1, std::max(1, s.samples / 4)), 0, 0);
+  b.layers = glm::ivec4(s.readsSecondLayer() ? 1 : 0, s.marchSteps(), 0, 0);
   return b;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // The config's [ao] table: the screen-space ambient pass's settings (thesis 2.1, 2.2, 2.3 and the
 // GTAO peer), with defaults and ranges, documented in configs/README.md.
+#include <algorithm>
+
 #include "core/enum_table.hpp"
 #include "core/range.hpp"
 
@@ -78,6 +80,15 @@ struct AoSettings {
   [[nodiscard]] bool readsSecondLayer() const {
     return secondLayer && (method == AoMethod::kUniform || method == AoMethod::kImportance ||
                            method == AoMethod::kVaoSlope);
+  }
+
+  // Whether the method marches its containment tests (uniform, importance), and the steps a
+  // direction it takes (`steps` above, at most N/4; 1 for the other methods).
+  [[nodiscard]] bool marches() const {
+    return method == AoMethod::kUniform || method == AoMethod::kImportance;
+  }
+  [[nodiscard]] int marchSteps() const {
+    return marches() ? std::clamp(steps, 1, std::max(1, samples / 4)) : 1;
   }
 
   [[nodiscard]] int reachPixels(int imageHeight) const {

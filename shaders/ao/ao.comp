@@ -138,11 +138,12 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
   int N = ao.counts.x;
   float rot = rj.x, jit = rj.y;
 #if AO_METHOD == 1 || AO_METHOD == 2
-  // D directions, K distances along each (ao.steps, at most N/4: node/passes/ao_params.cpp),
-  // stratified; the last direction takes what is left of N. Along a direction the tests go outwards and the first occluded one blocks the
-  // rest (and is the last fetched): the estimand is then the ray's first hit, as O_ref's, rather
-  // than each point's containment alone (a point beyond a solid thinner than R is free, the ray
-  // to it is not). K = 1: every test its own direction, nothing marched.
+  // D directions, K distances along each (AoSettings::marchSteps: ao.steps, at most N/4),
+  // stratified; the last direction takes what is left of N. Along a direction the tests go
+  // outwards and the first occluded one blocks the rest (and is the last fetched): the estimand is
+  // then the ray's first hit, as O_ref's, rather than each point's containment alone (a point
+  // beyond a solid thinner than R is free, the ray to it is not). K = 1: every test its own
+  // direction, nothing marched.
   mat3 tbn = frameAround(n);
   float p = ao.shape.y;
   int K = max(ao.layers.y, 1);
@@ -170,7 +171,7 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     // the solid (a slab thinner than the steps), and blocks the direction as a test inside would.
     int stateBefore = kInside;
     float frontBefore = 0.0;
-    vec2 windowBefore = vec2(0.0);
+    vec3 qBefore = vec3(0.0);
     for (int j = 0; j < k; ++j) {
       float u = (float(j) + u3) / float(k);
 #if AO_METHOD == 2
@@ -193,12 +194,12 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
           // test's own surface there: one surface (within the bias and 1 % of the depth), not a
           // silhouette between two.
           float slope;
-          float plane = surfaceDepth(windowBefore, m, o, frontBefore, slope);
+          float plane = surfaceDepth(projectToWindow(qBefore), m, o, frontBefore, slope);
           blocked = abs(plane - frontBefore) <= bias + 0.01 * frontBefore;
         }
         stateBefore = state;
         frontBefore = front;
-        windowBefore = projectToWindow(q);
+        qBefore = q;
       }
       if (!blocked) freeSum += weight;
     }

@@ -27,7 +27,8 @@ void main() {
     // end columns (rows) show the same rotation: each at half weight, every rotation counts once.
     float ends = (period > 1 && (2 * r + 1) % period == 1) ? 0.5 : 1.0;
     float sum = 0.0, weights = 0.0;
-    for (int j = -r; j <= r; ++j)
+    for (int j = -r; j <= r; ++j) {
+      float row = abs(j) == r ? ends : 1.0;
       for (int i = -r; i <= r; ++i) {
         ivec2 q = p + ivec2(i, j);
         if (any(lessThan(q, ivec2(0))) || any(greaterThanEqual(q, frame.imageSize.xy))) continue;
@@ -36,10 +37,11 @@ void main() {
         float z = (dq - d) / (0.05 * d);
         float c = max(dot(n, texelFetch(worldNormal, q, 0).xyz), 0.0);
         float c2 = c * c, c4 = c2 * c2;
-        float w = exp(-z * z) * c4 * c4 * (abs(i) == r ? ends : 1.0) * (abs(j) == r ? ends : 1.0);
+        float w = exp(-z * z) * c4 * c4 * row * (abs(i) == r ? ends : 1.0);
         sum += w * texelFetch(rawAo, q, 0).r;
         weights += w;
       }
+    }
     O = clamp(weights > 0.0 ? sum / weights : texelFetch(rawAo, p, 0).r, 0.0, 1.0);
   }
   imageStore(outAo, p, vec4(O));
