@@ -329,6 +329,10 @@ double measureGamma() {
 struct Row {
   double ms = 0;
   double sentMax = 0, sentMean = 0;
+  double receivedMax = 0;
+  // The slowest rank's (last repetition): its rank, time in the exchanges, bytes taken in.
+  int slowest = 0;
+  double slowestExchangeMs = 0, slowestReceived = 0;
   std::string plan;
   int equal = -1;  // -1 not checked
 };
@@ -362,6 +366,16 @@ Row runCase(const mpi::Communicator& world, const Options& o, const std::string&
     const double sent = static_cast<double>(result.stats.bytesSent);
     row.sentMax = world.allreduce(sent, mpi::ReduceOp::kMax);
     row.sentMean = world.allreduce(sent, mpi::ReduceOp::kSum) / N;
+    const double received = static_cast<double>(result.stats.bytesReceived);
+    row.receivedMax = world.allreduce(received, mpi::ReduceOp::kMax);
+    const double mine = result.stats.milliseconds;
+    row.slowest = world.allreduce(mine == world.allreduce(mine, mpi::ReduceOp::kMax) ? me : N,
+                                  mpi::ReduceOp::kMin);
+    std::array<double, 2> slowest = {0.0, 0.0};
+    if (me == row.slowest) slowest = {result.stats.exchangeMilliseconds, received};
+    world.allreduce(std::span<double>(slowest), mpi::ReduceOp::kMax);
+    row.slowestExchangeMs = slowest[0];
+    row.slowestReceived = slowest[1];
     row.plan = result.stats.plan;
     if (o.check && r == 0) {
       const compositor::Fragment frame = compositor::gatherComposite(world, result, w, h, 0);
@@ -508,6 +522,10 @@ int main(int argc, char** argv) {
               compress ? "on" : "off", row.ms, row.sentMax / 1e6, row.sentMean / 1e6, model,
               row.ms > 0 ? (model / row.ms - 1.0) * 100.0 : 0.0,
               row.equal < 0 ? "-" : (row.equal ? "equal" : "DIFFERS"));
+          std::printf(
+              "<!-- received: %.2f MB a rank at most; the slowest, rank %d: %.3f ms in the "
+              "exchanges, %.2f MB received -->\n",
+              row.receivedMax / 1e6, row.slowest, row.slowestExchangeMs, row.slowestReceived / 1e6);
           std::fflush(stdout);
         }
   if (world.rank() == 0 && !o.model.torus.empty()) {

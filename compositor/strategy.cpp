@@ -193,8 +193,22 @@ struct Rounds {
   std::size_t rowBytes;
   Transport& transport;
   std::uint64_t bytesRead = 0;  // composited straight from node partners' memory
-  std::string kernel;           // what a simulation samples the pixel loop by (mpi/simulation.hpp)
+  std::uint64_t bytesReceived = 0;
+  double exchangeSeconds = 0.0;
+  std::string kernel;  // what a simulation samples the pixel loop by (mpi/simulation.hpp)
 };
+
+// Transport::exchange, its time and the bytes it took in counted.
+std::vector<ReceivedPiece> exchange(Rounds& c, const Band& band, const std::vector<int>& partners,
+                                    const std::vector<std::pair<int, int>>& sendRows,
+                                    std::size_t receiveBytes, int tag, int self = -1) {
+  const double start = mpi::seconds();
+  std::vector<ReceivedPiece> got =
+      c.transport.exchange(band, partners, sendRows, receiveBytes, tag, self);
+  c.exchangeSeconds += mpi::seconds() - start;
+  for (const ReceivedPiece& p : got) c.bytesReceived += p.bytes.size();
+  return got;
+}
 
 bool allWithHeader(const std::vector<ReceivedPiece>& pieces) {
   return std::all_of(pieces.begin(), pieces.end(),
@@ -303,12 +317,12 @@ bool foldRound(Rounds& c, Band& band, const Plan& plan, const std::vector<int>& 
     return true;
   }
   if (v % 2 == 1) {
-    const auto sent = c.transport.exchange(band, {rankAt[v - 1]}, {{0, c.height}}, 0, tag);
+    const auto sent = exchange(c, band, {rankAt[v - 1]}, {{0, c.height}}, 0, tag);
     c.transport.doneReading({rankAt[v - 1]}, sent, tag);
     return false;
   }
-  const auto got = c.transport.exchange(band, {rankAt[v + 1]}, {{0, 0}},
-                                        static_cast<std::size_t>(c.height) * c.rowBytes, tag);
+  const auto got = exchange(c, band, {rankAt[v + 1]}, {{0, 0}},
+                            static_cast<std::size_t>(c.height) * c.rowBytes, tag);
   foldPiece(c, false, band.data, 0, c.height, got[0].bytes, got[0]);
   c.transport.doneReading({rankAt[v + 1]}, got, tag);
   if (mpi::approximating()) band.mask = maskAfter(c, band, 0, c.height, got);
@@ -330,8 +344,8 @@ void radixRound(Rounds& c, Band& band, int k, int digit, const std::vector<int>&
   // (Plain ints, not a structured binding: the lambdas below capture them.)
   const std::pair<int, int> myPart = partRows(band.y0, band.y1, k, digit);
   const int m0 = myPart.first, m1 = myPart.second;
-  const std::vector<ReceivedPiece> got = c.transport.exchange(
-      band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag, digit);
+  const std::vector<ReceivedPiece> got = exchange(
+      c, band, partners, sendRows, static_cast<std::size_t>(m1 - m0) * c.rowBytes, tag, digit);
   ActiveMask mask;  // read before the pieces' storage is reused
   if (mpi::approximating()) mask = maskAfter(c, band, m0, m1, got);
   std::byte* myRows = band.data + static_cast<std::size_t>(m0 - band.y0) * c.rowBytes;
@@ -501,6 +515,8 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   out.stats.plan = describe(plan);
   out.stats.bytesSent = comm.bytesSent() - sentBefore;
   out.stats.bytesReadInPlace = rounds.bytesRead;
+  out.stats.bytesReceived = rounds.bytesReceived;
+  out.stats.exchangeMilliseconds = rounds.exchangeSeconds * 1e3;
   out.stats.milliseconds = (mpi::seconds() - start) * 1e3;
   return out;
 }

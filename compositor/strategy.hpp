@@ -58,6 +58,8 @@ struct CompositeStats {
   double milliseconds = 0.0;
   std::uint64_t bytesSent = 0;
   std::uint64_t bytesReadInPlace = 0;  // of node partners' memory (fragments in FrameMemory)
+  std::uint64_t bytesReceived = 0;     // pieces taken in by message or read in place
+  double exchangeMilliseconds = 0.0;   // in the rounds' exchanges: encoding, sending, waiting
   std::string plan;                    // e.g. "radix-k 4x2", "binary-swap fold 1 + 2x2"
 };
 
