@@ -11,6 +11,25 @@
 
 namespace cl {
 
+namespace {
+
+// Collective: one float channel (at `offset` in a pixel) of a composite's bands over the whole
+// frame on every rank, rows from the top (the bands are disjoint, +inf elsewhere: a minimum
+// joins them).
+std::vector<float> wholeFrame(const mpi::Communicator& comm, const compositor::Composited& part,
+                              std::size_t offset, int width, int height) {
+  std::vector<float> out(static_cast<std::size_t>(width) * height,
+                         std::numeric_limits<float>::infinity());
+  for (int y = 0; y < part.owned.height; ++y)
+    for (int x = 0; x < width; ++x)
+      out[static_cast<std::size_t>(part.owned.y + y) * width + x] =
+          reinterpret_cast<const float*>(part.pixels.pixel(x, y))[offset];
+  comm.allreduce(std::span<float>(out), mpi::ReduceOp::kMin);
+  return out;
+}
+
+}  // namespace
+
 FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
                              const Config& config, const decomp::KdTree& tree, int root,
                              const ForwardProgress& forwardProgress) {
@@ -53,21 +72,16 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
   // where the volume's camera rays end.
   std::vector<float> depth;
   if (renderer.hasSecondLayer() || renderer.hasVolume()) {
-    const int width = config.image.width;
-    depth.assign(static_cast<std::size_t>(width) * config.image.height,
-                 std::numeric_limits<float>::infinity());
-    for (int y = 0; y < band.owned.height; ++y)
-      for (int x = 0; x < width; ++x)
-        depth[static_cast<std::size_t>(band.owned.y + y) * width + x] =
-            reinterpret_cast<const float*>(band.pixels.pixel(x, y))[channels::kGbufferDepth.offset];
-    comm.allreduce(std::span<float>(depth), mpi::ReduceOp::kMin);
+    depth = wholeFrame(comm, band, channels::kGbufferDepth.offset, config.image.width,
+                       config.image.height);
     laps.lap("frame-depth", false);
   }
 
-  // The ambient pass's second depth layer, its back faces and its next surfaces: each its own
+  // The ambient pass's second depth layer — its back faces, its next surfaces, and where the
+  // solids those begin end (drawn beyond the whole frame's next surfaces) — each its own
   // composite by the depth operator (each pixel's minimum: the one-rank layer), and the same
   // rows as the G-buffer's from their owners.
-  compositor::BandWithHalo backRows, nextRows;
+  compositor::BandWithHalo backRows, nextRows, nextBackRows;
   if (renderer.hasSecondLayer()) {
     const compositor::Composited back =
         compositor::composite(comm, renderer.renderBackLayerFragment(),
@@ -77,7 +91,13 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
         compositor::composite(comm, renderer.renderNextLayerFragment(depth),
                               compositor::Operator::kDepthNearest, {}, config.compositor);
     nextRows = compositor::fetchRows(comm, next, withHalo.rows);
-    for (const compositor::Composited* c : {&back, &next}) {
+    const compositor::Composited nextBack =
+        compositor::composite(comm,
+                              renderer.renderNextBackLayerFragment(wholeFrame(
+                                  comm, next, 0, config.image.width, config.image.height)),
+                              compositor::Operator::kDepthNearest, {}, config.compositor);
+    nextBackRows = compositor::fetchRows(comm, nextBack, withHalo.rows);
+    for (const compositor::Composited* c : {&back, &next, &nextBack}) {
       out.compositeBytes += c->stats.bytesSent;
       out.compositeBytesReadInPlace += c->stats.bytesReadInPlace;
     }
@@ -86,10 +106,11 @@ FrameResult renderBrickFrame(const mpi::Communicator& comm, Renderer& renderer,
 
   // 4. Ambient occlusion and lighting on the owned band.
   out.region = band.owned;
-  const bool layers = renderer.hasSecondLayer();
-  compositor::Image shaded = renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows,
-                                                  layers ? &backRows.pixels : nullptr,
-                                                  layers ? &nextRows.pixels : nullptr);
+  SecondLayerRows layers;
+  if (renderer.hasSecondLayer())
+    layers = {&backRows.pixels, &nextRows.pixels, &nextBackRows.pixels};
+  compositor::Image shaded =
+      renderer.shadeRegion(band.owned, withHalo.pixels, withHalo.rows, layers);
   laps.lap("shading", false);
 
   // 5. The volume, clipped at the composited depth: multiple scattering by forwarding, each

@@ -208,6 +208,7 @@ RegionResult Renderer::render(const Region& region, const VolumeDeal& deal) {
   if (hasSecondLayer()) {
     gbuffer_.renderBackLayer(scene_, drawn);
     gbuffer_.renderNextLayer(scene_, drawn, gbuffer_.viewDepth());
+    gbuffer_.renderNextBackLayer(scene_, drawn);
     timer.lap("gbuffer-back");
   }
   if (!region.empty()) shade(glRegion, &timer);
@@ -285,8 +286,8 @@ compositor::Fragment Renderer::renderGBufferFragment() {
 compositor::Fragment Renderer::readBackLayer(int channel) {
   const Region full{0, 0, width_, height_};
   compositor::Fragment out(width_, height_, backLayerLayout(), fragmentMemory_);
-  // Channel 0 alone as GL_RED; channel 1 needs GL_RG.
-  const int components = channel + 1;
+  // Channel 0 alone as GL_RED; channel 1 needs GL_RG, channel 2 GL_RGBA.
+  const int components = channel == 2 ? 4 : channel + 1;
   const gl::ReadRequest request{gbuffer_.backDepth(), toGl(full), components};
   DrawnBounds drawn(width_, height_);
   reader_.read(std::span(&request, 1), [&](std::span<const std::span<const float>> planes) {
@@ -312,6 +313,13 @@ compositor::Fragment Renderer::renderNextLayerFragment(std::span<const float> fi
   uploadViewDepth(firstLayer);
   gbuffer_.renderNextLayer(scene_, toGl(Region{0, 0, width_, height_}), gbuffer_.viewDepth());
   return readBackLayer(1);
+}
+
+compositor::Fragment Renderer::renderNextBackLayerFragment(std::span<const float> nextLayer) {
+  bindConstants();
+  uploadDepth(gbuffer_.nextDepth(), nextLayer);
+  gbuffer_.renderNextBackLayer(scene_, toGl(Region{0, 0, width_, height_}));
+  return readBackLayer(2);
 }
 
 compositor::Fragment Renderer::readGBuffer(const Region& region) {
@@ -363,9 +371,7 @@ compositor::Image Renderer::readShaded(const Region& region, const compositor::F
 }
 
 compositor::Image Renderer::shadeRegion(const Region& region, const compositor::Fragment& gbuffer,
-                                        const Region& gbufferRows,
-                                        const compositor::Fragment* backLayer,
-                                        const compositor::Fragment* nextLayer) {
+                                        const Region& gbufferRows, const SecondLayerRows& layers) {
   if (region.empty()) return compositor::Image(region.width, region.height, frameChannels());
   CL_CHECK_EQ(gbuffer.width(), gbufferRows.width);
   CL_CHECK_EQ(gbuffer.height(), gbufferRows.height);
@@ -398,20 +404,22 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   glTextureSubImage2D(gbuffer_.albedo(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
                       GL_RGBA, GL_FLOAT, albedo.data());
   if (hasSecondLayer()) {
-    // The layer's two composites (back faces, next surfaces) as the R and G of its texture.
-    for (const compositor::Fragment* layer : {backLayer, nextLayer}) {
+    // The layer's three composites (back faces, next surfaces, where the next solids end) as
+    // the R, G and B of its texture.
+    const compositor::Fragment* parts[] = {layers.back, layers.next, layers.nextBack};
+    for (const compositor::Fragment* layer : parts) {
       CL_CHECK(layer != nullptr);
       CL_CHECK_EQ(layer->width(), gbufferRows.width);
       CL_CHECK_EQ(layer->height(), gbufferRows.height);
       CL_CHECK(layer->layout() == backLayerLayout());
     }
-    std::vector<float> layers(2 * n);
+    std::vector<float> texels(4 * n, 0.0f);
     forEachPixelFromGl(width_, gbufferRows.height, [&](int y, int x, std::size_t i) {
-      layers[2 * i] = glDepthOf(*reinterpret_cast<const float*>(backLayer->pixel(x, y)));
-      layers[2 * i + 1] = glDepthOf(*reinterpret_cast<const float*>(nextLayer->pixel(x, y)));
+      for (std::size_t c = 0; c < 3; ++c)
+        texels[4 * i + c] = glDepthOf(*reinterpret_cast<const float*>(parts[c]->pixel(x, y)));
     });
     glTextureSubImage2D(gbuffer_.backDepth(), 0, glRows.x, glRows.y, glRows.width, glRows.height,
-                        GL_RG, GL_FLOAT, layers.data());
+                        GL_RGBA, GL_FLOAT, texels.data());
   }
   gl::checkGl("uploading the composited G-buffer");
   shade(toGl(region));
@@ -419,14 +427,17 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
 }
 
 void Renderer::uploadViewDepth(std::span<const float> viewDepth) {
+  uploadDepth(gbuffer_.viewDepth(), viewDepth);
+}
+
+void Renderer::uploadDepth(GLuint texture, std::span<const float> viewDepth) {
   CL_CHECK_EQ(viewDepth.size(), static_cast<std::size_t>(width_) * height_);
   std::vector<float> depth(viewDepth.size());
   forEachPixelFromGl(width_, height_, [&](int y, int x, std::size_t i) {
     depth[i] = glDepthOf(viewDepth[static_cast<std::size_t>(y) * width_ + x]);
   });
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  glTextureSubImage2D(gbuffer_.viewDepth(), 0, 0, 0, width_, height_, GL_RED, GL_FLOAT,
-                      depth.data());
+  glTextureSubImage2D(texture, 0, 0, 0, width_, height_, GL_RED, GL_FLOAT, depth.data());
 }
 
 compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewDepth,

@@ -64,6 +64,13 @@ struct VolumeDeal {
 void composeVolume(compositor::Image& region, const compositor::Fragment& volume, int firstRow,
                    int firstColumn = 0);
 
+// The second layer's three composites on the rows of a G-buffer band (Renderer::shadeRegion).
+struct SecondLayerRows {
+  const compositor::Fragment* back = nullptr;
+  const compositor::Fragment* next = nullptr;
+  const compositor::Fragment* nextBack = nullptr;
+};
+
 class Renderer {
  public:
   // Needs a current GL context. `scene` is the geometry this rank draws (all of it in tile mode,
@@ -93,20 +100,21 @@ class Renderer {
   // only then is it drawn and, in brick mode, composited.
   [[nodiscard]] bool hasSecondLayer() const { return ao_.settings().readsSecondLayer(); }
   // This rank's geometry's second depth layer over the whole frame (node/passes/gbuffer_pass.hpp),
-  // its back faces and its next surfaces beyond `firstLayer` (the composited first layer's view
-  // depth over the whole frame, rows from the top, +inf where nothing was hit), each as a fragment
-  // of backLayerLayout() with its active bounds: each joined by the depth operator.
+  // its back faces, its next surfaces beyond `firstLayer` (the composited first layer's view
+  // depth over the whole frame, rows from the top, +inf where nothing was hit) and the back faces
+  // beyond `nextLayer` (the composited next surfaces, likewise), each as a fragment of
+  // backLayerLayout() with its active bounds: each joined by the depth operator.
   [[nodiscard]] compositor::Fragment renderBackLayerFragment();
   [[nodiscard]] compositor::Fragment renderNextLayerFragment(std::span<const float> firstLayer);
+  [[nodiscard]] compositor::Fragment renderNextBackLayerFragment(std::span<const float> nextLayer);
   // Lights `region` (full-width rows) from a composited G-buffer band that covers the rows
   // `gbufferRows` ⊇ region — the region plus halo() rows each side, clipped to the image, so the
   // ambient pass reads across the region's border — and returns the region in frameChannels().
-  // With the second layer, `backLayer` and `nextLayer` hold its composites on the same rows.
+  // With the second layer, `layers` holds its composites on the same rows.
   [[nodiscard]] compositor::Image shadeRegion(const Region& region,
                                               const compositor::Fragment& gbuffer,
                                               const Region& gbufferRows,
-                                              const compositor::Fragment* backLayer = nullptr,
-                                              const compositor::Fragment* nextLayer = nullptr);
+                                              const SecondLayerRows& layers = {});
   // Pixels of G-buffer a region needs around it for the screen-space passes.
   [[nodiscard]] int halo() const;
 
@@ -160,8 +168,11 @@ class Renderer {
   // The whole frame's composited view depth (rows from the top, +inf: no surface) into the
   // G-buffer's depth texture, where the volume's camera rays are clipped.
   void uploadViewDepth(std::span<const float> viewDepth);
-  // Channel 0 (back faces) or 1 (next surfaces) of the second layer's texture over the whole
-  // frame as a fragment of backLayerLayout(), with its active bounds.
+  // A whole frame's view depth (rows from the top, +inf: none) into `texture` (R32F, 0: none).
+  void uploadDepth(GLuint texture, std::span<const float> viewDepth);
+  // Channel 0 (back faces), 1 (next surfaces) or 2 (where the next solids end) of the second
+  // layer's texture over the whole frame as a fragment of backLayerLayout(), with its active
+  // bounds.
   [[nodiscard]] compositor::Fragment readBackLayer(int channel);
   // `region` of the G-buffer textures as a fragment of gbufferLayout(), with its active bounds
   // (in the fragment memory, if set).

@@ -61,6 +61,14 @@ float surfaceDepth(vec2 w, vec3 m, vec3 o, float d, out float slope) {
   return at > 0.0 ? clamp(at, 0.75 * d, 1.25 * d) : d;
 }
 
+// Where the ray through window position w meets the plane of normal m through o (view space), in
+// view depth; false where the ray runs along the plane or meets it behind the eye.
+bool planeDepth(vec2 w, vec3 m, vec3 o, out float depth) {
+  float denominator = dot(m, rayThrough(w));
+  depth = abs(denominator) < 1e-4 ? 0.0 : dot(m, o) / denominator;
+  return depth > 0.0;
+}
+
 float surfaceDepth(vec2 w, ivec2 t, float d, out float slope) {
   return surfaceDepth(w, viewNormal(t), viewPosition(t, d), d, slope);
 }
@@ -83,13 +91,18 @@ float surfaceDepth(vec2 w, ivec2 t, float d) {
 //    card over a floor: nothing to tell its thickness, and air behind it down to the next
 //    surface); one with nothing behind it (an open floor, a wall) is R thick along its normal —
 //    `slope` converts that to view depth — not along the view axis.
-// `next`: the texel's next surface beyond `front` (0: none, or one layer).
-float solidEnd(ivec2 t, float front, float slope, out float next) {
+// `next`: the texel's next surface beyond `front` (0: none, or one layer); `nextEnd`: where the
+// solid it begins ends — the second layer's first surface seen from behind beyond it, or, where
+// there is none (an open floor or wall behind a foreground object), R behind it along the view
+// axis (its normal is not stored).
+float solidEnd(ivec2 t, float front, float slope, out float next, out float nextEnd) {
   next = 0.0;
+  nextEnd = 0.0;
   if (ao.layers.x == 0) return front + radius;
-  vec2 layers = texelFetch(viewDepthBack, t, 0).rg;
+  vec3 layers = texelFetch(viewDepthBack, t, 0).rgb;
   float back = layers.x;
   next = layers.y > front ? layers.y : 0.0;
+  nextEnd = layers.z > next ? layers.z : next + radius;
   if (back > front) return next > 0.0 ? min(back, next) : back;
   if (next > 0.0) return front + bias;
   return front + radius / slope;
@@ -97,10 +110,16 @@ float solidEnd(ivec2 t, float front, float slope, out float next) {
 
 // Thesis 2.1's containment test of view-space point q against the solid the depth buffer shows:
 // kInFront — in front of the surface it projects onto (within the bias), or nothing known there;
-// kInside — within that surface's solid (solidEnd) or, with two layers, within the next solid,
-// taken R thick along the view axis from the next surface (its normal is not stored); kBehind —
-// behind the solid and outside the next. The texel's tangent plane (normal `m` through `o`, view
-// space) and the depth where the sample's ray meets it (`front`) are given back for the march.
+// kInside — within that surface's solid or, with two layers, within the next solid (solidEnd);
+// kBehind — behind the solid and outside the next. The surface starts at the texel's tangent plane met by the
+// sample's ray (surfaceDepth) where that lies behind the texel's own depth, and at the texel's
+// depth where the plane comes nearer: a plane is then open on both halves of its texel, and the
+// tangent plane of a convex surface near its silhouette (which lies outside the surface, and
+// comes nearer than it off the texel's centre) does not take points just outside the surface for
+// points within it — on a ridge over the terrain behind it, 0.5 m, such false hits read 0.45 where
+// the truth is 1 and, with the march, block the rest of their direction. The texel's tangent
+// plane (normal `m` through `o`, view space) and where the sample's ray meets it (`front`) are
+// given back for the march.
 const int kInFront = 0, kInside = 1, kBehind = 2;
 int containment(vec3 q, out vec3 m, out vec3 o, out float front) {
   m = vec3(0.0);
@@ -116,11 +135,12 @@ int containment(vec3 q, out vec3 m, out vec3 o, out float front) {
   o = viewPosition(t, d);
   float slope;
   front = surfaceDepth(w, m, o, d, slope);
+  float seen = max(front, d);
   float z = -q.z;
-  if (z <= front + bias) return kInFront;
-  float next;
-  if (z <= solidEnd(t, front, slope, next)) return kInside;
-  return next <= 0.0 || z <= next + bias || z > next + radius ? kBehind : kInside;
+  if (z <= seen + bias) return kInFront;
+  float next, nextEnd;
+  if (z <= solidEnd(t, seen, slope, next, nextEnd)) return kInside;
+  return next <= 0.0 || z <= next + bias || z > nextEnd ? kBehind : kInside;
 }
 
 // The same for the line through view-space (xy, ·) parallel to the view axis: its view depth
@@ -193,9 +213,9 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
           // This test's tangent plane met by the previous test's ray, against the previous
           // test's own surface there: one surface (within the bias and 1 % of the depth), not a
           // silhouette between two.
-          float slope;
-          float plane = surfaceDepth(projectToWindow(qBefore), m, o, frontBefore, slope);
-          blocked = abs(plane - frontBefore) <= bias + 0.01 * frontBefore;
+          float plane;
+          blocked = planeDepth(projectToWindow(qBefore), m, o, plane) &&
+                    abs(plane - frontBefore) <= bias + 0.01 * frontBefore;
         }
         stateBefore = state;
         frontBefore = front;
@@ -264,8 +284,8 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     // The solid the texel shows, as the containment test's (solidEnd). With one layer, a chord
     // that starts within R behind the surface is occluded to its end, one that starts further
     // behind is free.
-    float next;  // the chords count the first solid alone
-    float end = solidEnd(t, d, slope, next);
+    float next, nextEnd;  // the chords count the first solid alone
+    float end = solidEnd(t, d, slope, next, nextEnd);
     if (ao.layers.x == 0) end = front - d > R ? d : 1e30;
     // Free: the chord in front of the solid and behind it.
     float solid0 = clamp(d + bias, front, back), solid1 = clamp(end, solid0, back);

@@ -146,5 +146,68 @@ TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
   EXPECT_GT(wall, 100);
 }
 
+TEST(GBuffer, SecondLayerIsWhereTheNextSolidEnds) {
+  // The box of the test above, 4 to 6 m before the camera, in front of a block 6 m wide that
+  // fills view depths 8 to 11: on the pixels that see the box its next surface is the block's
+  // front face (8) and the next solid ends at the block's far face (11, where the pixel's ray
+  // leaves it: the block is wider than the box's footprint at that depth); on the block's own
+  // pixels it ends where their ray leaves the block, and nothing lies beyond.
+  const Config config = parseConfig(R"(
+    [image]
+    width = 40
+    height = 30
+    [camera]
+    position = [0.0, 0.0, 0.0]
+    look_at = [0.0, 0.0, -1.0]
+    fov_y = 40.0
+    [[object]]
+    type = "box"
+    size = [2.0, 2.0, 2.0]
+    translate = [0.0, 0.0, -5.0]
+    [[object]]
+    type = "box"
+    size = [6.0, 6.0, 3.0]
+    translate = [0.0, 0.0, -9.5]
+  )",
+                                    "boxes.toml");
+  const Scene scene = buildScene(config);
+  Renderer renderer(config, scene, scene.bounds);
+  const compositor::Fragment front = renderer.renderGBufferFragment();
+  const compositor::Fragment back = renderer.renderBackLayerFragment();
+  auto layerOf = [](const compositor::Fragment& f) {
+    std::vector<float> out;
+    for (int y = 0; y < f.height(); ++y)
+      for (int x = 0; x < f.width(); ++x) out.push_back(f.get(x, y, 0));
+    return out;
+  };
+  const compositor::Fragment next = renderer.renderNextLayerFragment(layerOf(front));
+  const compositor::Fragment nextBack = renderer.renderNextBackLayerFragment(layerOf(next));
+  ASSERT_EQ(nextBack.layout(), backLayerLayout());
+  int box = 0, block = 0;
+  for (int y = 0; y < front.height(); ++y)
+    for (int x = 0; x < front.width(); ++x) {
+      const float z = front.get(x, y, 0), b = back.get(x, y, 0), n = next.get(x, y, 0),
+                  e = nextBack.get(x, y, 0);
+      const glm::dvec3 r = testing::pixelRay(config, x, y);
+      auto exit = [&](double depth, double half) {
+        return std::min(
+            {depth, half / std::max(std::abs(r.x), 1e-9), half / std::max(std::abs(r.y), 1e-9)});
+      };
+      if (std::abs(z - 4.0f) < 1e-3f) {
+        EXPECT_NEAR(b, exit(6.0, 1.0), 1e-4) << x << ", " << y;
+        EXPECT_NEAR(n, 8.0f, 1e-4f) << x << ", " << y;
+        EXPECT_NEAR(e, 11.0f, 1e-4f) << x << ", " << y;
+        ++box;
+      } else if (std::abs(z - 8.0f) < 1e-3f) {
+        EXPECT_NEAR(b, exit(11.0, 3.0), 1e-4) << x << ", " << y;
+        EXPECT_TRUE(std::isinf(n)) << x << ", " << y << ": " << n;
+        EXPECT_TRUE(std::isinf(e)) << x << ", " << y << ": " << e;
+        ++block;
+      }
+    }
+  EXPECT_GT(box, 100);
+  EXPECT_GT(block, 100);
+}
+
 }  // namespace
 }  // namespace cl
