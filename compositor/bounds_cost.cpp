@@ -170,10 +170,10 @@ RankRound rankRound(const ModelBand& mine, int k, int digit, Theirs&& theirs, Se
 // receives are posted then too. The round ends for a member once every member's sends have left
 // over its own uplink (`released`: the group's latest ready + sent/β) and its own downlink has
 // taken its pieces, which it cannot start before the group's last member is ready (`lastReady`);
-// then (k − 1)·α and its compositing.
+// then its exchange's latencies (exchangeLatency) and its compositing.
 double roundEnd(double released, double lastReady, const RankRound& r, int k,
                 const CostModel& model) {
-  return std::max(released, lastReady + r.received / model.bandwidth) + (k - 1) * model.latency +
+  return std::max(released, lastReady + r.received / model.bandwidth) + exchangeLatency(k, model) +
          r.composite;
 }
 
@@ -361,8 +361,8 @@ void forEachRound(const Plan& plan, const std::vector<int>& survivors,
   }
 }
 
-// On a torus: a round lasts (k − 1)·α + the busiest rank's compositing and encoding, + the time
-// its messages take on the torus's links (TorusLinks); the fold likewise.
+// On a torus: a round lasts exchangeLatency(k) + the busiest rank's compositing and encoding, + the
+// time its messages take on the torus's links (TorusLinks); the fold likewise.
 double torusSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
                     std::vector<ModelBand> bands, bool compress, const CostModel& model) {
   const int P = static_cast<int>(bands.size());
@@ -391,7 +391,7 @@ double torusSeconds(const Plan& plan, int width, int height, std::size_t pixelBy
       [&](int k, int, const std::vector<RankRound>& shares) {
         double round = 0.0;
         for (const RankRound& r : shares)
-          round = std::max(round, (k - 1) * alpha + r.out.encode + r.composite);
+          round = std::max(round, exchangeLatency(k, model) + r.out.encode + r.composite);
         total += round + links.seconds();
         links.messages.clear();
       });
@@ -421,10 +421,12 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   const double beta = model.bandwidth;
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
+  // Every plan begins with the composite's set-up all-reduce.
+  const double setup = setupLatency(P, model);
   if (!model.torus.empty())
-    return torusSeconds(plan, width, height, pixelBytes, std::move(bands), compress, model);
+    return setup + torusSeconds(plan, width, height, pixelBytes, std::move(bands), compress, model);
   if (plan.fold == 0 && plan.factors.size() == 1 && P > 1)
-    return oneRoundSeconds(width, height, pixelBytes, bands, compress, model);
+    return setup + oneRoundSeconds(width, height, pixelBytes, bands, compress, model);
   // Every survivor's clock through the fold and the rounds (roundEnd).
   std::vector<int> survivors;
   std::vector<double> clock(static_cast<std::size_t>(P), 0.0);
@@ -452,7 +454,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
       });
   double end = 0.0;
   for (int s : survivors) end = std::max(end, clock[s]);
-  return end;
+  return setup + end;
 }
 
 Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width, int height,
@@ -625,7 +627,7 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
     stride *= k;
     first = false;
   }
-  return taking ? mine.clock : 0.0;
+  return taking ? setupLatency(P, model) + mine.clock : 0.0;
 }
 
 std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,

@@ -17,11 +17,13 @@
 // rounds: its pieces are ready once it has encoded them; its round ends once every member of its
 // group has sent all its pieces (the latest ready + bytes sent / β) and its own link has received
 // its pieces, which starts when the group's last member is ready (its receives are posted after
-// its encoding too) — then (k − 1)·α and its compositing. The plan's time is the latest clock.
+// its encoding too) — then its exchange's latencies (exchangeLatency: (k − 1)·α up to the
+// transport's window, ⌈(k − 1)/8⌉·α past it) and its compositing. The plan's time is the latest
+// clock, after the set-up all-reduce (setupLatency).
 // A rank waits for its own partners only, so unequal images cost what their chains of partners
 // cost, not each round's slowest rank; and a band that receives more than it sends pays for it.
-// Where the model names a torus, a round lasts (k − 1)·α + the busiest rank's compositing and
-// encoding + the busiest torus link's bytes at β (routed as compositor/torus_cost.hpp routes
+// Where the model names a torus, a round lasts exchangeLatency(k) + the busiest rank's compositing
+// and encoding + the busiest torus link's bytes at β (routed as compositor/torus_cost.hpp routes
 // them) or the largest piece over a node's loopback.
 #include <cstddef>
 #include <span>

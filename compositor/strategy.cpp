@@ -66,15 +66,30 @@ double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model)
     return torusModelSeconds(plan, ranks + product, bytes, model);
   }
   const double alpha = model.latency, beta = model.bandwidth, gamma = model.compute;
-  double t = 0.0, b = static_cast<double>(bytes);
+  int product = 1;
+  for (int k : plan.factors) product *= std::max(k, 1);
+  double t = setupLatency(plan.fold + product, model), b = static_cast<double>(bytes);
   if (plan.fold > 0) t += alpha + b / beta + b * gamma;
   for (int k : plan.factors) {
     if (k <= 1) continue;
     const double piece = b / k;
-    t += (k - 1) * (alpha + piece / beta + piece * gamma);
+    t += (k - 1) * (piece / beta + piece * gamma) + exchangeLatency(k, model);
     b = piece;
   }
   return t;
+}
+
+double exchangeLatency(int k, const CostModel& model) {
+  const auto window = static_cast<int>(Transport::kExchangeWindow);
+  const int partners = std::max(k - 1, 0);
+  if (partners <= window) return partners * model.latency;
+  return ((partners + window - 1) / window) * model.latency;
+}
+
+double setupLatency(int ranks, const CostModel& model) {
+  int rounds = 0;
+  while ((1 << rounds) < ranks) ++rounds;
+  return rounds * model.latency;
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "compositor/strategy.hpp"
 #include "core/check.hpp"
 
 namespace cl::compositor {
@@ -51,7 +52,7 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
   long long nodes = 1;
   for (int n : m.torus) nodes *= n;
   CL_CHECK_LE((static_cast<long long>(ranks) + cores - 1) / cores, nodes);
-  double total = 0.0, b = static_cast<double>(bytes);
+  double total = setupLatency(ranks, m), b = static_cast<double>(bytes);
   const int pow2 = ranks - plan.fold;
   // Bytes on each directed link (node, dimension, direction), and per destination node the
   // messages from the source node at hand: the ranks' messages are routed once per node pair
@@ -59,10 +60,10 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
   std::vector<double> links(static_cast<std::size_t>(nodes) * dims * 2);
   std::vector<int> toNode(static_cast<std::size_t>(nodes), 0);
   std::vector<int> touched;
-  // A round's time: α per message a rank sends, the busiest link's bytes (or a piece over the
-  // loopback), γ per byte a rank receives.
+  // A round's time: its exchange's latencies (exchangeLatency), the busiest link's bytes (or a
+  // piece over the loopback), γ per byte a rank receives.
   auto addRound = [&](double link, bool local, double piece, int perRank) {
-    total += perRank * m.latency +
+    total += exchangeLatency(perRank + 1, m) +
              std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
              perRank * piece * m.compute;
   };

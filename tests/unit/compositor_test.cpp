@@ -276,7 +276,7 @@ TEST(Plans, TorusRoutesAndLinkSharing) {
 TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
   auto byMessage = [](const Plan& plan, int ranks, double b, const CostModel& m) {
     const int cores = m.ranksPerNode, pow2 = ranks - plan.fold;
-    double total = 0.0;
+    double total = setupLatency(ranks, m);
     auto round = [&](const std::vector<std::pair<int, int>>& messages, double piece, int perRank) {
       std::map<std::tuple<int, int, int>, double> links;
       bool local = false;
@@ -289,7 +289,7 @@ TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
       }
       double link = 0.0;
       for (const auto& [key, load] : links) link = std::max(link, load);
-      total += perRank * m.latency +
+      total += exchangeLatency(perRank + 1, m) +
                std::max(link / m.bandwidth, local ? piece / m.loopbackBandwidth : 0.0) +
                perRank * piece * m.compute;
     };
@@ -423,6 +423,27 @@ TEST(BlockInterleave, BlocksCoverTheFrameOnce) {
       }
 }
 
+// A group's exchange pays (k − 1)·α while its messages go all at once (up to the transport's
+// window), ⌈(k − 1)/W⌉·α through the window past it; every composite's set-up all-reduce
+// ⌈log₂ P⌉·α.
+TEST(Plans, ExchangeLatencyFollowsTheTransportWindow) {
+  CostModel m;
+  m.latency = 2e-6;
+  const int window = static_cast<int>(Transport::kExchangeWindow);
+  EXPECT_EQ(exchangeLatency(1, m), 0.0);
+  EXPECT_DOUBLE_EQ(exchangeLatency(2, m), 2e-6);
+  EXPECT_DOUBLE_EQ(exchangeLatency(window + 1, m), window * 2e-6);
+  EXPECT_DOUBLE_EQ(exchangeLatency(window + 2, m), 2 * 2e-6);
+  EXPECT_DOUBLE_EQ(exchangeLatency(2 * window + 1, m), 2 * 2e-6);
+  EXPECT_DOUBLE_EQ(exchangeLatency(2 * window + 2, m), 3 * 2e-6);
+  EXPECT_DOUBLE_EQ(exchangeLatency(1024, m), 128 * 2e-6);
+  EXPECT_EQ(setupLatency(1, m), 0.0);
+  EXPECT_DOUBLE_EQ(setupLatency(2, m), 2e-6);
+  EXPECT_DOUBLE_EQ(setupLatency(3, m), 2 * 2e-6);
+  EXPECT_DOUBLE_EQ(setupLatency(1024, m), 10 * 2e-6);
+  EXPECT_DOUBLE_EQ(setupLatency(1025, m), 11 * 2e-6);
+}
+
 // The model with active bounds: dense images reproduce the plain model (raw pieces by message),
 // and the link-sharing one on a torus;
 // compressed, a rank whose square is its band's only content sends just that square; pairs whose
@@ -457,17 +478,18 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
         << plan.factors.size() << " rounds";
   // Two ranks, binary swap, compressed: rank 0's square in the top half, rank 1's nothing. Rank 0
   // sends rows 32–63 (nothing active: the header and one run) and receives rank 1's top half
-  // (empty); the round is rank 0's α + 12 bytes / β.
+  // (empty); the round is rank 0's α + 12 bytes / β, after the set-up all-reduce (one α at two
+  // ranks, two at three).
   const Plan two{Strategy::kBinarySwap, 0, {2}};
   const std::vector<Region> squares{{8, 8, 16, 16}, {0, 0, 0, 0}};
-  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, squares, true, m), 1e-6 + 12.0 / 1e9, 1e-15);
+  EXPECT_NEAR(boundsModelSeconds(two, W, H, px, squares, true, m), 1e-6 + 1e-6 + 12.0 / 1e9, 1e-15);
   // Rank 1's square in the top half too: rank 1 encodes it (γ a byte scanned, model.encode being
   // 0) and sends it (16 rows: 4 + 8·17 + 16·16·12 bytes), and rank 0 composites it (γ a byte)
   // once it has come: one chain of the three; rank 0 scans nothing of its bottom half.
   const std::vector<Region> both{{8, 8, 16, 16}, {8, 8, 16, 16}};
   const double piece = 4.0 + 8.0 * 17 + 16.0 * 16 * 12;
   EXPECT_NEAR(boundsModelSeconds(two, W, H, px, both, true, m),
-              1e-6 + 16.0 * 16 * 12 * 1e-10 + piece / 1e9 + 16.0 * 16 * 12 * 1e-10, 1e-15);
+              1e-6 + 1e-6 + 16.0 * 16 * 12 * 1e-10 + piece / 1e9 + 16.0 * 16 * 12 * 1e-10, 1e-15);
   // Direct send on three ranks of 20-row bands, ranks 1 and 2 with the same square in band 0:
   // rank 0 sends only empty pieces but its link takes two squares in, after its partners have
   // encoded theirs — that chain, not the most any rank sends, is the composite's time.
@@ -475,7 +497,7 @@ TEST(Plans, BoundsModelFollowsTheActiveRectangles) {
   const int H3 = 60;
   const std::vector<Region> twoSquares{{0, 0, 0, 0}, {0, 0, 16, 16}, {0, 0, 16, 16}};
   const double scan = 16.0 * 16 * 12 * 1e-10;
-  const double expected = scan + 2.0 * piece / 1e9 + 2e-6 + 2.0 * scan;
+  const double expected = 2e-6 + scan + 2.0 * piece / 1e9 + 2e-6 + 2.0 * scan;
   EXPECT_NEAR(boundsModelSeconds(three, W, H3, px, twoSquares, true, m), expected, 1e-15);
   // The same through the rounds' loop (a factor of 1 after the round).
   EXPECT_NEAR(
