@@ -10,12 +10,16 @@ namespace cl::mpi {
 
 namespace {
 
+// Synchronous: the send completes once the receiver has matched it (MPI_Issend), not as soon as
+// the library has buffered it.
 MPI_Request postSend(const Communicator::Impl& comm, std::span<const std::byte> data, int dest,
-                     int tag) {
+                     int tag, bool synchronous = false) {
   MPI_Request r;
-  detail::check(MPI_Isend(data.data(), detail::toInt(data.size(), "MPI_Isend"), MPI_BYTE, dest, tag,
-                          comm.comm, &r),
-                "MPI_Isend");
+  const int count = detail::toInt(data.size(), "MPI_Isend");
+  if (synchronous)
+    detail::check(MPI_Issend(data.data(), count, MPI_BYTE, dest, tag, comm.comm, &r), "MPI_Issend");
+  else
+    detail::check(MPI_Isend(data.data(), count, MPI_BYTE, dest, tag, comm.comm, &r), "MPI_Isend");
   comm.bytesSent += data.size();
   return r;
 }
@@ -114,7 +118,7 @@ RequestWindow::~RequestWindow() {
 }
 
 void RequestWindow::send(std::span<const std::byte> data, int dest, int tag, std::size_t id) {
-  impl_->take(postSend(impl_->comm, data, dest, tag), id, SIZE_MAX);
+  impl_->take(postSend(impl_->comm, data, dest, tag, true), id, SIZE_MAX);
 }
 
 void RequestWindow::recv(std::span<std::byte> data, int source, int tag, std::size_t id) {

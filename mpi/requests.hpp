@@ -38,7 +38,11 @@ class RequestWindow {
   RequestWindow& operator=(const RequestWindow&) = delete;
 
   // Into a free slot (InternalError if there is none); `id` comes back from waitAny. The buffers
-  // must stay alive and untouched until the message completes.
+  // must stay alive and untouched until the message completes. A send is synchronous (it
+  // completes once the receiver has matched it): an eager one would free its slot at once, and
+  // the window would no longer bound the messages in flight (a direct send at 256 simulated ranks
+  // with SMPI's eager sends: every piece of a rank in flight together, 1.82 ms against 1.53 ms
+  // with each send held until delivered).
   void send(std::span<const std::byte> data, int dest, int tag, std::size_t id);
   void recv(std::span<std::byte> data, int source, int tag, std::size_t id);
   // Completes one message in flight and frees its slot: its id (a receive checked to have filled
