@@ -422,7 +422,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
   // Every plan begins with the composite's set-up all-reduce.
-  const double setup = setupLatency(P, model);
+  const double setup = allReduceLatency(P, model);
   if (!model.torus.empty())
     return setup + torusSeconds(plan, width, height, pixelBytes, std::move(bands), compress, model);
   if (plan.fold == 0 && plan.factors.size() == 1 && P > 1)
@@ -627,7 +627,7 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
     stride *= k;
     first = false;
   }
-  return taking ? setupLatency(P, model) + mine.clock : 0.0;
+  return taking ? allReduceLatency(P, model) + mine.clock : 0.0;
 }
 
 std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
@@ -639,7 +639,7 @@ std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settin
   // an all-reduce; a message each way per partner in the rounds past the first. The candidates
   // are rehearsed, the dense pick first, while that and the all-reduce of their clocks cost at
   // most kPlanningShare of the dense model's time for the composite.
-  const double reduce = 2.0 * std::ceil(std::log2(ranks)) * settings.model.latency;
+  const double reduce = 2.0 * allReduceLatency(ranks, settings.model);
   const auto cost = [&](const Plan& p) {
     double pieces = static_cast<double>(p.fold > 0), messages = 0.0, reductions = 0.0;
     bool first = true;

@@ -19,7 +19,7 @@
 // its pieces, which starts when the group's last member is ready (its receives are posted after
 // its encoding too) — then its exchange's latencies (exchangeLatency: (k − 1)·α up to the
 // transport's window, ⌈(k − 1)/8⌉·α past it) and its compositing. The plan's time is the latest
-// clock, after the set-up all-reduce (setupLatency).
+// clock, after the set-up all-reduce (allReduceLatency).
 // A rank waits for its own partners only, so unequal images cost what their chains of partners
 // cost, not each round's slowest rank; and a band that receives more than it sends pays for it.
 // Where the model names a torus, a round lasts exchangeLatency(k) + the busiest rank's compositing

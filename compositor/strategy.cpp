@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <memory>
@@ -59,16 +60,13 @@ std::string describe(const Plan& p) {
 }
 
 double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model) {
-  if (!model.torus.empty()) {
-    int ranks = plan.fold;
-    int product = 1;
-    for (int k : plan.factors) product *= std::max(k, 1);
-    return torusModelSeconds(plan, ranks + product, bytes, model);
-  }
-  const double alpha = model.latency, beta = model.bandwidth, gamma = model.compute;
+  int ranks = plan.fold;
   int product = 1;
   for (int k : plan.factors) product *= std::max(k, 1);
-  double t = setupLatency(plan.fold + product, model), b = static_cast<double>(bytes);
+  ranks += product;
+  if (!model.torus.empty()) return torusModelSeconds(plan, ranks, bytes, model);
+  const double alpha = model.latency, beta = model.bandwidth, gamma = model.compute;
+  double t = allReduceLatency(ranks, model), b = static_cast<double>(bytes);
   if (plan.fold > 0) t += alpha + b / beta + b * gamma;
   for (int k : plan.factors) {
     if (k <= 1) continue;
@@ -86,10 +84,8 @@ double exchangeLatency(int k, const CostModel& model) {
   return ((partners + window - 1) / window) * model.latency;
 }
 
-double setupLatency(int ranks, const CostModel& model) {
-  int rounds = 0;
-  while ((1 << rounds) < ranks) ++rounds;
-  return rounds * model.latency;
+double allReduceLatency(int ranks, const CostModel& model) {
+  return std::ceil(std::log2(std::max(ranks, 1))) * model.latency;
 }
 
 namespace {

@@ -40,9 +40,9 @@ struct Plan {
 
 // The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α (the model's
 // latency) plus its bytes over β (its bandwidth), and compositing a received byte γ (its compute).
-// The set-up, setupLatency(P); round i with factor k on the current b bytes: (k − 1)((b/k)/β +
-// (b/k)γ) + exchangeLatency(k); a fold adds α + B/β + Bγ. Where the model names a torus, the
-// rounds are priced with link sharing on it (compositor/torus_cost.hpp).
+// The set-up all-reduce, allReduceLatency(P); round i with factor k on the current b bytes: (k −
+// 1)((b/k)/β + (b/k)γ) + exchangeLatency(k); a fold adds α + B/β + Bγ. Where the model names a
+// torus, the rounds are priced with link sharing on it (compositor/torus_cost.hpp).
 [[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model);
 
 // The latency a round's exchange in a group of k puts on a member's path: (k − 1)·α where the
@@ -52,8 +52,9 @@ struct Plan {
 // direct sends of 32–1024 ranks; one α a partner read +60 % to +139 % at 512 and 1024).
 [[nodiscard]] double exchangeLatency(int k, const CostModel& model);
 
-// The latency of the all-reduce (of two ints) every composite of P ranks begins with: ⌈log₂ P⌉·α.
-[[nodiscard]] double setupLatency(int ranks, const CostModel& model);
+// The latency of an all-reduce of a few bytes over P ranks, ⌈log₂ P⌉·α — as every composite's
+// set-up (two ints) takes.
+[[nodiscard]] double allReduceLatency(int ranks, const CostModel& model);
 
 // The plans kAuto chooses among for N ranks: binary swap (first: it wins ties), direct send,
 // radix-k with factors ≤ 8, radix-k with factors of 4.

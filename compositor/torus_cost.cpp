@@ -52,7 +52,7 @@ double torusModelSeconds(const Plan& plan, int ranks, std::size_t bytes, const C
   long long nodes = 1;
   for (int n : m.torus) nodes *= n;
   CL_CHECK_LE((static_cast<long long>(ranks) + cores - 1) / cores, nodes);
-  double total = setupLatency(ranks, m), b = static_cast<double>(bytes);
+  double total = allReduceLatency(ranks, m), b = static_cast<double>(bytes);
   const int pow2 = ranks - plan.fold;
   // Bytes on each directed link (node, dimension, direction), and per destination node the
   // messages from the source node at hand: the ranks' messages are routed once per node pair

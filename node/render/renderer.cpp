@@ -310,7 +310,7 @@ compositor::Fragment Renderer::renderBackLayerFragment() {
 
 compositor::Fragment Renderer::renderNextLayerFragment(std::span<const float> firstLayer) {
   bindConstants();
-  uploadViewDepth(firstLayer);
+  uploadDepth(gbuffer_.viewDepth(), firstLayer);
   gbuffer_.renderNextLayer(scene_, toGl(Region{0, 0, width_, height_}), gbuffer_.viewDepth());
   return readBackLayer(1);
 }
@@ -426,10 +426,6 @@ compositor::Image Renderer::shadeRegion(const Region& region, const compositor::
   return readShaded(region, gbuffer, region.y - gbufferRows.y);
 }
 
-void Renderer::uploadViewDepth(std::span<const float> viewDepth) {
-  uploadDepth(gbuffer_.viewDepth(), viewDepth);
-}
-
 void Renderer::uploadDepth(GLuint texture, std::span<const float> viewDepth) {
   CL_CHECK_EQ(viewDepth.size(), static_cast<std::size_t>(width_) * height_);
   std::vector<float> depth(viewDepth.size());
@@ -444,7 +440,7 @@ compositor::Fragment Renderer::renderVolumeFragment(std::span<const float> viewD
                                                     VolumeCounters& counters) {
   CL_CHECK(volume_ != nullptr);
   bindConstants();
-  uploadViewDepth(viewDepth);
+  uploadDepth(gbuffer_.viewDepth(), viewDepth);
   const Region full{0, 0, width_, height_};
   volume_->render({gbuffer_.viewDepth(), shadow_.depthTexture()}, full, progress_);
   counters = volume_->counters();
@@ -473,7 +469,7 @@ void Renderer::beginForwarding(const decomp::KdTree& tree, int rank,
   volume_->volume().clearCounters();
   forward_->clear(records);
   bindConstants();
-  uploadViewDepth(viewDepth);
+  uploadDepth(gbuffer_.viewDepth(), viewDepth);
 }
 
 void Renderer::forwardCamera(int firstSample, int samples, int y0, int rows, PathsByRank& out) {

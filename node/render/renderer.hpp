@@ -165,10 +165,9 @@ class Renderer {
     return {region.x, height_ - region.y - region.height, region.width, region.height};
   }
   void bindConstants() const;
-  // The whole frame's composited view depth (rows from the top, +inf: no surface) into the
-  // G-buffer's depth texture, where the volume's camera rays are clipped.
-  void uploadViewDepth(std::span<const float> viewDepth);
-  // A whole frame's view depth (rows from the top, +inf: none) into `texture` (R32F, 0: none).
+  // A whole frame's composited view depth (rows from the top, +inf: no surface) into `texture`
+  // (R32F, 0: none): the G-buffer's depth, where the volume's camera rays are clipped and beyond
+  // which the next surfaces lie, or the next surfaces, beyond which their solids end.
   void uploadDepth(GLuint texture, std::span<const float> viewDepth);
   // Channel 0 (back faces), 1 (next surfaces) or 2 (where the next solids end) of the second
   // layer's texture over the whole frame as a fragment of backLayerLayout(), with its active

@@ -52,21 +52,26 @@ vec3 rayThrough(vec2 w) {
 // compared with the plane's depth half a texel away, and an open plane reads as occluded at
 // grazing angles. Two fetches (depth, normal) per sample. Kept within 25 % of d, where the
 // tangent plane would be extrapolated across a silhouette.
-float surfaceDepth(vec2 w, vec3 m, vec3 o, float d, out float slope) {
-  float denominator = dot(m, rayThrough(w));
-  // How fast the ray goes behind the tangent plane, along its normal, per unit of view depth.
-  slope = max(-denominator, 1e-4);
-  if (abs(denominator) < 1e-4) return d;
-  float at = dot(m, o) / denominator;
-  return at > 0.0 ? clamp(at, 0.75 * d, 1.25 * d) : d;
-}
-
 // Where the ray through window position w meets the plane of normal m through o (view space), in
-// view depth; false where the ray runs along the plane or meets it behind the eye.
-bool planeDepth(vec2 w, vec3 m, vec3 o, out float depth) {
-  float denominator = dot(m, rayThrough(w));
+// view depth; false where the ray runs along the plane or meets it behind the eye. `denominator`:
+// m · the ray (per unit of view depth).
+bool planeDepth(vec2 w, vec3 m, vec3 o, out float depth, out float denominator) {
+  denominator = dot(m, rayThrough(w));
   depth = abs(denominator) < 1e-4 ? 0.0 : dot(m, o) / denominator;
   return depth > 0.0;
+}
+
+bool planeDepth(vec2 w, vec3 m, vec3 o, out float depth) {
+  float denominator;
+  return planeDepth(w, m, o, depth, denominator);
+}
+
+float surfaceDepth(vec2 w, vec3 m, vec3 o, float d, out float slope) {
+  float at, denominator;
+  bool meets = planeDepth(w, m, o, at, denominator);
+  // How fast the ray goes behind the tangent plane, along its normal, per unit of view depth.
+  slope = max(-denominator, 1e-4);
+  return meets ? clamp(at, 0.75 * d, 1.25 * d) : d;
 }
 
 float surfaceDepth(vec2 w, ivec2 t, float d, out float slope) {
@@ -111,15 +116,14 @@ float solidEnd(ivec2 t, float front, float slope, out float next, out float next
 // Thesis 2.1's containment test of view-space point q against the solid the depth buffer shows:
 // kInFront — in front of the surface it projects onto (within the bias), or nothing known there;
 // kInside — within that surface's solid or, with two layers, within the next solid (solidEnd);
-// kBehind — behind the solid and outside the next. The surface starts at the texel's tangent plane met by the
-// sample's ray (surfaceDepth) where that lies behind the texel's own depth, and at the texel's
-// depth where the plane comes nearer: a plane is then open on both halves of its texel, and the
-// tangent plane of a convex surface near its silhouette (which lies outside the surface, and
-// comes nearer than it off the texel's centre) does not take points just outside the surface for
-// points within it — on a ridge over the terrain behind it, 0.5 m, such false hits read 0.45 where
-// the truth is 1 and, with the march, block the rest of their direction. The texel's tangent
-// plane (normal `m` through `o`, view space) and where the sample's ray meets it (`front`) are
-// given back for the march.
+// kBehind — behind the solid and outside the next. The surface starts at the texel's tangent
+// plane met by the sample's ray (surfaceDepth) where that lies behind the texel's own depth, and
+// at the texel's depth where the plane comes nearer: a plane is then open on both halves of its
+// texel, and the tangent plane of a convex surface near its silhouette (outside the surface, and
+// nearer than it off the texel's centre) does not take points just outside the surface for points
+// within it (terrain at 0.5R: such pixels read 0.45 where the truth is 1, the march blocking the
+// rest of their direction). The texel's tangent plane (normal `m` through `o`, view space) and
+// where the sample's ray meets it (`front`) are given back for the march.
 const int kInFront = 0, kInside = 1, kBehind = 2;
 int containment(vec3 q, out vec3 m, out vec3 o, out float front) {
   m = vec3(0.0);

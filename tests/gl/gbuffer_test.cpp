@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "node/config/config.hpp"
@@ -87,13 +88,10 @@ TEST(GBuffer, FacingPlaneHasConstantDepth) {
     }
 }
 
-TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
-  // A box 2 m deep whose front face is 4 m before the camera, in front of a wall 10 m away (a
-  // one-sided plane facing the camera): on the pixels that see the box the second layer's back
-  // faces are where the pixel's ray leaves it — its far face at view depth 6, or a side face near
-  // the edges — and its next surface is the wall, at view depth 10; on the wall's pixels both are
-  // nothing (+inf): nothing behind the wall faces away, or faces the eye.
-  const Config config = parseConfig(R"(
+// The second layer's scenes: the camera at the origin looking down −z, a box 2 m deep whose front
+// face is 4 m before it, and what `behind` adds.
+Config boxBefore(const char* behind, const char* name) {
+  return parseConfig(std::string(R"(
     [image]
     width = 40
     height = 30
@@ -105,6 +103,25 @@ TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
     type = "box"
     size = [2.0, 2.0, 2.0]
     translate = [0.0, 0.0, -5.0]
+  )") + behind,
+                     name);
+}
+
+// A one-float layer's values over the whole frame, rows from the top (a layer draw's input).
+std::vector<float> layerOf(const compositor::Fragment& f) {
+  std::vector<float> out;
+  for (int y = 0; y < f.height(); ++y)
+    for (int x = 0; x < f.width(); ++x) out.push_back(f.get(x, y, 0));
+  return out;
+}
+
+TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
+  // A box 2 m deep whose front face is 4 m before the camera, in front of a wall 10 m away (a
+  // one-sided plane facing the camera): on the pixels that see the box the second layer's back
+  // faces are where the pixel's ray leaves it — its far face at view depth 6, or a side face near
+  // the edges — and its next surface is the wall, at view depth 10; on the wall's pixels both are
+  // nothing (+inf): nothing behind the wall faces away, or faces the eye.
+  const Config config = boxBefore(R"(
     [[object]]
     type = "plane"
     width = 100.0
@@ -112,15 +129,12 @@ TEST(GBuffer, SecondLayerIsWhereTheSolidEnds) {
     rotate = [90.0, 0.0, 0.0]
     translate = [0.0, 0.0, -10.0]
   )",
-                                    "box.toml");
+                                  "box.toml");
   const Scene scene = buildScene(config);
   Renderer renderer(config, scene, scene.bounds);
   const compositor::Fragment front = renderer.renderGBufferFragment();
   const compositor::Fragment back = renderer.renderBackLayerFragment();
-  std::vector<float> firstLayer;
-  for (int y = 0; y < front.height(); ++y)
-    for (int x = 0; x < front.width(); ++x) firstLayer.push_back(front.get(x, y, 0));
-  const compositor::Fragment next = renderer.renderNextLayerFragment(firstLayer);
+  const compositor::Fragment next = renderer.renderNextLayerFragment(layerOf(front));
   ASSERT_EQ(back.layout(), backLayerLayout());
   ASSERT_EQ(next.layout(), backLayerLayout());
   int box = 0, wall = 0;
@@ -152,34 +166,17 @@ TEST(GBuffer, SecondLayerIsWhereTheNextSolidEnds) {
   // front face (8) and the next solid ends at the block's far face (11, where the pixel's ray
   // leaves it: the block is wider than the box's footprint at that depth); on the block's own
   // pixels it ends where their ray leaves the block, and nothing lies beyond.
-  const Config config = parseConfig(R"(
-    [image]
-    width = 40
-    height = 30
-    [camera]
-    position = [0.0, 0.0, 0.0]
-    look_at = [0.0, 0.0, -1.0]
-    fov_y = 40.0
-    [[object]]
-    type = "box"
-    size = [2.0, 2.0, 2.0]
-    translate = [0.0, 0.0, -5.0]
+  const Config config = boxBefore(R"(
     [[object]]
     type = "box"
     size = [6.0, 6.0, 3.0]
     translate = [0.0, 0.0, -9.5]
   )",
-                                    "boxes.toml");
+                                  "boxes.toml");
   const Scene scene = buildScene(config);
   Renderer renderer(config, scene, scene.bounds);
   const compositor::Fragment front = renderer.renderGBufferFragment();
   const compositor::Fragment back = renderer.renderBackLayerFragment();
-  auto layerOf = [](const compositor::Fragment& f) {
-    std::vector<float> out;
-    for (int y = 0; y < f.height(); ++y)
-      for (int x = 0; x < f.width(); ++x) out.push_back(f.get(x, y, 0));
-    return out;
-  };
   const compositor::Fragment next = renderer.renderNextLayerFragment(layerOf(front));
   const compositor::Fragment nextBack = renderer.renderNextBackLayerFragment(layerOf(next));
   ASSERT_EQ(nextBack.layout(), backLayerLayout());

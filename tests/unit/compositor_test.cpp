@@ -276,7 +276,7 @@ TEST(Plans, TorusRoutesAndLinkSharing) {
 TEST(Plans, TorusModelEqualsRoutingEveryMessage) {
   auto byMessage = [](const Plan& plan, int ranks, double b, const CostModel& m) {
     const int cores = m.ranksPerNode, pow2 = ranks - plan.fold;
-    double total = setupLatency(ranks, m);
+    double total = allReduceLatency(ranks, m);
     auto round = [&](const std::vector<std::pair<int, int>>& messages, double piece, int perRank) {
       std::map<std::tuple<int, int, int>, double> links;
       bool local = false;
@@ -437,11 +437,11 @@ TEST(Plans, ExchangeLatencyFollowsTheTransportWindow) {
   EXPECT_DOUBLE_EQ(exchangeLatency(2 * window + 1, m), 2 * 2e-6);
   EXPECT_DOUBLE_EQ(exchangeLatency(2 * window + 2, m), 3 * 2e-6);
   EXPECT_DOUBLE_EQ(exchangeLatency(1024, m), 128 * 2e-6);
-  EXPECT_EQ(setupLatency(1, m), 0.0);
-  EXPECT_DOUBLE_EQ(setupLatency(2, m), 2e-6);
-  EXPECT_DOUBLE_EQ(setupLatency(3, m), 2 * 2e-6);
-  EXPECT_DOUBLE_EQ(setupLatency(1024, m), 10 * 2e-6);
-  EXPECT_DOUBLE_EQ(setupLatency(1025, m), 11 * 2e-6);
+  EXPECT_EQ(allReduceLatency(1, m), 0.0);
+  EXPECT_DOUBLE_EQ(allReduceLatency(2, m), 2e-6);
+  EXPECT_DOUBLE_EQ(allReduceLatency(3, m), 2 * 2e-6);
+  EXPECT_DOUBLE_EQ(allReduceLatency(1024, m), 10 * 2e-6);
+  EXPECT_DOUBLE_EQ(allReduceLatency(1025, m), 11 * 2e-6);
 }
 
 // The model with active bounds: dense images reproduce the plain model (raw pieces by message),
