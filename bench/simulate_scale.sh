@@ -26,13 +26,13 @@ cases=("$@")
 for c in "${cases[@]}"; do
   case $c in
     fat-tree-4)
-      # Direct send only to 128 ranks: N² messages at once, which SimGrid's max-min solver takes
-      # hours over at 512 (256 did not finish in 12 minutes).
-      for n in 2 8 32 128; do
-        run fat-tree-edr $n --megapixels 4 --compress off --strategies binary-swap,radix-k,direct-send,auto
+      # Direct send to 256 ranks (at 384 a run took over 30 minutes); counts that fill leaf switches
+      # partly (24, 48, 96) beside the powers of two.
+      for n in 2 8 24 32 48 96 128 256; do
+        run fat-tree-edr $n --huge-pages --megapixels 4 --compress off --strategies binary-swap,radix-k,direct-send,auto
       done
-      for n in 512 1024 2048 4096; do
-        run fat-tree-edr $n --megapixels 4 --compress off --strategies binary-swap,radix-k,auto
+      for n in 384 512 1024 2048 4096; do
+        run fat-tree-edr $n --huge-pages --megapixels 4 --compress off --strategies binary-swap,radix-k,auto
       done ;;
     fat-tree-64)
       for n in 2 8 32 128 512 1024 2048 4096; do

@@ -13,6 +13,12 @@
        what EDR adapters are usually quoted at; an assumption, not a measurement.
      - speed 1Gf with smpi/host-speed 1Gf: a node composites at this machine's speed (a modern
        server core and the dev VM's EPYC core are taken as equal; an assumption).
+     - network/crosstraffic 0: SMPI's network model by default also loads each flow's reverse
+       route at 5 % of its rate (TCP's acknowledgements); InfiniBand's reliable connections
+       acknowledge in the adapters, packets of a few bytes (the InfiniBand specification's ACK
+       packets), so that stream is left out. With it on, exchanges through the sliding window that
+       cross leaf switches (direct send from 19 ranks) ran 1.3x slower here than on a crossbar,
+       far more than 5 % of the rate would take (docs/scale.md, session 24).
      The cost model's alpha and beta for this platform are the zone's props below (scripts/simulate
      passes them to composite_scale, which measures gamma): alpha a route's latency, up to six
      links, beta the link rate. -->
@@ -20,6 +26,7 @@
   <config>
     <prop id="smpi/bw-factor" value="0:1"/>
     <prop id="smpi/lat-factor" value="0:1"/>
+    <prop id="network/crosstraffic" value="0"/>
   </config>
   <zone id="fat-tree-edr" routing="Full">
     <prop id="model.latency" value="1.8e-6"/>
