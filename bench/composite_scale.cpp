@@ -12,6 +12,8 @@
 //   composite_scale [--megapixels M,M..] [--coverage C,C..|both] [--strategies S,S..]
 //                   [--compress on|off|both] [--repetitions R] [--model ALPHA,BETA[,GAMMA]]
 //                   [--torus DIMS...,CORES,LOOPBACK_BYTES_PER_S] (the link-sharing model too)
+//                   [--small-messages BYTES_PER_S,BYTES] (the model's rate for messages under
+//                   BYTES)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
 //                   [--model-ranks N] (the models alone for N ranks; --model with GAMMA wanted)
 //                   [--rates] (instead: ranks 0 and 1's MPI rates, 64 KB to 64 MB messages)
@@ -146,6 +148,12 @@ Options parse(int argc, char** argv) {
       o.speedRatio = number(value(), "--speed-ratio");
     } else if (a == "--label") {
       o.label = value();
+    } else if (a == "--small-messages") {
+      const std::vector<std::string> p = split(value(), ',');
+      if (p.size() != 2)
+        throw InputError("composite_scale: --small-messages wants BYTES_PER_S,BYTES");
+      o.model.smallBandwidth = number(p[0], "--small-messages");
+      o.model.smallMessage = number(p[1], "--small-messages");
     } else if (a == "--torus") {
       const std::vector<std::string> p = split(value(), ',');
       if (p.size() < 3) throw InputError("composite_scale: --torus wants DIMS...,CORES,LOOPBACK");
@@ -440,11 +448,15 @@ int main(int argc, char** argv) {
   }
   const int N = o.modelRanks > 0 ? o.modelRanks : world.size();
   if (world.rank() == 0) {
+    char small[96] = "";
+    if (o.model.smallBandwidth > 0.0)
+      std::snprintf(small, sizeof small, " (%.3g B/s under %.0f B)", o.model.smallBandwidth,
+                    o.model.smallMessage);
     std::printf(
         "composite_scale: %d ranks%s%s, depth operator, RGBA16F + Z (12 B/pixel), median of %d; "
-        "model alpha %.3g s, beta %.3g B/s, gamma %.3g s/B\n\n",
+        "model alpha %.3g s, beta %.3g B/s%s, gamma %.3g s/B\n\n",
         N, mpi::simulated() ? " (simulated)" : "", o.modelRanks > 0 ? " (the models alone)" : "",
-        o.repetitions, o.model.latency, o.model.bandwidth, o.model.compute);
+        o.repetitions, o.model.latency, o.model.bandwidth, small, o.model.compute);
     std::printf(
         "| platform | ranks | MP | coverage | strategy | compress | ms | MB sent/rank max | "
         "MB sent/rank mean | model ms | model error | serial check |\n"

@@ -107,26 +107,26 @@ double encodeCost(const CostModel& model) {
 // bytes, the pieces to the group's other parts (`sentTo(j, piece)` for each).
 struct SendSide {
   double encode = 0.0;  // seconds
-  double sent = 0.0;    // bytes
+  double wire = 0.0;    // seconds its pieces take on the wire, one after another
 };
 template <class SentTo>
 SendSide sendSide(const ModelBand& b, int k, int digit, SentTo&& sentTo, int width,
-                  std::size_t pixelBytes, bool compress, double encode) {
+                  std::size_t pixelBytes, bool compress, const CostModel& model) {
   SendSide s;
   for (int j = 0; j < k; ++j) {
     if (j == digit) continue;
     const auto [r0, r1] = partRows(b.y0, b.y1, k, j);
     const Piece out = pieceOf(b, r0, r1, width, pixelBytes, compress);
     sentTo(j, out);
-    s.sent += out.bytes;
-    s.encode += out.scanned * encode;
+    s.wire += model.wireSeconds(out.bytes);
+    s.encode += out.scanned * encodeCost(model);
   }
   return s;
 }
 SendSide sendSide(const ModelBand& b, int k, int digit, int width, std::size_t pixelBytes,
-                  bool compress, double encode) {
+                  bool compress, const CostModel& model) {
   return sendSide(
-      b, k, digit, [](int, const Piece&) {}, width, pixelBytes, compress, encode);
+      b, k, digit, [](int, const Piece&) {}, width, pixelBytes, compress, model);
 }
 
 // One rank's share of a radix round: its send side, and in, `theirs(j)`'s band's rows of its own
@@ -134,12 +134,12 @@ SendSide sendSide(const ModelBand& b, int k, int digit, int width, std::size_t p
 struct RankRound {
   SendSide out;
   double composite = 0.0;  // seconds
-  double received = 0.0;   // bytes
+  double receiving = 0.0;  // seconds its pieces in take on the wire
   ModelBand next;
 };
 template <class Theirs>
 void receiveSide(RankRound& r, const ModelBand& mine, int k, int digit, Theirs&& theirs, int width,
-                 std::size_t pixelBytes, bool compress, double gamma) {
+                 std::size_t pixelBytes, bool compress, const CostModel& model) {
   const auto [m0, m1] = partRows(mine.y0, mine.y1, k, digit);
   Region box = within(mine, m0, m1);
   Union active(static_cast<double>(m1 - m0) * width);
@@ -148,8 +148,8 @@ void receiveSide(RankRound& r, const ModelBand& mine, int k, int digit, Theirs&&
     if (j == digit) continue;
     // What member j sends this rank: its rows of my part (the group's bands are the same rows).
     const Piece in = pieceOf(theirs(j), m0, m1, width, pixelBytes, compress);
-    r.composite += in.composited * gamma;
-    r.received += in.bytes;
+    r.composite += in.composited * model.compute;
+    r.receiving += model.wireSeconds(in.bytes);
     box = box.joined(in.active);
     active.add(in.pixels);
   }
@@ -158,10 +158,10 @@ void receiveSide(RankRound& r, const ModelBand& mine, int k, int digit, Theirs&&
 }
 template <class Theirs, class SentTo>
 RankRound rankRound(const ModelBand& mine, int k, int digit, Theirs&& theirs, SentTo&& sentTo,
-                    int width, std::size_t pixelBytes, bool compress, double gamma, double encode) {
+                    int width, std::size_t pixelBytes, bool compress, const CostModel& model) {
   RankRound r;
-  r.out = sendSide(mine, k, digit, sentTo, width, pixelBytes, compress, encode);
-  receiveSide(r, mine, k, digit, theirs, width, pixelBytes, compress, gamma);
+  r.out = sendSide(mine, k, digit, sentTo, width, pixelBytes, compress, model);
+  receiveSide(r, mine, k, digit, theirs, width, pixelBytes, compress, model);
   return r;
 }
 
@@ -173,8 +173,7 @@ RankRound rankRound(const ModelBand& mine, int k, int digit, Theirs&& theirs, Se
 // then its exchange's latencies (exchangeLatency) and its compositing.
 double roundEnd(double released, double lastReady, const RankRound& r, int k,
                 const CostModel& model) {
-  return std::max(released, lastReady + r.received / model.bandwidth) + exchangeLatency(k, model) +
-         r.composite;
+  return std::max(released, lastReady + r.receiving) + exchangeLatency(k, model) + r.composite;
 }
 
 // The time a round's messages (from, to, bytes) take on a torus: the busiest link's bytes over β,
@@ -241,18 +240,19 @@ int bandOf(int y, int P, int height) {
 double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
                        const std::vector<ModelBand>& bands, bool compress, const CostModel& model) {
   const int P = static_cast<int>(bands.size());
-  const double gamma = model.compute, beta = model.bandwidth;
+  const double gamma = model.compute;
   const double encode = encodeCost(model);
   const ModelBand none{0, height, Region{0, 0, 0, 0}, 0.0};
-  // Every band's empty piece (a header and one run, or raw where that passes 2/3 of its rows).
+  // Every band's empty piece (a header and one run, or raw where that passes 2/3 of its rows): its
+  // seconds on the wire.
   std::vector<double> empty(static_cast<std::size_t>(P));
   for (int j = 0; j < P; ++j) {
     const auto [r0, r1] = partRows(0, height, P, j);
-    empty[j] = pieceOf(none, r0, r1, width, pixelBytes, compress).bytes;
+    empty[j] = model.wireSeconds(pieceOf(none, r0, r1, width, pixelBytes, compress).bytes);
   }
   std::vector<double> emptyPrefix(static_cast<std::size_t>(P) + 1, 0.0);
   for (int j = 0; j < P; ++j) emptyPrefix[j + 1] = emptyPrefix[j] + empty[j];
-  auto emptyBytes = [&](int j0, int j1) {
+  auto emptyWire = [&](int j0, int j1) {
     return j1 > j0 ? emptyPrefix[j1] - emptyPrefix[j0] : 0.0;
   };
   // Per row, the sum of the rectangles' widths, and its prefix sums.
@@ -268,8 +268,9 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     running += widths[static_cast<std::size_t>(y)];
     prefix[static_cast<std::size_t>(y) + 1] = prefix[static_cast<std::size_t>(y)] + running;
   }
-  // Each band's pieces from the rectangles that reach it, and how many reach it.
-  std::vector<double> received(static_cast<std::size_t>(P), 0.0);
+  // Each band's pieces from the rectangles that reach it (their seconds on the wire), and how many
+  // reach it.
+  std::vector<double> receiving(static_cast<std::size_t>(P), 0.0);
   std::vector<int> reaching(static_cast<std::size_t>(P), 0);
   double released = 0.0, lastReady = 0.0;
   for (int i = 0; i < P; ++i) {
@@ -286,16 +287,17 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
       if (j == i) continue;
       const auto [r0, r1] = partRows(0, height, P, j);
       const Piece p = pieceOf(mine, r0, r1, width, pixelBytes, compress);
-      out += p.bytes;
+      const double wire = model.wireSeconds(p.bytes);
+      out += wire;
       scanned += p.scanned;
-      received[j] += p.bytes;
+      receiving[j] += wire;
       ++reaching[j];
     }
-    out += emptyBytes(0, std::min(i, j0)) + emptyBytes(std::min(std::max(i + 1, j1), P), P);
-    if (i < j0) out += emptyBytes(i + 1, j0);
-    if (i >= j1) out += emptyBytes(j1, i);
+    out += emptyWire(0, std::min(i, j0)) + emptyWire(std::min(std::max(i + 1, j1), P), P);
+    if (i < j0) out += emptyWire(i + 1, j0);
+    if (i >= j1) out += emptyWire(j1, i);
     const double ready = scanned * encode;
-    released = std::max(released, ready + out / beta);
+    released = std::max(released, ready + out);
     lastReady = std::max(lastReady, ready);
   }
   double end = 0.0;
@@ -313,7 +315,7 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
       composited = static_cast<double>(P - 1) * (m1 - m0) * width * static_cast<double>(pixelBytes);
     }
     RankRound r;
-    r.received = received[w] + static_cast<double>(P - 1 - reaching[w]) * empty[w];
+    r.receiving = receiving[w] + static_cast<double>(P - 1 - reaching[w]) * empty[w];
     r.composite = composited * gamma;
     end = std::max(end, roundEnd(released, lastReady, r, P, model));
   }
@@ -352,7 +354,7 @@ void forEachRound(const Plan& plan, const std::vector<int>& survivors,
           bands[survivors[w]], k, digit,
           [&](int j) -> const ModelBand& { return bands[partner(j)]; },
           [&](int j, const Piece& p) { sent(survivors[w], partner(j), p.bytes); }, width,
-          pixelBytes, compress, model.compute, encodeCost(model));
+          pixelBytes, compress, model);
       next[survivors[w]] = shares[w].next;
     }
     visit(k, stride, shares);
@@ -406,7 +408,7 @@ double foldClock(const ModelBand& back, ModelBand& front, int width, int height,
   const double encode = encodeCost(model);
   const Piece p = pieceOf(back, 0, height, width, pixelBytes, compress);
   absorb(front, p, width, height, compress);
-  return p.scanned * encode + p.bytes / model.bandwidth + model.latency +
+  return p.scanned * encode + model.wireSeconds(p.bytes) + model.latency +
          p.composited * model.compute;
 }
 
@@ -418,7 +420,6 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   for (int k : plan.factors) product *= std::max(k, 1);
   const int P = plan.fold + product;
   CL_CHECK_EQ(static_cast<int>(active.size()), P);
-  const double beta = model.bandwidth;
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
   // Every plan begins with the composite's set-up all-reduce.
@@ -445,7 +446,7 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
         auto groupOf = [&](int w) { return (w / (stride * k)) * stride + w % stride; };
         for (int w = 0; w < W; ++w) {
           const double ready = clock[survivors[w]] + shares[w].out.encode;
-          released[groupOf(w)] = std::max(released[groupOf(w)], ready + shares[w].out.sent / beta);
+          released[groupOf(w)] = std::max(released[groupOf(w)], ready + shares[w].out.wire);
           lastReady[groupOf(w)] = std::max(lastReady[groupOf(w)], ready);
         }
         for (int w = 0; w < W; ++w)
@@ -469,12 +470,10 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   };
   if (settings.model.torus.empty()) {
     // The candidates planByRehearsal weighs, each priced whole here: the same pick.
-    Plan best = dense;
-    double bestSeconds = cost(dense);
-    for (const Plan& p : rehearsalCandidates(ranks, settings, bytes))
-      if (const double t = p == dense ? bestSeconds : cost(p); t < bestSeconds)
-        best = p, bestSeconds = t;
-    return best;
+    const std::vector<Plan> candidates = rehearsalCandidates(ranks, settings, bytes);
+    std::vector<double> seconds;
+    for (const Plan& p : candidates) seconds.push_back(cost(p));
+    return candidates[cheapestIndex(candidates, seconds)];
   }
   // On a torus the model prices every piece of a plan (radix-k's (k − 1)·N a round): the
   // candidates are evaluated, the dense model's pick first, while their evaluations cost at most
@@ -487,15 +486,16 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
   double spent = evaluation(dense);
   if (spent > allowed) return dense;
-  Plan best = dense;
-  double bestSeconds = cost(dense);
+  std::vector<Plan> evaluated{dense};
+  std::vector<double> seconds{cost(dense)};
   for (const Plan& p : cheapestFirst(autoCandidates(ranks), evaluation)) {
     if (p == dense) continue;
     if (spent + evaluation(p) > allowed) continue;
     spent += evaluation(p);
-    if (const double t = cost(p); t < bestSeconds) best = p, bestSeconds = t;
+    evaluated.push_back(p);
+    seconds.push_back(cost(p));
   }
-  return best;
+  return evaluated[cheapestIndex(evaluated, seconds)];
 }
 
 namespace {
@@ -532,8 +532,6 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
   const int P = static_cast<int>(active.size());
   CL_CHECK_EQ(static_cast<int>(rankAt.size()), P);
   CL_CHECK(model.torus.empty());
-  const double gamma = model.compute, beta = model.bandwidth;
-  const double encode = encodeCost(model);
   // The fold: a front composites its back neighbour's image; the back sends it and takes no
   // further part (its clock is below its front's).
   const bool taking = !(v < 2 * plan.fold && v % 2 == 1);
@@ -565,9 +563,9 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
                             .band;
         r = rankRound(
             mine.band, k, digit, [&](int j) -> const ModelBand& { return theirs[j]; },
-            [](int, const Piece&) {}, width, pixelBytes, compress, gamma, encode);
+            [](int, const Piece&) {}, width, pixelBytes, compress, model);
         const double ready = mine.clock + r.out.encode;
-        times = {ready + r.out.sent / beta, ready};
+        times = {ready + r.out.wire, ready};
       }
       comm.allreduce(std::span<double>(times), mpi::ReduceOp::kMax);
       released = times[0], lastReady = times[1];
@@ -580,7 +578,7 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
       // partner's send side priced here), later by a message each way.
       std::vector<ModelBand> theirs(static_cast<std::size_t>(k), mine.band);
       std::vector<Announcement> heard(static_cast<std::size_t>(k));
-      r.out = sendSide(mine.band, k, digit, width, pixelBytes, compress, encode);
+      r.out = sendSide(mine.band, k, digit, width, pixelBytes, compress, model);
       const double ready = mine.clock + r.out.encode;
       if (first) {
         for (int j = 0; j < k; ++j) {
@@ -588,15 +586,14 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
           const Start s = afterFold(active, placeOf(w + (j - digit) * stride), plan.fold, width,
                                     height, pixelBytes, compress, model);
           theirs[j] = s.band;
-          const SendSide out = sendSide(s.band, k, j, width, pixelBytes, compress, encode);
+          const SendSide out = sendSide(s.band, k, j, width, pixelBytes, compress, model);
           heard[j].ready = s.clock + out.encode;
-          heard[j].released = heard[j].ready + out.sent / beta;
+          heard[j].released = heard[j].ready + out.wire;
         }
       } else {
-        const Announcement said{mine.band.active.x,       mine.band.active.y,
-                                mine.band.active.width,   mine.band.active.height,
-                                mine.band.pixels,         ready,
-                                ready + r.out.sent / beta};
+        const Announcement said{mine.band.active.x,      mine.band.active.y, mine.band.active.width,
+                                mine.band.active.height, mine.band.pixels,   ready,
+                                ready + r.out.wire};
         mpi::RequestSet messages(comm);
         for (int j = 0; j < k; ++j) {
           if (j == digit) continue;
@@ -613,8 +610,8 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
       // What this rank receives and composites, now that it knows its partners' bands.
       receiveSide(
           r, mine.band, k, digit, [&](int j) -> const ModelBand& { return theirs[j]; }, width,
-          pixelBytes, compress, gamma);
-      released = ready + r.out.sent / beta, lastReady = ready;
+          pixelBytes, compress, model);
+      released = ready + r.out.wire, lastReady = ready;
       for (int j = 0; j < k; ++j)
         if (j != digit)
           released = std::max(released, heard[j].released),
@@ -680,10 +677,7 @@ Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& set
     ends.push_back(boundsModelClock(comm, p, v, rankAt, width, height, pixelBytes, active,
                                     settings.compress, settings.model, tag));
   comm.allreduce(std::span<double>(ends), mpi::ReduceOp::kMax);
-  std::size_t best = 0;
-  for (std::size_t c = 1; c < candidates.size(); ++c)
-    if (ends[c] < ends[best]) best = c;
-  return candidates[best];
+  return candidates[cheapestIndex(candidates, ends)];
 }
 
 }  // namespace cl::compositor

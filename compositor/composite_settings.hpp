@@ -21,8 +21,8 @@ inline constexpr EnumTable<Strategy, 4> kStrategies{"compositing strategy",
 // `latency` seconds plus its bytes over `bandwidth` (bytes a second), compositing a received byte
 // `compute` seconds. The defaults are this project's development machine (shared-memory Open MPI,
 // bench/README.md); bench/platforms/ gives them for the simulated clusters (docs/scale.md).
-// The config's compositor.latency, .bandwidth, .compute, .torus, .ranks_per_node and
-// .loopback_bandwidth set them (configs/README.md).
+// The config's compositor.latency, .bandwidth, .compute, .small_bandwidth, .small_message, .torus,
+// .ranks_per_node and .loopback_bandwidth set them (configs/README.md).
 struct CostModel {
   double latency = 50e-6;
   static constexpr Range kLatencyRange{0, 1};
@@ -42,6 +42,19 @@ struct CostModel {
   static constexpr Range kLoopbackBandwidthRange{0, 1e15, true};
   // Seconds a byte the run-length encoder scans (compositor/bounds_cost.hpp); 0: `compute`.
   double encode = 0.0;
+  // Messages under `smallMessage` bytes go at `smallBandwidth` where that is set: transports whose
+  // rate depends on a message's size (SMPI's bandwidth factor, which the dev VM's calibration sets
+  // to 0.65 past 4 MiB: bench/platforms/dev-vm.xml). 0: every message at `bandwidth`. Not on a
+  // torus, whose links carry many messages at once (one β there).
+  double smallBandwidth = 0.0;
+  static constexpr Range kSmallBandwidthRange{0, 1e15};
+  double smallMessage = 0.0;  // bytes
+  static constexpr Range kSmallMessageRange{0, 1e15};
+
+  // Seconds on the wire for one message of `bytes`.
+  [[nodiscard]] double wireSeconds(double bytes) const {
+    return bytes / (smallBandwidth > 0.0 && bytes < smallMessage ? smallBandwidth : bandwidth);
+  }
 };
 
 struct CompositeSettings {

@@ -65,13 +65,13 @@ double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model)
   for (int k : plan.factors) product *= std::max(k, 1);
   ranks += product;
   if (!model.torus.empty()) return torusModelSeconds(plan, ranks, bytes, model);
-  const double alpha = model.latency, beta = model.bandwidth, gamma = model.compute;
+  const double alpha = model.latency, gamma = model.compute;
   double t = allReduceLatency(ranks, model), b = static_cast<double>(bytes);
-  if (plan.fold > 0) t += alpha + b / beta + b * gamma;
+  if (plan.fold > 0) t += alpha + model.wireSeconds(b) + b * gamma;
   for (int k : plan.factors) {
     if (k <= 1) continue;
     const double piece = b / k;
-    t += (k - 1) * (piece / beta + piece * gamma) + exchangeLatency(k, model);
+    t += (k - 1) * (model.wireSeconds(piece) + piece * gamma) + exchangeLatency(k, model);
     b = piece;
   }
   return t;
@@ -148,12 +148,27 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
     case Strategy::kAuto:
       break;
   }
-  // The first of the cheapest (ties keep binary swap).
   const std::vector<Plan> candidates = autoCandidates(ranks);
-  Plan best = candidates.front();
-  for (const Plan& p : candidates)
-    if (modelSeconds(p, bytes, settings.model) < modelSeconds(best, bytes, settings.model))
-      best = p;
+  std::vector<double> seconds;
+  for (const Plan& p : candidates) seconds.push_back(modelSeconds(p, bytes, settings.model));
+  return candidates[cheapestIndex(candidates, seconds)];
+}
+
+int messagesPerRank(const Plan& plan) {
+  int n = plan.fold > 0 ? 1 : 0;
+  for (int k : plan.factors) n += std::max(k - 1, 0);
+  return n;
+}
+
+std::size_t cheapestIndex(const std::vector<Plan>& plans, const std::vector<double>& seconds) {
+  CL_CHECK(!plans.empty());
+  CL_CHECK_EQ(plans.size(), seconds.size());
+  const double least = *std::min_element(seconds.begin(), seconds.end());
+  std::size_t best = plans.size();
+  for (std::size_t i = 0; i < plans.size(); ++i) {
+    if (seconds[i] > least * (1.0 + kModelResolution)) continue;
+    if (best == plans.size() || messagesPerRank(plans[i]) < messagesPerRank(plans[best])) best = i;
+  }
   return best;
 }
 

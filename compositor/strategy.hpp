@@ -60,9 +60,25 @@ struct Plan {
 // radix-k with factors ≤ 8, radix-k with factors of 4.
 [[nodiscard]] std::vector<Plan> autoCandidates(int ranks);
 
-// The plan for N ranks. kAuto: the cheapest of autoCandidates by the model for dense images of
-// `bytes` (compositor/bounds_cost.hpp's planForActiveBounds for images that are not). Throws
-// InputError if radix-k factors don't multiply to N.
+// Messages a rank sends by a plan: one for a fold, k − 1 a round of k.
+[[nodiscard]] int messagesPerRank(const Plan& plan);
+
+// The relative difference in predicted time below which kAuto does not take the model's word: the
+// model's errors on the simulated clusters differ between plans by more (docs/scale.md: on the EDR
+// fat tree, dense, binary swap −3 %, radix-k's groups of 8 −15 %, direct send −8 % to −24 %).
+inline constexpr double kModelResolution = 0.02;
+
+// Which of `plans`, priced `seconds` (the same order): among those within kModelResolution of the
+// cheapest, the one with the fewest messages a rank (ties: the first). At equal bytes — every plan
+// of a dense composite sends the same — the model tells plans apart by their latencies alone,
+// microseconds against its errors' milliseconds, while the contention it does not see grows with
+// the partners a rank has in flight (docs/scale.md, session 24).
+[[nodiscard]] std::size_t cheapestIndex(const std::vector<Plan>& plans,
+                                        const std::vector<double>& seconds);
+
+// The plan for N ranks. kAuto: the cheapest (cheapestIndex) of autoCandidates by the model for
+// dense images of `bytes` (compositor/bounds_cost.hpp's planForActiveBounds for images that are
+// not). Throws InputError if radix-k factors don't multiply to N.
 [[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes);
 
 struct CompositeStats {

@@ -28,6 +28,12 @@
          composite's bytes mostly go (binary swap at 4 MP: 42 of its 48 MB a rank in pieces of
          6 MB or more, at any rank count). -->
     <prop id="model.bandwidth" value="3.1e9"/>
+    <!-- Under 4 MiB (the bandwidth factor 1) the link's rate less SMPI's cross traffic (each flow
+         also takes 5 % of the reverse direction's capacity for its acknowledgements): 5 / 1.05 =
+         4.76 GB/s; past it 0.65 of that, 3.1 GB/s, the β above. Direct send's pieces at 100
+         ranks (0.48 MB) simulated 14.4 ms against 19.8 by the one β (+37 %, 2026-12-22). -->
+    <prop id="model.small_bandwidth" value="4.76e9"/>
+    <prop id="model.small_message" value="4194304"/>
     <cluster id="dev-vm-cluster" prefix="rank-" suffix="" radical="0-4095" speed="1Gf"
              bw="5GBps" lat="0.25us" sharing_policy="SPLITDUPLEX"/>
   </zone>

@@ -327,6 +327,10 @@ Config parseConfig(const std::string& text, const std::string& file,
   model.bandwidth =
       r.real("compositor.bandwidth", model.bandwidth, compositor::CostModel::kBandwidthRange);
   model.compute = r.real("compositor.compute", model.compute, compositor::CostModel::kComputeRange);
+  model.smallBandwidth = r.real("compositor.small_bandwidth", model.smallBandwidth,
+                                compositor::CostModel::kSmallBandwidthRange);
+  model.smallMessage = r.real("compositor.small_message", model.smallMessage,
+                              compositor::CostModel::kSmallMessageRange);
   for (std::int64_t n : r.integers("compositor.torus", {}, compositor::CostModel::kTorusRange))
     model.torus.push_back(static_cast<int>(n));
   model.ranksPerNode = static_cast<int>(r.integer("compositor.ranks_per_node", model.ranksPerNode,

@@ -236,6 +236,48 @@ TEST(Plans, FactorsAndFolds) {
   EXPECT_EQ(planComposite(8, {Strategy::kAuto, {}, true}, mb).strategy, Strategy::kBinarySwap);
 }
 
+TEST(Plans, TiesGoToTheFewestMessages) {
+  const Plan swap{Strategy::kBinarySwap, 0, {2, 2, 2, 2, 2}},
+      direct{Strategy::kDirectSend, 0, {32}}, radix{Strategy::kRadixK, 0, {8, 4}};
+  EXPECT_EQ(messagesPerRank(swap), 5);
+  EXPECT_EQ(messagesPerRank(direct), 31);
+  EXPECT_EQ(messagesPerRank(Plan{Strategy::kBinarySwap, 3, {2, 2}}), 3);
+  const std::vector<Plan> plans{direct, radix, swap};
+  // Within 2 % of the cheapest: the fewest messages; past it, the cheapest.
+  EXPECT_EQ(cheapestIndex(plans, {1.00, 1.01, 1.015}), 2u);
+  EXPECT_EQ(cheapestIndex(plans, {1.00, 1.01, 1.03}), 1u);
+  EXPECT_EQ(cheapestIndex(plans, {1.00, 1.03, 1.03}), 0u);
+  EXPECT_EQ(cheapestIndex(plans, {1.00, 1.00, 1.00}), 2u);
+  // The EDR fat tree's α, β and a day's γ, 4 Mpx dense: the plans' model times differ by latencies
+  // (direct send 5.411 ms, binary swap 5.413 at 32 ranks), where the simulation put direct send
+  // 5 % and radix-k 8×4 18 % above binary swap (docs/scale.md): binary swap, not direct send.
+  CompositeSettings fat;
+  fat.model.latency = 1.8e-6, fat.model.bandwidth = 12.5e9, fat.model.compute = 3.6e-11;
+  const std::size_t frame = 2048u * 2048u * 12u;
+  EXPECT_LT(modelSeconds(direct, frame, fat.model), modelSeconds(swap, frame, fat.model));
+  EXPECT_EQ(planComposite(32, fat, frame), swap);
+}
+
+TEST(Plans, SmallMessagesAtTheirOwnRate) {
+  CostModel m;
+  m.bandwidth = 3.1e9;
+  EXPECT_DOUBLE_EQ(m.wireSeconds(1e6), 1e6 / 3.1e9);  // no small-message rate set
+  m.smallBandwidth = 4.76e9, m.smallMessage = 4194304;
+  EXPECT_DOUBLE_EQ(m.wireSeconds(1e6), 1e6 / 4.76e9);
+  EXPECT_DOUBLE_EQ(m.wireSeconds(4194304), 4194304 / 3.1e9);
+  // Direct send's 100 pieces of 1 % of a 4 Mpx frame go at the small rate, binary swap's first
+  // round (half the frame) at β: the plans' model times by their pieces.
+  m.latency = 0.5e-6, m.compute = 0.0;
+  const double frame = 2048.0 * 2048.0 * 12.0;
+  const Plan direct{Strategy::kDirectSend, 0, {100}};
+  EXPECT_NEAR(modelSeconds(direct, static_cast<std::size_t>(frame), m),
+              allReduceLatency(100, m) + exchangeLatency(100, m) + 99 * (frame / 100) / 4.76e9,
+              1e-12);
+  const Plan swap{Strategy::kBinarySwap, 0, {2}};
+  EXPECT_NEAR(modelSeconds(swap, static_cast<std::size_t>(frame), m),
+              allReduceLatency(2, m) + m.latency + (frame / 2) / 3.1e9, 1e-12);
+}
+
 TEST(Plans, TorusRoutesAndLinkSharing) {
   // A ring of 4 nodes: to the nearer side, ties to the right, across the wrap.
   using Hops = std::vector<std::tuple<int, int, int>>;
@@ -577,10 +619,22 @@ TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
         const Plan plan = planForActiveBounds(ranks, settings, W, H, px, boxes);
         const double chosen = boundsModelSeconds(plan, W, H, px, boxes, compress, settings.model);
         bool among = false;
-        for (const Plan& c : autoCandidates(ranks)) {
+        // Within the model's resolution of the cheapest candidate, and no candidate within it with
+        // fewer messages a rank.
+        const std::vector<Plan> candidates = autoCandidates(ranks);
+        std::vector<double> t;
+        for (const Plan& c : candidates)
+          t.push_back(boundsModelSeconds(c, W, H, px, boxes, compress, settings.model));
+        const double least = *std::min_element(t.begin(), t.end());
+        EXPECT_LE(chosen, least * (1.0 + kModelResolution))
+            << ranks << " ranks, " << describe(plan);
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          const Plan& c = candidates[i];
           among = among || c == plan;
-          EXPECT_LE(chosen, boundsModelSeconds(c, W, H, px, boxes, compress, settings.model))
-              << ranks << " ranks, " << describe(plan) << " against " << describe(c);
+          if (t[i] <= least * (1.0 + kModelResolution)) {
+            EXPECT_GE(messagesPerRank(c), messagesPerRank(plan))
+                << ranks << " ranks, " << describe(plan) << " against " << describe(c);
+          }
         }
         EXPECT_TRUE(among) << describe(plan);
       }

@@ -178,7 +178,8 @@ TEST(Config, CostModelKeys) {
   EXPECT_EQ(d.compositor.model.ranksPerNode, 1);
   const Config c = parseConfig(
       "[compositor]\nlatency = 2e-6\nbandwidth = 425e6\ncompute = 2e-9\ntorus = [8, 8, 16]\n"
-      "ranks_per_node = 4\nloopback_bandwidth = 3.4e9\n",
+      "ranks_per_node = 4\nloopback_bandwidth = 3.4e9\nsmall_bandwidth = 4.76e9\n"
+      "small_message = 4194304\n",
       "c.toml");
   const compositor::CostModel& m = c.compositor.model;
   EXPECT_DOUBLE_EQ(m.latency, 2e-6);
@@ -187,6 +188,11 @@ TEST(Config, CostModelKeys) {
   EXPECT_EQ(m.torus, (std::vector<int>{8, 8, 16}));
   EXPECT_EQ(m.ranksPerNode, 4);
   EXPECT_DOUBLE_EQ(m.loopbackBandwidth, 3.4e9);
+  EXPECT_DOUBLE_EQ(m.smallBandwidth, 4.76e9);
+  EXPECT_DOUBLE_EQ(m.smallMessage, 4194304);
+  EXPECT_DOUBLE_EQ(d.compositor.model.smallBandwidth, 0.0);
+  EXPECT_NE(errorOf("[compositor]\nsmall_bandwidth = -1\n").find("compositor.small_bandwidth"),
+            std::string::npos);
   EXPECT_NE(errorOf("[compositor]\nbandwidth = 0\n").find("compositor.bandwidth"),
             std::string::npos);
   EXPECT_NE(errorOf("[compositor]\ntorus = [4, 0]\n").find("compositor.torus: element 1"),
