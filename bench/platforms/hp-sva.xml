@@ -14,11 +14,15 @@
        with PCI Express", IEEE Micro 2005).
      - speed 0.3Gf against smpi/host-speed 1Gf: a 2005 Opteron or Xeon core composites at about
        0.3 of this machine's core (6.4 GB/s of DDR-400 against about 20 GB/s here; an estimate).
+     - network/crosstraffic 0: no reverse stream of acknowledgements (InfiniBand acknowledges in
+       its adapters; as bench/platforms/fat-tree-edr.xml). With SMPI's default 5 % a flow's rate
+       was 1 / 1.05 GB/s, and the model read -4 % to -6 % at every count (2026-12-22).
      The model's alpha and beta: the zone's props. -->
 <platform version="4.1">
   <config>
     <prop id="smpi/bw-factor" value="0:1"/>
     <prop id="smpi/lat-factor" value="0:1"/>
+    <prop id="network/crosstraffic" value="0"/>
   </config>
   <zone id="hp-sva" routing="Full">
     <prop id="model.latency" value="4e-6"/>
