@@ -482,7 +482,7 @@ int main(int argc, char** argv) {
           // active rectangles.
           const compositor::CompositeSettings settings = settingsFor(strategy, o, compress);
           const compositor::Plan plan = coverage == Coverage::kDense
-                                            ? compositor::planComposite(N, settings, bytes)
+                                            ? compositor::planComposite(N, settings, bytes, h)
                                             : compositor::planForActiveBounds(
                                                   N, settings, w, h, layout().pixelBytes(), rects);
           Row row;
@@ -512,9 +512,9 @@ int main(int argc, char** argv) {
           plain.torus.clear();
           // Dense without compression: the plain model; else the model that follows every rank's
           // active rectangle (and what the encoder does with it).
-          double model = compositor::modelSeconds(plan, bytes, plain) * 1e3;
+          double model = compositor::modelSeconds(plan, bytes, plain, h) * 1e3;
           double torusModel =
-              cost.torus.empty() ? 0.0 : compositor::modelSeconds(plan, bytes, cost) * 1e3;
+              cost.torus.empty() ? 0.0 : compositor::modelSeconds(plan, bytes, cost, h) * 1e3;
           if (coverage != Coverage::kDense || compress) {
             auto bounds = [&](const compositor::CostModel& m) {
               return compositor::boundsModelSeconds(plan, w, h, layout().pixelBytes(), rects,

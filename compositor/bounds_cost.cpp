@@ -462,7 +462,7 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
                          std::size_t pixelBytes, std::span<const Region> active) {
   CL_CHECK_EQ(active.size(), static_cast<std::size_t>(ranks));
   const std::size_t bytes = static_cast<std::size_t>(width) * height * pixelBytes;
-  const Plan dense = planComposite(ranks, settings, bytes);
+  const Plan dense = planComposite(ranks, settings, bytes, height);
   if (settings.strategy != Strategy::kAuto) return dense;
   const auto cost = [&](const Plan& p) {
     return boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
@@ -470,7 +470,7 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   };
   if (settings.model.torus.empty()) {
     // The candidates planByRehearsal weighs, each priced whole here: the same pick.
-    const std::vector<Plan> candidates = rehearsalCandidates(ranks, settings, bytes);
+    const std::vector<Plan> candidates = rehearsalCandidates(ranks, settings, bytes, height);
     std::vector<double> seconds;
     for (const Plan& p : candidates) seconds.push_back(cost(p));
     return candidates[cheapestIndex(candidates, seconds)];
@@ -483,7 +483,7 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
     for (int k : p.factors) n += static_cast<double>(std::max(k - 1, 0)) * ranks;
     return (n + static_cast<double>(p.fold)) * kTorusPieceSeconds;
   };
-  const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
+  const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model, height);
   double spent = evaluation(dense);
   if (spent > allowed) return dense;
   std::vector<Plan> evaluated{dense};
@@ -628,8 +628,8 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
 }
 
 std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
-                                      std::size_t bytes) {
-  const Plan dense = planComposite(ranks, settings, bytes);
+                                      std::size_t bytes, int rows) {
+  const Plan dense = planComposite(ranks, settings, bytes, rows);
   if (settings.strategy != Strategy::kAuto || ranks == 1) return {dense};
   // A rank's share of a candidate: two pieces priced per partner a round; in the first round the
   // partners' send sides too ((k − 1)² pieces), or, where the round is one group of every rank,
@@ -653,7 +653,7 @@ std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settin
     }
     return pieces * kPieceSeconds + messages * settings.model.latency + reductions;
   };
-  const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model);
+  const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model, rows);
   std::vector<Plan> candidates{dense};
   double spent = cost(dense) + reduce;
   for (const Plan& p : cheapestFirst(autoCandidates(ranks), cost))
@@ -669,7 +669,7 @@ Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& set
                      std::span<const Region> active, int tag) {
   CL_CHECK(settings.model.torus.empty());
   const std::size_t bytes = static_cast<std::size_t>(width) * height * pixelBytes;
-  const std::vector<Plan> candidates = rehearsalCandidates(comm.size(), settings, bytes);
+  const std::vector<Plan> candidates = rehearsalCandidates(comm.size(), settings, bytes, height);
   const Plan& dense = candidates.front();
   if (candidates.size() == 1) return dense;
   std::vector<double> ends;

@@ -68,7 +68,7 @@ namespace cl::compositor {
 // autoCandidates, cheapest to rehearse first, while every rank's rehearsal of them (its pieces and
 // messages) and the all-reduce fit 5 % of the dense model's time for the composite.
 [[nodiscard]] std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
-                                                    std::size_t bytes);
+                                                    std::size_t bytes, int rows);
 
 // planForActiveBounds on a crossbar by rehearsal (collective over comm): a rank prices its own
 // pieces of each candidate — about 2(k − 1) a round, and its first round's partners' sends, not

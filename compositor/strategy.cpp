@@ -59,7 +59,7 @@ std::string describe(const Plan& p) {
   return s.str();
 }
 
-double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model) {
+double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model, int rows) {
   int ranks = plan.fold;
   int product = 1;
   for (int k : plan.factors) product *= std::max(k, 1);
@@ -67,10 +67,16 @@ double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model)
   if (!model.torus.empty()) return torusModelSeconds(plan, ranks, bytes, model);
   const double alpha = model.latency, gamma = model.compute;
   double t = allReduceLatency(ranks, model), b = static_cast<double>(bytes);
+  const double rowBytes = rows > 0 ? b / rows : 0.0;
+  long band = rows;  // the rows of the largest band, on the slowest rank's path
   if (plan.fold > 0) t += alpha + model.wireSeconds(b) + b * gamma;
   for (int k : plan.factors) {
     if (k <= 1) continue;
-    const double piece = b / k;
+    double piece = b / k;
+    if (rows > 0) {
+      band = (band + k - 1) / k;
+      piece = static_cast<double>(band) * rowBytes;
+    }
     t += (k - 1) * (model.wireSeconds(piece) + piece * gamma) + exchangeLatency(k, model);
     b = piece;
   }
@@ -115,7 +121,7 @@ std::vector<Plan> autoCandidates(int ranks) {
           Plan{Strategy::kRadixK, 0, smallFactors(ranks)}, Plan{Strategy::kRadixK, 0, fours}};
 }
 
-Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes) {
+Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes, int rows) {
   CL_CHECK_GE(ranks, 1);
   if (!settings.model.torus.empty()) {
     double nodes = 1.0;
@@ -150,7 +156,7 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
   }
   const std::vector<Plan> candidates = autoCandidates(ranks);
   std::vector<double> seconds;
-  for (const Plan& p : candidates) seconds.push_back(modelSeconds(p, bytes, settings.model));
+  for (const Plan& p : candidates) seconds.push_back(modelSeconds(p, bytes, settings.model, rows));
   return candidates[cheapestIndex(candidates, seconds)];
 }
 
@@ -454,7 +460,7 @@ Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, i
   const int P = comm.size();
   const Region full{0, 0, W, H};
   if (settings.strategy != Strategy::kAuto || P == 1 || !anySparse)
-    return planComposite(P, settings, full.area() * pixelBytes);
+    return planComposite(P, settings, full.area() * pixelBytes, H);
   const std::array<std::int32_t, 4> mineBox = {active.x, active.y, active.width, active.height};
   const std::vector<std::int32_t> boxes = comm.allgather(std::span<const std::int32_t>(mineBox));
   std::vector<Region> inOrder(static_cast<std::size_t>(P));

@@ -42,8 +42,13 @@ struct Plan {
 // latency) plus its bytes over β (its bandwidth), and compositing a received byte γ (its compute).
 // The set-up all-reduce, allReduceLatency(P); round i with factor k on the current b bytes: (k −
 // 1)((b/k)/β + (b/k)γ) + exchangeLatency(k); a fold adds α + B/β + Bγ. Where the model names a
-// torus, the rounds are priced with link sharing on it (compositor/torus_cost.hpp).
-[[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model);
+// torus, the rounds are priced with link sharing on it (compositor/torus_cost.hpp). Given the
+// image's `rows`, a round's parts are whole rows (partRows) and the slowest rank's path follows
+// the largest, ⌈R/k⌉ of a band's R rows: past as many ranks as rows, direct send's receivers of a
+// row take N − 1 rows in (4 Mpx at 4096 ranks: 1 row of 2 048 for half the ranks, twice the
+// bytes of b/N); 0: bytes split evenly.
+[[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model,
+                                  int rows = 0);
 
 // The latency a round's exchange in a group of k puts on a member's path: (k − 1)·α where the
 // group's messages are posted all at once (k − 1 ≤ Transport::kExchangeWindow: the fits of
@@ -79,7 +84,8 @@ inline constexpr double kModelResolution = 0.02;
 // The plan for N ranks. kAuto: the cheapest (cheapestIndex) of autoCandidates by the model for
 // dense images of `bytes` (compositor/bounds_cost.hpp's planForActiveBounds for images that are
 // not). Throws InputError if radix-k factors don't multiply to N.
-[[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes);
+[[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes,
+                                 int rows = 0);
 
 struct CompositeStats {
   double milliseconds = 0.0;

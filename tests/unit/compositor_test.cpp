@@ -258,6 +258,36 @@ TEST(Plans, TiesGoToTheFewestMessages) {
   EXPECT_EQ(planComposite(32, fat, frame), swap);
 }
 
+TEST(Plans, PartsAreWholeRows) {
+  // 4 Mpx (2 048 rows of 2 048 pixels) at 4 096 ranks: direct send's parts are one row or none,
+  // so half the ranks take 4 095 rows in — twice the frame's bytes over N — and binary swap's
+  // last round halves a band of one row into one and none.
+  CostModel m;
+  m.latency = 0.0, m.compute = 0.0, m.bandwidth = 1.0;
+  const int rows = 2048;
+  const std::size_t row = 2048u * 12u, frame = row * rows;
+  const Plan direct{Strategy::kDirectSend, 0, {4096}};
+  EXPECT_DOUBLE_EQ(modelSeconds(direct, frame, m), 4095.0 * frame / 4096.0);
+  EXPECT_DOUBLE_EQ(modelSeconds(direct, frame, m, rows), 4095.0 * row);
+  const Plan swap = planComposite(4096, {Strategy::kBinarySwap, {}, true}, frame);
+  // Bands of 1 024, 512, …, 1 row, then a round of one row's halves: 1 row again.
+  double swapBytes = 0.0;
+  for (long band = rows; band > 1; band /= 2) swapBytes += static_cast<double>(band / 2) * row;
+  swapBytes += row;
+  EXPECT_DOUBLE_EQ(modelSeconds(swap, frame, m, rows), swapBytes);
+  // Where the rows divide evenly, the same as bytes split evenly.
+  EXPECT_DOUBLE_EQ(modelSeconds(Plan{Strategy::kRadixK, 0, {8, 4}}, frame, m, rows),
+                   modelSeconds(Plan{Strategy::kRadixK, 0, {8, 4}}, frame, m));
+  // The dev VM's rates with both: direct send at 256 ranks (its pieces at the small-message rate),
+  // not at 4 096 (by bytes split evenly it would be: 10.4 ms against binary swap's 15.2).
+  CompositeSettings vm;
+  vm.model.latency = 0.5e-6, vm.model.bandwidth = 3.1e9, vm.model.compute = 1.1e-10;
+  vm.model.smallBandwidth = 4.76e9, vm.model.smallMessage = 4194304;
+  EXPECT_NE(planComposite(4096, vm, frame, rows).strategy, Strategy::kDirectSend);
+  EXPECT_EQ(planComposite(4096, vm, frame).strategy, Strategy::kDirectSend);
+  EXPECT_EQ(planComposite(256, vm, frame, rows).strategy, Strategy::kDirectSend);
+}
+
 TEST(Plans, SmallMessagesAtTheirOwnRate) {
   CostModel m;
   m.bandwidth = 3.1e9;
@@ -605,7 +635,7 @@ TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
     // Dense: the dense model's plan.
     const std::vector<Region> dense(static_cast<std::size_t>(ranks), Region{0, 0, W, H});
     EXPECT_EQ(planForActiveBounds(ranks, settings, W, H, px, dense),
-              planComposite(ranks, settings, bytes))
+              planComposite(ranks, settings, bytes, H))
         << ranks << " ranks";
     for (bool compress : {false, true}) {
       settings.compress = compress;
