@@ -39,9 +39,10 @@ struct Plan {
 [[nodiscard]] std::string describe(const Plan& p);
 
 // The cost model behind kAuto, per rank, for an image of `bytes`: a message costs α (the model's
-// latency) plus its bytes over β (its bandwidth), and compositing a received byte γ (its compute).
-// The set-up all-reduce, allReduceLatency(P); round i with factor k on the current b bytes: (k −
-// 1)((b/k)/β + (b/k)γ) + exchangeLatency(k); a fold adds α + B/β + Bγ. Where the model names a
+// latency) plus its time on the wire (CostModel::wireSeconds: its bytes over β, or over the
+// small-message rate), and compositing a received byte γ (its compute). The set-up all-reduce,
+// allReduceLatency(P); round i with factor k on the current b bytes: (k − 1)(wire(b/k) + (b/k)γ)
+// + exchangeLatency(k); a fold adds α + wire(B) + Bγ. Where the model names a
 // torus, the rounds are priced with link sharing on it (compositor/torus_cost.hpp). Given the
 // image's `rows`, a round's parts are whole rows (partRows) and the slowest rank's path follows
 // the largest, ⌈R/k⌉ of a band's R rows: past as many ranks as rows, direct send's receivers of a
@@ -83,7 +84,8 @@ inline constexpr double kModelResolution = 0.02;
 
 // The plan for N ranks. kAuto: the cheapest (cheapestIndex) of autoCandidates by the model for
 // dense images of `bytes` (compositor/bounds_cost.hpp's planForActiveBounds for images that are
-// not). Throws InputError if radix-k factors don't multiply to N.
+// not), priced with the image's `rows` (modelSeconds; 0: bytes split evenly). Throws InputError
+// if radix-k factors don't multiply to N.
 [[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes,
                                  int rows = 0);
 

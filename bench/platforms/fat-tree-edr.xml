@@ -16,9 +16,9 @@
      - network/crosstraffic 0: SMPI's network model by default also loads each flow's reverse
        route at 5 % of its rate (TCP's acknowledgements); InfiniBand's reliable connections
        acknowledge in the adapters, packets of a few bytes (the InfiniBand specification's ACK
-       packets), so that stream is left out. With it on, exchanges through the sliding window that
-       cross leaf switches (direct send from 19 ranks) ran 1.3x slower here than on a crossbar,
-       far more than 5 % of the rate would take (docs/scale.md, session 24).
+       packets), so that stream is left out. With it on, direct send at 36 ranks (4 Mpx dense)
+       read 7.30 ms, without it 5.65 against a model of 5.50: more than 5 % of the rate would
+       take (docs/scale.md, Session 24).
      The cost model's alpha and beta for this platform are the zone's props below (scripts/simulate
      passes them to composite_scale, which measures gamma): alpha a route's latency, up to six
      links, beta the link rate. -->
