@@ -9,6 +9,9 @@ target_link_libraries(composite_bench PRIVATE clusterlight_compositor clusterlig
 add_executable(composite_scale composite_scale.cpp)
 target_link_libraries(composite_scale PRIVATE clusterlight_compositor clusterlight_warnings)
 
+add_executable(sharing_probe sharing_probe.cpp)
+target_link_libraries(sharing_probe PRIVATE clusterlight_mpi clusterlight_warnings)
+
 add_executable(ao_quality ao_quality.cpp)
 target_link_libraries(ao_quality PRIVATE clusterlight_app OpenImageIO::OpenImageIO
                                          clusterlight_warnings)
