@@ -514,17 +514,16 @@ Composited compositeInLayout(const mpi::Communicator& given, Fragment mine, Oper
   int w = v;  // index among the ranks that take part in the rounds
   const bool active = foldRound(rounds, band, plan, rankAt, v, tag, w);
   if (plan.fold > 0) tag += 2;
-  // Map from round index to rank for the survivors.
-  std::vector<int> rankOfW;
-  for (int u = 0; u < P; ++u)
-    if (u >= 2 * plan.fold || u % 2 == 0) rankOfW.push_back(rankAt[u]);
+  // Round index → rank for the survivors: the fold's fronts (even places below 2·fold), then
+  // every place past the fold (no table of N: at 32 768 simulated ranks, 4 GB).
+  auto rankOfW = [&](int i) { return rankAt[i < plan.fold ? 2 * i : i + plan.fold]; };
   int stride = 1;
   for (int k : plan.factors) {
     if (active && k > 1) {
       const int digit = (w / stride) % k;
       std::vector<int> partners;
       for (int j = 0; j < k; ++j)
-        if (j != digit) partners.push_back(rankOfW[w + (j - digit) * stride]);
+        if (j != digit) partners.push_back(rankOfW(w + (j - digit) * stride));
       radixRound(rounds, band, k, digit, partners, tag);
     }
     stride *= k;

@@ -62,10 +62,11 @@ Transport::Transport(const mpi::Communicator& comm, const PixelLayout& layout, i
       height_(height),
       rowBytes_(static_cast<std::size_t>(width) * layout.pixelBytes()),
       compress_(compress),
-      nodes_(comm.size(), -1),
+      nodes_(anyShareable ? comm.size() : 0, -1),
       finished_(comm) {
   memory_ = dynamic_cast<FrameMemory*>(band.own.get_allocator().source);
   shareable_ = shareable;
+  CL_CHECK(!shareable_ || anyShareable);
   if (shareable_) nodes_[comm.rank()] = memory_->window().nodeOf(comm.rank());
   // Which partners can be read in place: every rank's node, an all-reduce of N ids — needed only
   // where some rank's band is in shared memory (the caller's one-int all-reduce has asked: at

@@ -125,6 +125,7 @@ class Transport {
   FrameMemory* memory_ = nullptr;
   bool shareable_ = false;
   std::vector<std::int32_t> nodes_;   // node of each rank, −1: its band cannot be read in place
+                                      // (empty where no rank's band is shareable)
   mpi::RequestSet finished_;          // done-with-your-rows messages, both ways
   std::vector<ByteBuffer> outgoing_;  // encoded pieces, kept until their sends complete
   std::vector<ByteBuffer> received_;  // the last exchange's receive buffers
