@@ -6,12 +6,10 @@
 // route latency, not evenly; `scripts/simulate --probe FIRST,SIZE,BYTES` runs it on a platform.
 //
 //   sharing_probe FIRST SIZE BYTES [BANDWIDTH]
-#include <algorithm>
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "mpi/clock.hpp"

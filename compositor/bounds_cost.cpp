@@ -113,13 +113,14 @@ template <class SentTo>
 SendSide sendSide(const ModelBand& b, int k, int digit, SentTo&& sentTo, int width,
                   std::size_t pixelBytes, bool compress, const CostModel& model) {
   SendSide s;
+  const double encode = encodeCost(model);
   for (int j = 0; j < k; ++j) {
     if (j == digit) continue;
     const auto [r0, r1] = partRows(b.y0, b.y1, k, j);
     const Piece out = pieceOf(b, r0, r1, width, pixelBytes, compress);
     sentTo(j, out);
     s.wire += model.wireSeconds(out.bytes);
-    s.encode += out.scanned * encodeCost(model);
+    s.encode += out.scanned * encode;
   }
   return s;
 }
@@ -416,9 +417,7 @@ double foldClock(const ModelBand& back, ModelBand& front, int width, int height,
 
 double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
                           std::span<const Region> active, bool compress, const CostModel& model) {
-  int product = 1;
-  for (int k : plan.factors) product *= std::max(k, 1);
-  const int P = plan.fold + product;
+  const int P = planRanks(plan);
   CL_CHECK_EQ(static_cast<int>(active.size()), P);
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
   for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);

@@ -59,11 +59,14 @@ std::string describe(const Plan& p) {
   return s.str();
 }
 
-double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model, int rows) {
-  int ranks = plan.fold;
+int planRanks(const Plan& plan) {
   int product = 1;
   for (int k : plan.factors) product *= std::max(k, 1);
-  ranks += product;
+  return plan.fold + product;
+}
+
+double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model, int rows) {
+  const int ranks = planRanks(plan);
   if (!model.torus.empty()) return torusModelSeconds(plan, ranks, bytes, model);
   const double alpha = model.latency, gamma = model.compute;
   double t = allReduceLatency(ranks, model), b = static_cast<double>(bytes);

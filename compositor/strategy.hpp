@@ -35,6 +35,9 @@ struct Plan {
 // Rows [y0, y1) split k ways: part j (a round's pieces of a band).
 [[nodiscard]] std::pair<int, int> partRows(int y0, int y1, int k, int j);
 
+// The ranks a plan composites: its fold's backs and the product of its factors.
+[[nodiscard]] int planRanks(const Plan& plan);
+
 // A plan as the stats name it: "radix-k 4x2", "binary-swap fold 1 + 2x2".
 [[nodiscard]] std::string describe(const Plan& p);
 
