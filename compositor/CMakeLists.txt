@@ -4,6 +4,7 @@ add_library(clusterlight_compositor STATIC
   active_mask.cpp
   bounds_cost.cpp
   depth_select.cpp
+  exchange_window.cpp
   fragment.cpp
   frame_memory.cpp
   gather.cpp

@@ -7,7 +7,9 @@
 #include <tuple>
 #include <vector>
 
+#include "compositor/exchange_window.hpp"
 #include "compositor/torus_cost.hpp"
+#include "compositor/transport.hpp"
 #include "core/check.hpp"
 #include "mpi/requests.hpp"
 
@@ -214,6 +216,10 @@ struct TorusLinks {
 constexpr double kPieceSeconds = 32e-9;
 constexpr double kTorusPieceSeconds = 45e-9;
 constexpr double kPlanningShare = 0.05;
+// A message of the windows' simulation (compositor/exchange_window.hpp; measured on the dev VM on
+// 2026-12-22: 188–229 ns at 64–2048 ranks with one piece in 8 large, 95 ns for 64 Mpx volume
+// footprints at 4096 ranks).
+constexpr double kWindowMessageSeconds = 230e-9;
 
 // Plans in the order of their planning cost, cheapest first (ties in their given order), so that
 // under a budget one costly candidate (direct send's N − 1 pieces a rank) does not crowd out
@@ -232,24 +238,31 @@ int bandOf(int y, int P, int height) {
   return static_cast<int>((n + height - 1) / height) - 1;
 }
 
-// The one-round plan (direct send, or any plan of one factor) on a crossbar, in O(P + height +
-// the bands the rectangles reach) instead of P² pieces: a rank's pieces outside its rectangle's
-// rows are empty and priced by their rows alone, what a rank receives is its band's empty pieces
+// The one-round plan (direct send, or any plan of one factor) on a crossbar: when each rank is
+// done. Its bytes alone (`windows` false, or all partners in one window): in O(P + height + the
+// bands the rectangles reach) instead of P² pieces — a rank's pieces outside its rectangle's rows
+// are empty and priced by their rows alone, what a rank receives is its band's empty pieces
 // counted plus the pieces of the rectangles that reach it, and what it composites is read from
-// prefix sums of the rectangles' widths a row. The same pieces, sums and clocks as the rounds'
-// loop below (Plans.OneRoundModelEqualsEveryPiece).
-double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
-                       const std::vector<ModelBand>& bands, bool compress, const CostModel& model) {
+// prefix sums of the rectangles' widths a row; the same pieces, sums and clocks as the rounds'
+// loop below (Plans.OneRoundModelEqualsEveryPiece). With `windows`, past one window of partners,
+// the exchange through the transport's sliding windows (compositor/exchange_window.hpp), its
+// windows open once every rank has encoded and the headers' batches have gone (compressed; raw
+// pieces go without headers, a rank's once it is ready), then each rank's compositing.
+std::vector<double> oneRoundEnds(int width, int height, std::size_t pixelBytes,
+                                 const std::vector<ModelBand>& bands, bool compress,
+                                 const CostModel& model, bool windows) {
   const int P = static_cast<int>(bands.size());
+  windows = windows && P - 1 > static_cast<int>(Transport::kExchangeWindow);
   const double gamma = model.compute;
   const double encode = encodeCost(model);
   const ModelBand none{0, height, Region{0, 0, 0, 0}, 0.0};
   // Every band's empty piece (a header and one run, or raw where that passes 2/3 of its rows): its
-  // seconds on the wire.
-  std::vector<double> empty(static_cast<std::size_t>(P));
+  // bytes and its seconds on the wire.
+  std::vector<double> emptyBytes(static_cast<std::size_t>(P)), empty(emptyBytes.size());
   for (int j = 0; j < P; ++j) {
     const auto [r0, r1] = partRows(0, height, P, j);
-    empty[j] = model.wireSeconds(pieceOf(none, r0, r1, width, pixelBytes, compress).bytes);
+    emptyBytes[j] = pieceOf(none, r0, r1, width, pixelBytes, compress).bytes;
+    empty[j] = model.wireSeconds(emptyBytes[j]);
   }
   std::vector<double> emptyPrefix(static_cast<std::size_t>(P) + 1, 0.0);
   for (int j = 0; j < P; ++j) emptyPrefix[j + 1] = emptyPrefix[j] + empty[j];
@@ -270,9 +283,13 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     prefix[static_cast<std::size_t>(y) + 1] = prefix[static_cast<std::size_t>(y)] + running;
   }
   // Each band's pieces from the rectangles that reach it (their seconds on the wire), and how many
-  // reach it.
+  // reach it; for the windows, each rank's pieces' bytes to the bands [reach[i], reach[i + 1]) at
+  // sent[offset[i]...] and when it is ready.
   std::vector<double> receiving(static_cast<std::size_t>(P), 0.0);
   std::vector<int> reaching(static_cast<std::size_t>(P), 0);
+  std::vector<int> first(static_cast<std::size_t>(P)), last(first.size());
+  std::vector<std::size_t> offset(first.size());
+  std::vector<double> sent, ready(first.size());
   double released = 0.0, lastReady = 0.0;
   for (int i = 0; i < P; ++i) {
     const ModelBand& mine = bands[static_cast<std::size_t>(i)];
@@ -284,11 +301,16 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     } else if (!compress) {
       j0 = 0;  // raw rows: every piece is its band's rows
     }
+    first[i] = j0, last[i] = j1, offset[i] = sent.size();
     for (int j = j0; j < j1; ++j) {
-      if (j == i) continue;
+      if (j == i) {
+        if (windows) sent.push_back(0.0);
+        continue;
+      }
       const auto [r0, r1] = partRows(0, height, P, j);
       const Piece p = pieceOf(mine, r0, r1, width, pixelBytes, compress);
       const double wire = model.wireSeconds(p.bytes);
+      if (windows) sent.push_back(p.bytes);
       out += wire;
       scanned += p.scanned;
       receiving[j] += wire;
@@ -297,11 +319,22 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     out += emptyWire(0, std::min(i, j0)) + emptyWire(std::min(std::max(i + 1, j1), P), P);
     if (i < j0) out += emptyWire(i + 1, j0);
     if (i >= j1) out += emptyWire(j1, i);
-    const double ready = scanned * encode;
-    released = std::max(released, ready + out);
-    lastReady = std::max(lastReady, ready);
+    ready[i] = scanned * encode;
+    released = std::max(released, ready[i] + out);
+    lastReady = std::max(lastReady, ready[i]);
   }
-  double end = 0.0;
+  std::vector<double> exchanged;
+  if (windows) {
+    std::vector<double> open(ready);
+    if (compress) open.assign(open.size(), lastReady + exchangeLatency(P, model));
+    exchanged = windowedExchange(
+        open,
+        [&](int i, int j) {
+          return j >= first[i] && j < last[i] ? sent[offset[i] + (j - first[i])] : emptyBytes[j];
+        },
+        model);
+  }
+  std::vector<double> end(static_cast<std::size_t>(P));
   for (int w = 0; w < P; ++w) {
     const ModelBand& mine = bands[static_cast<std::size_t>(w)];
     const auto [m0, m1] = partRows(0, height, P, w);
@@ -315,10 +348,14 @@ double oneRoundSeconds(int width, int height, std::size_t pixelBytes,
     } else {
       composited = static_cast<double>(P - 1) * (m1 - m0) * width * static_cast<double>(pixelBytes);
     }
+    if (windows) {
+      end[w] = exchanged[w] + composited * gamma;
+      continue;
+    }
     RankRound r;
     r.receiving = receiving[w] + static_cast<double>(P - 1 - reaching[w]) * empty[w];
     r.composite = composited * gamma;
-    end = std::max(end, roundEnd(released, lastReady, r, P, model));
+    end[w] = roundEnd(released, lastReady, r, P, model);
   }
   return end;
 }
@@ -416,7 +453,8 @@ double foldClock(const ModelBand& back, ModelBand& front, int width, int height,
 }  // namespace
 
 double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t pixelBytes,
-                          std::span<const Region> active, bool compress, const CostModel& model) {
+                          std::span<const Region> active, bool compress, const CostModel& model,
+                          Windows windows) {
   const int P = planRanks(plan);
   CL_CHECK_EQ(static_cast<int>(active.size()), P);
   std::vector<ModelBand> bands(static_cast<std::size_t>(P));
@@ -425,8 +463,11 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
   const double setup = allReduceLatency(P, model);
   if (!model.torus.empty())
     return setup + torusSeconds(plan, width, height, pixelBytes, std::move(bands), compress, model);
-  if (plan.fold == 0 && plan.factors.size() == 1 && P > 1)
-    return setup + oneRoundSeconds(width, height, pixelBytes, bands, compress, model);
+  if (plan.fold == 0 && plan.factors.size() == 1 && P > 1) {
+    const std::vector<double> ends = oneRoundEnds(width, height, pixelBytes, bands, compress, model,
+                                                  windows == Windows::kSimulated);
+    return setup + *std::max_element(ends.begin(), ends.end());
+  }
   // Every survivor's clock through the fold and the rounds (roundEnd).
   std::vector<int> survivors;
   std::vector<double> clock(static_cast<std::size_t>(P), 0.0);
@@ -469,10 +510,12 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   };
   if (settings.model.torus.empty()) {
     // The candidates planByRehearsal weighs, each priced whole here: the same pick.
-    const std::vector<Plan> candidates = rehearsalCandidates(ranks, settings, bytes, height);
+    const Rehearsal rehearsal = rehearsalCandidates(ranks, settings, bytes, height);
     std::vector<double> seconds;
-    for (const Plan& p : candidates) seconds.push_back(cost(p));
-    return candidates[cheapestIndex(candidates, seconds)];
+    for (const Plan& p : rehearsal.plans)
+      seconds.push_back(boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
+                                           settings.model, rehearsal.windows));
+    return rehearsal.plans[cheapestIndex(rehearsal.plans, seconds)];
   }
   // On a torus the model prices every piece of a plan (radix-k's (k − 1)·N a round): the
   // candidates are evaluated, the dense model's pick first, while their evaluations cost at most
@@ -527,10 +570,17 @@ struct Announcement {
 double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
                         const std::vector<int>& rankAt, int width, int height,
                         std::size_t pixelBytes, std::span<const Region> active, bool compress,
-                        const CostModel& model, int tag) {
+                        const CostModel& model, int tag, Windows windows) {
   const int P = static_cast<int>(active.size());
   CL_CHECK_EQ(static_cast<int>(rankAt.size()), P);
   CL_CHECK(model.torus.empty());
+  if (windows == Windows::kSimulated && plan.fold == 0 && plan.factors.size() == 1 &&
+      P - 1 > static_cast<int>(Transport::kExchangeWindow)) {
+    std::vector<ModelBand> bands(static_cast<std::size_t>(P));
+    for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
+    return allReduceLatency(P, model) +
+           oneRoundEnds(width, height, pixelBytes, bands, compress, model, true)[v];
+  }
   // The fold: a front composites its back neighbour's image; the back sends it and takes no
   // further part (its clock is below its front's).
   const bool taking = !(v < 2 * plan.fold && v % 2 == 1);
@@ -626,10 +676,10 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
   return taking ? allReduceLatency(P, model) + mine.clock : 0.0;
 }
 
-std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
-                                      std::size_t bytes, int rows) {
+Rehearsal rehearsalCandidates(int ranks, const CompositeSettings& settings, std::size_t bytes,
+                              int rows) {
   const Plan dense = planComposite(ranks, settings, bytes, rows);
-  if (settings.strategy != Strategy::kAuto || ranks == 1) return {dense};
+  if (settings.strategy != Strategy::kAuto || ranks == 1) return {{dense}};
   // A rank's share of a candidate: two pieces priced per partner a round; in the first round the
   // partners' send sides too ((k − 1)² pieces), or, where the round is one group of every rank,
   // an all-reduce; a message each way per partner in the rounds past the first. The candidates
@@ -653,14 +703,20 @@ std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settin
     return pieces * kPieceSeconds + messages * settings.model.latency + reductions;
   };
   const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model, rows);
-  std::vector<Plan> candidates{dense};
+  Rehearsal r{{dense}};
   double spent = cost(dense) + reduce;
   for (const Plan& p : cheapestFirst(autoCandidates(ranks), cost))
     if (!(p == dense) && spent + cost(p) <= allowed) {
-      candidates.push_back(p);
+      r.plans.push_back(p);
       spent += cost(p);
     }
-  return candidates;
+  const bool windowed = std::any_of(r.plans.begin(), r.plans.end(), [&](const Plan& p) {
+    return p.fold == 0 && p.factors.size() == 1 &&
+           p.factors[0] - 1 > static_cast<int>(Transport::kExchangeWindow);
+  });
+  if (windowed && spent + windowedExchangeMessages(ranks) * kWindowMessageSeconds <= allowed)
+    r.windows = Windows::kSimulated;
+  return r;
 }
 
 Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& settings, int v,
@@ -668,13 +724,13 @@ Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& set
                      std::span<const Region> active, int tag) {
   CL_CHECK(settings.model.torus.empty());
   const std::size_t bytes = static_cast<std::size_t>(width) * height * pixelBytes;
-  const std::vector<Plan> candidates = rehearsalCandidates(comm.size(), settings, bytes, height);
-  const Plan& dense = candidates.front();
-  if (candidates.size() == 1) return dense;
+  const Rehearsal rehearsal = rehearsalCandidates(comm.size(), settings, bytes, height);
+  const std::vector<Plan>& candidates = rehearsal.plans;
+  if (candidates.size() == 1) return candidates.front();
   std::vector<double> ends;
   for (const Plan& p : candidates)
     ends.push_back(boundsModelClock(comm, p, v, rankAt, width, height, pixelBytes, active,
-                                    settings.compress, settings.model, tag));
+                                    settings.compress, settings.model, tag, rehearsal.windows));
   comm.allreduce(std::span<double>(ends), mpi::ReduceOp::kMax);
   return candidates[cheapestIndex(candidates, ends)];
 }

@@ -36,18 +36,26 @@
 
 namespace cl::compositor {
 
+// How a plan of one round past one window of partners (direct send) is priced on a crossbar: its
+// exchange through the transport's sliding windows (compositor/exchange_window.hpp: every one of
+// its N(N − 1) messages visited), or by its bytes alone — each rank's sends and receives at β,
+// from when the last rank is ready — without visiting its empty pieces, a bound below the first
+// (unequal loads: 3.15 against 4.37 ms for volume footprints at 256 ranks; docs/scale.md).
+enum class Windows { kSimulated, kBytesAlone };
+
 // Seconds for `plan` on `width` × `height` frames of `pixelBytes` a pixel, the ranks' active
-// rectangles given in the front-to-back order (one a rank of the plan). A plan of one round on a
-// crossbar is priced without visiting its empty pieces (direct send's N² at thousands of ranks).
+// rectangles given in the front-to-back order (one a rank of the plan).
 [[nodiscard]] double boundsModelSeconds(const Plan& plan, int width, int height,
                                         std::size_t pixelBytes, std::span<const Region> active,
-                                        bool compress, const CostModel& model);
+                                        bool compress, const CostModel& model,
+                                        Windows windows = Windows::kSimulated);
 
 // planComposite for images with these active rectangles (front-to-back order): kAuto takes the
 // cheapest by boundsModelSeconds of rehearsalCandidates on a crossbar (planByRehearsal's pick,
-// priced whole here), and on a torus of autoCandidates whose evaluation here fits 5 % of the dense
-// model's time for the composite, the dense model's pick first, the others cheapest to evaluate
-// first (on small frames the dense pick stands alone); other strategies are planComposite's.
+// priced whole here, with its Windows), and on a torus of autoCandidates whose evaluation here fits
+// 5 % of the dense model's time for the composite, the dense model's pick first, the others
+// cheapest to evaluate first (on small frames the dense pick stands alone); other strategies are
+// planComposite's.
 [[nodiscard]] Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width,
                                        int height, std::size_t pixelBytes,
                                        std::span<const Region> active);
@@ -57,18 +65,26 @@ namespace cl::compositor {
 // rectangle, all-gathered) follows its own band and clock through the fold and the rounds. In the
 // first round it knows its partners' bands and times from the rectangles (where the round is one
 // group of every rank, the group's latest times by an all-reduce); in later rounds it hears them,
-// 40 bytes each way a partner (tag `tag`). Collective over comm. Returns when this rank is done:
-// the maximum over the ranks is boundsModelSeconds.
+// 40 bytes each way a partner (tag `tag`). A plan of one round past one window with
+// Windows::kSimulated: every rank simulates the whole exchange (it has every rectangle). Collective
+// over comm. Returns when this rank is done: the maximum over the ranks is boundsModelSeconds.
 [[nodiscard]] double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
                                       const std::vector<int>& rankAt, int width, int height,
                                       std::size_t pixelBytes, std::span<const Region> active,
-                                      bool compress, const CostModel& model, int tag);
+                                      bool compress, const CostModel& model, int tag,
+                                      Windows windows = Windows::kSimulated);
 
 // The plans a plan by rehearsal weighs, the dense model's pick first: the others of
 // autoCandidates, cheapest to rehearse first, while every rank's rehearsal of them (its pieces and
-// messages) and the all-reduce fit 5 % of the dense model's time for the composite.
-[[nodiscard]] std::vector<Plan> rehearsalCandidates(int ranks, const CompositeSettings& settings,
-                                                    std::size_t bytes, int rows);
+// messages) and the all-reduce fit 5 % of the dense model's time for the composite; and how a plan
+// of one round past one window is priced among them: by its windows where the simulation of its
+// N(N − 1) messages fits what is left of that share, else by its bytes alone.
+struct Rehearsal {
+  std::vector<Plan> plans;
+  Windows windows = Windows::kBytesAlone;
+};
+[[nodiscard]] Rehearsal rehearsalCandidates(int ranks, const CompositeSettings& settings,
+                                            std::size_t bytes, int rows);
 
 // planForActiveBounds on a crossbar by rehearsal (collective over comm): a rank prices its own
 // pieces of each candidate — about 2(k − 1) a round, and its first round's partners' sends, not

@@ -14,6 +14,7 @@
 #include "compositor/active_mask.hpp"
 #include "compositor/bounds_cost.hpp"
 #include "compositor/depth_select.hpp"
+#include "compositor/exchange_window.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/run_length.hpp"
@@ -612,15 +613,92 @@ TEST(Plans, OneRoundModelEqualsEveryPiece) {
               boxes.push_back({x, y, 1 + static_cast<int>(rng() % (W - x)),
                                1 + static_cast<int>(rng() % (H - y))});
           }
-          const double fast = boundsModelSeconds(Plan{Strategy::kDirectSend, 0, {ranks}}, W, H, 12,
-                                                 boxes, compress, m);
+          const Plan one{Strategy::kDirectSend, 0, {ranks}};
+          const double fast =
+              boundsModelSeconds(one, W, H, 12, boxes, compress, m, Windows::kBytesAlone);
           const double slow = boundsModelSeconds(Plan{Strategy::kDirectSend, 0, {ranks, 1}}, W, H,
                                                  12, boxes, compress, m);
           ASSERT_NEAR(fast, slow, 1e-12 * slow)
               << W << "x" << H << ", " << ranks << " ranks, compress " << compress;
+          // Within one window of partners the windows change nothing.
+          if (ranks - 1 <= static_cast<int>(Transport::kExchangeWindow)) {
+            ASSERT_EQ(boundsModelSeconds(one, W, H, 12, boxes, compress, m), fast);
+          }
           ++compared;
         }
   EXPECT_EQ(compared, 3 * 6 * 2 * 6);
+}
+
+// The windows' simulation by hand (compositor/exchange_window.hpp), α = 1 µs, β = 1 GB/s.
+TEST(ExchangeWindow, SharesALinkAmongItsFlows) {
+  CostModel m;
+  m.latency = 1e-6, m.bandwidth = 1e9;
+  // Three ranks, all in one window: rank 0 sends 1 MB to each of the others, which send nothing.
+  // Its two flows share its uplink, after the latency: α + 2 ms for all three.
+  const std::vector<double> end = windowedExchange(
+      {0.0, 0.0, 0.0}, [](int i, int) { return i == 0 ? 1e6 : 0.0; }, m);
+  for (double e : end) EXPECT_NEAR(e, 1e-6 + 2e-3, 1e-12);
+}
+
+TEST(ExchangeWindow, AHeavyReceiverHoldsItsLastSender) {
+  CostModel m;
+  m.latency = 1e-6, m.bandwidth = 1e9;
+  // Ten ranks each send rank 0 1 MB (the rest nothing). Rank 0 takes its first eight receives
+  // (from ranks 9 … 2, steps 1 … 8) at β/8 each, until α + 8 ms; only then does it post step 9's
+  // receive, from rank 1, whose send had waited since α: that flow begins α later, alone, and
+  // ends at 2α + 9 ms. All at once (no window) it would be α + 9 ms.
+  const int n = 10;
+  const std::vector<double> end = windowedExchange(
+      std::vector<double>(n, 0.0), [](int, int j) { return j == 0 ? 1e6 : 0.0; }, m);
+  EXPECT_NEAR(end[0], 2e-6 + 9e-3, 1e-12);
+  EXPECT_NEAR(end[1], 2e-6 + 9e-3, 1e-12);
+  for (int r = 2; r < n; ++r) EXPECT_NEAR(end[r], 1e-6 + 8e-3, 1e-12) << "rank " << r;
+  // Windows that open late: rank 3's at 20 ms. Every other rank's piece for rank 3 waits for its
+  // receives, and rank 0's last flow is rank 3's, alone from 20 ms + α to 21 ms + α.
+  std::vector<double> open(n, 0.0);
+  open[3] = 20e-3;
+  const std::vector<double> late = windowedExchange(
+      open, [](int, int j) { return j == 0 ? 1e6 : 0.0; }, m);
+  EXPECT_NEAR(late[0], 21e-3 + 1e-6, 1e-12);
+  EXPECT_NEAR(late[3], 21e-3 + 1e-6, 1e-12);
+  for (double e : late) EXPECT_GE(e, 20e-3 + 1e-6 - 1e-12);
+}
+
+TEST(ExchangeWindow, EqualLoadsGoAtTheLinkRate) {
+  CostModel m;
+  m.latency = 1e-6, m.bandwidth = 1e9;
+  // 64 ranks, 100 kB every piece: every link carries eight flows at a time and moves 63 pieces,
+  // 6.3 ms, plus a latency each time its windows move on (eight steps at a time: 8 of them).
+  const int n = 64;
+  const std::vector<double> end = windowedExchange(
+      std::vector<double>(n, 0.0), [](int, int) { return 1e5; }, m);
+  for (double e : end) {
+    EXPECT_GE(e, 6.3e-3 + 1e-6);
+    EXPECT_LE(e, 6.3e-3 + 8e-6 + 1e-12);
+  }
+  EXPECT_EQ(windowedExchangeMessages(n), 64.0 * 63.0);
+}
+
+TEST(Plans, DirectSendThroughItsWindows) {
+  CostModel m;
+  m.latency = 1.8e-6, m.bandwidth = 12.5e9, m.compute = 5e-11, m.encode = 9e-11;
+  const int W = 1024, H = 512, ranks = 64;
+  const Plan ds{Strategy::kDirectSend, 0, {ranks}};
+  // Equal rectangles (dense): the windows add latencies only — the pieces' ⌈63/8⌉·α after the
+  // headers' as many.
+  const std::vector<Region> dense(ranks, Region{0, 0, W, H});
+  const double alone = boundsModelSeconds(ds, W, H, 12, dense, true, m, Windows::kBytesAlone);
+  const double windowed = boundsModelSeconds(ds, W, H, 12, dense, true, m);
+  EXPECT_GT(windowed, alone);
+  EXPECT_LE(windowed - alone, exchangeLatency(ranks, m) + 1e-12);
+  // Rank i's rectangle the quarter i mod 4 of the rows (the interleave of bricks along the view):
+  // every fourth step of a rank's schedule is a large piece, and a band's receives, each taken in
+  // its turn, hold its senders' windows (the bytes alone: 0.32 ms; through the windows 1.48×).
+  std::vector<Region> quarters;
+  for (int i = 0; i < ranks; ++i) quarters.push_back({0, (i % 4) * H / 4, W, H / 4});
+  const double qAlone = boundsModelSeconds(ds, W, H, 12, quarters, true, m, Windows::kBytesAlone);
+  const double qWindowed = boundsModelSeconds(ds, W, H, 12, quarters, true, m);
+  EXPECT_GT(qWindowed, 1.3 * qAlone);
 }
 
 TEST(Plans, AutoPlansByActiveBoundsAmongItsCandidates) {
