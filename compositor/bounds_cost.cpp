@@ -217,9 +217,8 @@ constexpr double kPieceSeconds = 32e-9;
 constexpr double kTorusPieceSeconds = 45e-9;
 constexpr double kPlanningShare = 0.05;
 // A message of the windows' simulation (compositor/exchange_window.hpp; measured on the dev VM on
-// 2026-12-22: 188–229 ns at 64–2048 ranks with one piece in 8 large, 95 ns for 64 Mpx volume
-// footprints at 4096 ranks).
-constexpr double kWindowMessageSeconds = 230e-9;
+// 2026-12-22, one piece in 8 large: 158 ns at 64 ranks, 86–102 at 256–2048).
+constexpr double kWindowMessageSeconds = 160e-9;
 
 // Plans in the order of their planning cost, cheapest first (ties in their given order), so that
 // under a budget one costly candidate (direct send's N − 1 pieces a rank) does not crowd out

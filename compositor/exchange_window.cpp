@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
-#include <queue>
+#include <numeric>
 
 #include "compositor/transport.hpp"
 #include "core/check.hpp"
@@ -22,7 +22,6 @@ struct Flow {
   double since = 0.0;  // seconds
   double cap = 0.0;    // its size's rate (CostModel::wireSeconds)
   int from = 0, to = 0;
-  std::uint32_t version = 0;
 };
 
 // At most kWindow flows on a rank's link each way (its sends, its receives in flight).
@@ -45,16 +44,71 @@ struct Rank {
   Links up, down;
 };
 
-// A timed event: a rank's windows open (kOpen), or a flow may end (kFlowEnd, stale if the flow's
-// version moved on). Ties go in the order they were made.
-enum Kind : std::uint8_t { kOpen, kFlowEnd };
-struct Timed {
-  double t;
-  std::uint64_t order;
-  Kind kind;
-  int id;
-  std::uint32_t version;
-  bool operator>(const Timed& o) const { return t != o.t ? t > o.t : order > o.order; }
+// The flows in flight by the time each would end at its current rate: a binary heap of flow ids
+// that knows where each id is, so that a flow whose rate changes moves in place (one entry a flow,
+// at most kWindow a rank).
+class FlowHeap {
+ public:
+  bool empty() const { return heap_.empty(); }
+  int top() const { return heap_.front(); }
+  double topEnd() const { return end_[static_cast<std::size_t>(heap_.front())]; }
+  // Puts `id` in at `end`, or moves it there.
+  void set(int id, double end) {
+    const auto i = static_cast<std::size_t>(id);
+    if (i >= end_.size()) end_.resize(i + 1), at_.resize(i + 1, kOut);
+    const double was = end_[i];
+    end_[i] = end;
+    if (at_[i] == kOut) {
+      at_[i] = heap_.size();
+      heap_.push_back(id);
+      up(at_[i]);
+    } else if (end < was) {
+      up(at_[i]);
+    } else {
+      down(at_[i]);
+    }
+  }
+  void pop() {
+    const int id = heap_.front();
+    at_[static_cast<std::size_t>(id)] = kOut;
+    heap_.front() = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) at_[static_cast<std::size_t>(heap_.front())] = 0, down(0);
+  }
+
+ private:
+  static constexpr std::size_t kOut = static_cast<std::size_t>(-1);
+  std::vector<int> heap_;
+  std::vector<double> end_;
+  std::vector<std::size_t> at_;
+  double key(std::size_t k) const { return end_[static_cast<std::size_t>(heap_[k])]; }
+  void place(std::size_t k, int id) {
+    heap_[k] = id;
+    at_[static_cast<std::size_t>(id)] = k;
+  }
+  void up(std::size_t k) {
+    const int id = heap_[k];
+    const double e = end_[static_cast<std::size_t>(id)];
+    while (k > 0 && key((k - 1) / 2) > e) {
+      place(k, heap_[(k - 1) / 2]);
+      k = (k - 1) / 2;
+    }
+    place(k, id);
+  }
+  void down(std::size_t k) {
+    const int id = heap_[k];
+    const double e = end_[static_cast<std::size_t>(id)];
+    const std::size_t n = heap_.size();
+    for (;;) {
+      std::size_t c = 2 * k + 1;
+      if (c >= n) break;
+      if (c + 1 < n && key(c + 1) < key(c)) ++c;
+      if (key(c) >= e) break;
+      place(k, heap_[c]);
+      k = c;
+    }
+    place(k, id);
+  }
 };
 
 // A message that both ends have posted, after the latency: its flow begins, or (bytes that take
@@ -74,38 +128,44 @@ class Exchange {
         bytes_(bytes),
         model_(model),
         link_(std::max(model.bandwidth, model.smallBandwidth)),
-        ranks_(start.size()) {
-    for (int r = 0; r < n_; ++r) timed_.push({start[r], order_++, kOpen, r, 0});
+        ranks_(start.size()),
+        start_(start),
+        opening_(start.size()) {
+    std::iota(opening_.begin(), opening_.end(), 0);
+    std::stable_sort(opening_.begin(), opening_.end(),
+                     [&](int a, int b) { return start[a] < start[b]; });
   }
 
   std::vector<double> run() {
-    while (!timed_.empty() || !delayed_.empty()) {
-      const bool fromDelayed =
-          !delayed_.empty() && (timed_.empty() || delayed_.front().t <= timed_.top().t);
-      if (fromDelayed) {
+    constexpr double kNever = std::numeric_limits<double>::infinity();
+    std::size_t opened = 0;
+    for (;;) {
+      // The next event: a message past its latency, a rank's windows opening, a flow's end (ties
+      // in that order).
+      const double delayed = delayed_.empty() ? kNever : delayed_.front().t;
+      const double open = opened < opening_.size() ? start_[opening_[opened]] : kNever;
+      const double flow = flows_heap_.empty() ? kNever : flows_heap_.topEnd();
+      if (delayed == kNever && open == kNever && flow == kNever) break;
+      if (delayed <= open && delayed <= flow) {
         const Delayed d = delayed_.front();
         delayed_.pop_front();
         if (d.flow)
           beginFlow(d, d.t);
         else
           complete(d.from, d.to, d.t);
-        continue;
+      } else if (open <= flow) {
+        post(opening_[opened++], open);
+      } else {
+        const int id = flows_heap_.top();
+        flows_heap_.pop();
+        const Flow& f = flows_[static_cast<std::size_t>(id)];
+        const int from = f.from, to = f.to;
+        ranks_[from].up.remove(id);
+        ranks_[to].down.remove(id);
+        free_.push_back(id);
+        rerate(from, to, flow);
+        complete(from, to, flow);
       }
-      const Timed e = timed_.top();
-      timed_.pop();
-      if (e.kind == kOpen) {
-        post(e.id, e.t);
-        continue;
-      }
-      Flow& f = flows_[static_cast<std::size_t>(e.id)];
-      if (f.version != e.version) continue;  // its rate changed since
-      const int from = f.from, to = f.to;
-      ranks_[from].up.remove(e.id);
-      ranks_[to].down.remove(e.id);
-      free_.push_back(e.id);
-      f.version += 1;
-      rerate(from, to, e.t);
-      complete(from, to, e.t);
     }
     std::vector<double> end;
     for (const Rank& r : ranks_) end.push_back(r.end);
@@ -119,10 +179,11 @@ class Exchange {
   double link_;
   std::vector<Rank> ranks_;
   std::vector<Flow> flows_;
+  const std::vector<double>& start_;
+  std::vector<int> opening_;  // the ranks by when their windows open
   std::vector<int> free_;
-  std::priority_queue<Timed, std::vector<Timed>, std::greater<>> timed_;
+  FlowHeap flows_heap_;
   std::deque<Delayed> delayed_;
-  std::uint64_t order_ = 0;
 
   // Rank r's windows refilled at time t; a message whose other end has posted it already moves.
   void post(int r, double t) {
@@ -183,8 +244,7 @@ class Exchange {
     f.left = std::max(f.left - f.rate * (t - f.since), 0.0);
     f.since = t;
     f.rate = rate;
-    f.version += 1;
-    timed_.push({t + f.left / rate, order_++, kFlowEnd, id, f.version});
+    flows_heap_.set(id, t + f.left / rate);
   }
 
   void complete(int from, int to, double t) {
