@@ -476,21 +476,21 @@ int main(int argc, char** argv) {
           const int w = static_cast<int>(std::lround(std::sqrt(mp * 1e6 * 16.0 / 9.0)));
           const int h = static_cast<int>(std::lround(mp * 1e6 / w));
           const std::size_t bytes = static_cast<std::size_t>(w) * h * layout().pixelBytes();
+          Row row;
+          if (o.modelRanks == 0) row = runCase(world, o, strategy, compress, mp, coverage);
+          if (world.rank() != 0) continue;
+          // Every rank's rectangle and the plan the composite makes (`auto` on images that are
+          // not dense plans by the active rectangles), on rank 0 alone: under SMPI every rank's
+          // copy of N rectangles is memory of this one process (16 B × N² in all: 17 GB at 32 768
+          // ranks).
           std::vector<Region> rects;
           for (int r = 0; r < N; ++r) rects.push_back(coveredBy(r, N, w, h, coverage));
-          // The plan the composite makes: `auto` on images that are not dense plans by the
-          // active rectangles.
           const compositor::CompositeSettings settings = settingsFor(strategy, o, compress);
           const compositor::Plan plan = coverage == Coverage::kDense
                                             ? compositor::planComposite(N, settings, bytes, h)
                                             : compositor::planForActiveBounds(
                                                   N, settings, w, h, layout().pixelBytes(), rects);
-          Row row;
-          if (o.modelRanks > 0)
-            row.plan = compositor::describe(plan);
-          else
-            row = runCase(world, o, strategy, compress, mp, coverage);
-          if (world.rank() != 0) continue;
+          if (o.modelRanks > 0) row.plan = compositor::describe(plan);
           // With charged kernels (a simulation that approximates), γ is what they were charged:
           // the mean of the depth kernels' measured costs, scaled to the simulated host (and the
           // encoder's, for the model with active bounds).
