@@ -14,6 +14,7 @@
 //                   [--torus DIMS...,CORES,LOOPBACK_BYTES_PER_S] (the link-sharing model too)
 //                   [--small-messages BYTES_PER_S,BYTES] (the model's rate for messages under
 //                   BYTES)
+//                   [--fat-tree D1,D2..] (the model's fat tree: compositor.fat_tree)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
 //                   [--model-ranks N] (the models alone for N ranks; --model with GAMMA wanted)
 //                   [--rates] (instead: ranks 0 and 1's MPI rates, 64 KB to 64 MB messages)
@@ -154,6 +155,10 @@ Options parse(int argc, char** argv) {
         throw InputError("composite_scale: --small-messages wants BYTES_PER_S,BYTES");
       o.model.smallBandwidth = number(p[0], "--small-messages");
       o.model.smallMessage = number(p[1], "--small-messages");
+    } else if (a == "--fat-tree") {
+      o.model.fatTree.clear();
+      for (const std::string& n : split(value(), ','))
+        o.model.fatTree.push_back(static_cast<int>(number(n, "--fat-tree")));
     } else if (a == "--torus") {
       const std::vector<std::string> p = split(value(), ',');
       if (p.size() < 3) throw InputError("composite_scale: --torus wants DIMS...,CORES,LOOPBACK");
@@ -452,11 +457,13 @@ int main(int argc, char** argv) {
     if (o.model.smallBandwidth > 0.0)
       std::snprintf(small, sizeof small, " (%.3g B/s under %.0f B)", o.model.smallBandwidth,
                     o.model.smallMessage);
+    std::string tree;
+    for (int d : o.model.fatTree) tree += (tree.empty() ? ", fat tree " : "x") + std::to_string(d);
     std::printf(
         "composite_scale: %d ranks%s%s, depth operator, RGBA16F + Z (12 B/pixel), median of %d; "
-        "model alpha %.3g s, beta %.3g B/s%s, gamma %.3g s/B\n\n",
+        "model alpha %.3g s, beta %.3g B/s%s, gamma %.3g s/B%s\n\n",
         N, mpi::simulated() ? " (simulated)" : "", o.modelRanks > 0 ? " (the models alone)" : "",
-        o.repetitions, o.model.latency, o.model.bandwidth, small, o.model.compute);
+        o.repetitions, o.model.latency, o.model.bandwidth, small, o.model.compute, tree.c_str());
     std::printf(
         "| platform | ranks | MP | coverage | strategy | compress | ms | MB sent/rank max | "
         "MB sent/rank mean | model ms | model error | serial check |\n"

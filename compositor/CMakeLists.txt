@@ -5,6 +5,7 @@ add_library(clusterlight_compositor STATIC
   bounds_cost.cpp
   depth_select.cpp
   exchange_window.cpp
+  fat_tree.cpp
   fragment.cpp
   frame_memory.cpp
   gather.cpp

@@ -215,10 +215,6 @@ struct TorusLinks {
 // 2026-12-18); and the share of the composite's predicted time the planning may take.
 constexpr double kPieceSeconds = 32e-9;
 constexpr double kTorusPieceSeconds = 45e-9;
-constexpr double kPlanningShare = 0.05;
-// A message of the windows' simulation (compositor/exchange_window.hpp; measured on the dev VM on
-// 2026-12-22, one piece in 8 large: 158 ns at 64 ranks, 86–102 at 256–2048).
-constexpr double kWindowMessageSeconds = 160e-9;
 
 // Plans in the order of their planning cost, cheapest first (ties in their given order), so that
 // under a budget one costly candidate (direct send's N − 1 pieces a rank) does not crowd out
@@ -510,10 +506,11 @@ Plan planForActiveBounds(int ranks, const CompositeSettings& settings, int width
   if (settings.model.torus.empty()) {
     // The candidates planByRehearsal weighs, each priced whole here: the same pick.
     const Rehearsal rehearsal = rehearsalCandidates(ranks, settings, bytes, height);
+    const Windows windows = rehearsalWindows(rehearsal, width, height, active, settings.compress);
     std::vector<double> seconds;
     for (const Plan& p : rehearsal.plans)
       seconds.push_back(boundsModelSeconds(p, width, height, pixelBytes, active, settings.compress,
-                                           settings.model, rehearsal.windows));
+                                           settings.model, windows));
     return rehearsal.plans[cheapestIndex(rehearsal.plans, seconds)];
   }
   // On a torus the model prices every piece of a plan (radix-k's (k − 1)·N a round): the
@@ -678,7 +675,7 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
 Rehearsal rehearsalCandidates(int ranks, const CompositeSettings& settings, std::size_t bytes,
                               int rows) {
   const Plan dense = planComposite(ranks, settings, bytes, rows);
-  if (settings.strategy != Strategy::kAuto || ranks == 1) return {{dense}};
+  if (settings.strategy != Strategy::kAuto || ranks == 1) return {{dense}, 0.0};
   // A rank's share of a candidate: two pieces priced per partner a round; in the first round the
   // partners' send sides too ((k − 1)² pieces), or, where the round is one group of every rank,
   // an all-reduce; a message each way per partner in the rounds past the first. The candidates
@@ -702,20 +699,37 @@ Rehearsal rehearsalCandidates(int ranks, const CompositeSettings& settings, std:
     return pieces * kPieceSeconds + messages * settings.model.latency + reductions;
   };
   const double allowed = kPlanningShare * modelSeconds(dense, bytes, settings.model, rows);
-  Rehearsal r{{dense}};
+  Rehearsal r{{dense}, 0.0};
   double spent = cost(dense) + reduce;
   for (const Plan& p : cheapestFirst(autoCandidates(ranks), cost))
     if (!(p == dense) && spent + cost(p) <= allowed) {
       r.plans.push_back(p);
       spent += cost(p);
     }
-  const bool windowed = std::any_of(r.plans.begin(), r.plans.end(), [&](const Plan& p) {
-    return p.fold == 0 && p.factors.size() == 1 &&
-           p.factors[0] - 1 > static_cast<int>(Transport::kExchangeWindow);
-  });
-  if (windowed && spent + windowedExchangeMessages(ranks) * kWindowMessageSeconds <= allowed)
-    r.windows = Windows::kSimulated;
+  r.left = allowed - spent;
   return r;
+}
+
+Windows rehearsalWindows(const Rehearsal& rehearsal, int width, int height,
+                         std::span<const Region> active, bool compress) {
+  const int P = static_cast<int>(active.size());
+  const bool windowed =
+      std::any_of(rehearsal.plans.begin(), rehearsal.plans.end(), [&](const Plan& p) {
+        return p.fold == 0 && p.factors.size() == 1 &&
+               p.factors[0] - 1 > static_cast<int>(Transport::kExchangeWindow);
+      });
+  if (!windowed) return Windows::kBytesAlone;
+  // The pieces that are not empty: every one raw, else the bands each rectangle's rows reach.
+  double flows = static_cast<double>(P) * (P - 1);
+  if (compress) {
+    flows = 0.0;
+    for (const Region& r : active) {
+      const Region a = r.intersected({0, 0, width, height});
+      if (!a.empty()) flows += bandOf(a.y + a.height - 1, P, height) - bandOf(a.y, P, height) + 1;
+    }
+  }
+  return windowedExchangeSeconds(P, flows) <= rehearsal.left ? Windows::kSimulated
+                                                             : Windows::kBytesAlone;
 }
 
 Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& settings, int v,
@@ -727,9 +741,10 @@ Plan planByRehearsal(const mpi::Communicator& comm, const CompositeSettings& set
   const std::vector<Plan>& candidates = rehearsal.plans;
   if (candidates.size() == 1) return candidates.front();
   std::vector<double> ends;
+  const Windows windows = rehearsalWindows(rehearsal, width, height, active, settings.compress);
   for (const Plan& p : candidates)
     ends.push_back(boundsModelClock(comm, p, v, rankAt, width, height, pixelBytes, active,
-                                    settings.compress, settings.model, tag, rehearsal.windows));
+                                    settings.compress, settings.model, tag, windows));
   comm.allreduce(std::span<double>(ends), mpi::ReduceOp::kMax);
   return candidates[cheapestIndex(candidates, ends)];
 }

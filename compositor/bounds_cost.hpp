@@ -36,15 +36,9 @@
 
 namespace cl::compositor {
 
-// How a plan of one round past one window of partners (direct send) is priced on a crossbar: its
-// exchange through the transport's sliding windows (compositor/exchange_window.hpp: every one of
-// its N(N − 1) messages visited), or by its bytes alone — each rank's sends and receives at β,
-// from when the last rank is ready — without visiting its empty pieces, a bound below the first
-// (unequal loads: 3.15 against 4.37 ms for volume footprints at 256 ranks; docs/scale.md).
-enum class Windows { kSimulated, kBytesAlone };
-
 // Seconds for `plan` on `width` × `height` frames of `pixelBytes` a pixel, the ranks' active
-// rectangles given in the front-to-back order (one a rank of the plan).
+// rectangles given in the front-to-back order (one a rank of the plan); a plan of one round past
+// one window priced as `windows` says (strategy.hpp).
 [[nodiscard]] double boundsModelSeconds(const Plan& plan, int width, int height,
                                         std::size_t pixelBytes, std::span<const Region> active,
                                         bool compress, const CostModel& model,
@@ -76,15 +70,21 @@ enum class Windows { kSimulated, kBytesAlone };
 
 // The plans a plan by rehearsal weighs, the dense model's pick first: the others of
 // autoCandidates, cheapest to rehearse first, while every rank's rehearsal of them (its pieces and
-// messages) and the all-reduce fit 5 % of the dense model's time for the composite; and how a plan
-// of one round past one window is priced among them: by its windows where the simulation of its
-// N(N − 1) messages fits what is left of that share, else by its bytes alone.
+// messages) and the all-reduce fit kPlanningShare of the dense model's time for the composite;
+// and what of that share is left (seconds), for the windows' simulation (rehearsalWindows).
 struct Rehearsal {
   std::vector<Plan> plans;
-  Windows windows = Windows::kBytesAlone;
+  double left = 0.0;
 };
 [[nodiscard]] Rehearsal rehearsalCandidates(int ranks, const CompositeSettings& settings,
                                             std::size_t bytes, int rows);
+
+// How a rehearsal prices its plans of one round past one window: by their windows where the
+// simulation of them for these rectangles (front-to-back order; its messages and flows, the
+// pieces that are not empty, counted from the rows they reach) fits what is left of the share,
+// else by their bytes alone.
+[[nodiscard]] Windows rehearsalWindows(const Rehearsal& rehearsal, int width, int height,
+                                       std::span<const Region> active, bool compress);
 
 // planForActiveBounds on a crossbar by rehearsal (collective over comm): a rank prices its own
 // pieces of each candidate — about 2(k − 1) a round, and its first round's partners' sends, not

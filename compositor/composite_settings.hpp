@@ -40,6 +40,11 @@ struct CostModel {
   static constexpr Range kRanksPerNodeRange{1, 1 << 16};
   double loopbackBandwidth = 1e9;
   static constexpr Range kLoopbackBandwidthRange{0, 1e15, true};
+  // A fat tree of full bisection (compositor/fat_tree.hpp): a level-1 switch's hosts, then each
+  // level's children a switch; rank r on host r. Empty: a crossbar. Only direct send's exchange
+  // is priced on it (through its windows, compositor/exchange_window.hpp); it must hold the ranks.
+  std::vector<int> fatTree;
+  static constexpr Range kFatTreeRange{2, 1 << 12};
   // Seconds a byte the run-length encoder scans (compositor/bounds_cost.hpp); 0: `compute`.
   double encode = 0.0;
   // Messages under `smallMessage` bytes go at `smallBandwidth` where that is set: transports whose

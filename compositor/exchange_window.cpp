@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "compositor/fat_tree.hpp"
 #include "compositor/transport.hpp"
 #include "core/check.hpp"
 
@@ -22,18 +23,19 @@ struct Flow {
   double since = 0.0;  // seconds
   double cap = 0.0;    // its size's rate (CostModel::wireSeconds)
   int from = 0, to = 0;
+  FatTreeRoute links{};  // the links it crosses: its sender's uplink, its receiver's downlink, and
+  int linkCount = 0;     // on a fat tree the switches' links between
 };
 
-// At most kWindow flows on a rank's link each way (its sends, its receives in flight).
-struct Links {
-  std::array<int, kWindow> ids{};
-  int count = 0;
-  void add(int id) { ids[static_cast<std::size_t>(count++)] = id; }
+// The flows on one link.
+struct OnLink {
+  std::vector<int> ids;
+  void add(int id) { ids.push_back(id); }
   void remove(int id) {
-    const auto last = ids.begin() + count;
-    const auto it = std::find(ids.begin(), last, id);
-    CL_CHECK(it != last);
-    *it = ids[static_cast<std::size_t>(--count)];
+    const auto it = std::find(ids.begin(), ids.end(), id);
+    CL_CHECK(it != ids.end());
+    *it = ids.back();
+    ids.pop_back();
   }
 };
 
@@ -41,7 +43,6 @@ struct Rank {
   int nextSend = 1, nextReceive = 1;  // the next step to post
   int sending = 0, receiving = 0;     // in flight
   double end = 0.0;
-  Links up, down;
 };
 
 // The flows in flight by the time each would end at its current rate: a binary heap of flow ids
@@ -129,6 +130,8 @@ class Exchange {
         model_(model),
         link_(std::max(model.bandwidth, model.smallBandwidth)),
         ranks_(start.size()),
+        onLink_(static_cast<std::size_t>(model.fatTree.empty() ? 2L * n_
+                                                               : fatTreeLinks(model.fatTree))),
         start_(start),
         opening_(start.size()) {
     std::iota(opening_.begin(), opening_.end(), 0);
@@ -159,12 +162,10 @@ class Exchange {
         const int id = flows_heap_.top();
         flows_heap_.pop();
         const Flow& f = flows_[static_cast<std::size_t>(id)];
-        const int from = f.from, to = f.to;
-        ranks_[from].up.remove(id);
-        ranks_[to].down.remove(id);
+        for (int k = 0; k < f.linkCount; ++k) onLink_[f.links[k]].remove(id);
         free_.push_back(id);
-        rerate(from, to, flow);
-        complete(from, to, flow);
+        rerate(f, flow);
+        complete(f.from, f.to, flow);
       }
     }
     std::vector<double> end;
@@ -178,6 +179,7 @@ class Exchange {
   const CostModel& model_;
   double link_;
   std::vector<Rank> ranks_;
+  std::vector<OnLink> onLink_;
   std::vector<Flow> flows_;
   const std::vector<double>& start_;
   std::vector<int> opening_;  // the ranks by when their windows open
@@ -220,26 +222,26 @@ class Exchange {
     f.cap = d.bytes / model_.wireSeconds(d.bytes);
     f.from = d.from;
     f.to = d.to;
-    ranks_[d.from].up.add(id);
-    ranks_[d.to].down.add(id);
-    rerate(d.from, d.to, t);
+    if (model_.fatTree.empty()) {
+      f.links[0] = d.from, f.links[1] = n_ + d.to, f.linkCount = 2;
+    } else {
+      f.linkCount = fatTreeRoute(model_.fatTree, d.from, d.to, f.links);
+    }
+    for (int k = 0; k < f.linkCount; ++k) onLink_[f.links[k]].add(id);
+    rerate(f, t);
   }
 
-  // The flows on `from`'s uplink and `to`'s downlink at their new shares.
-  void rerate(int from, int to, double t) {
-    const Rank& a = ranks_[from];
-    const Rank& b = ranks_[to];
-    for (int k = 0; k < a.up.count; ++k) rerateFlow(a.up.ids[static_cast<std::size_t>(k)], t);
-    for (int k = 0; k < b.down.count; ++k) {
-      const int id = b.down.ids[static_cast<std::size_t>(k)];
-      if (flows_[static_cast<std::size_t>(id)].from != from) rerateFlow(id, t);
-    }
+  // The flows on the links of `changed` (which has just begun or ended) at their new shares.
+  void rerate(const Flow& changed, double t) {
+    for (int k = 0; k < changed.linkCount; ++k)
+      for (int id : onLink_[changed.links[k]].ids) rerateFlow(id, t);
   }
 
   void rerateFlow(int id, double t) {
     Flow& f = flows_[static_cast<std::size_t>(id)];
-    const double rate =
-        std::min({f.cap, link_ / ranks_[f.from].up.count, link_ / ranks_[f.to].down.count});
+    double rate = f.cap;
+    for (int k = 0; k < f.linkCount; ++k)
+      rate = std::min(rate, link_ / static_cast<double>(onLink_[f.links[k]].ids.size()));
     if (rate == f.rate) return;
     f.left = std::max(f.left - f.rate * (t - f.since), 0.0);
     f.since = t;
@@ -271,8 +273,9 @@ std::vector<double> windowedExchange(const std::vector<double>& start,
   return end;
 }
 
-double windowedExchangeMessages(int ranks) {
-  return static_cast<double>(ranks) * std::max(ranks - 1, 0);
+double windowedExchangeSeconds(int ranks, double flows) {
+  constexpr double kMessage = 70e-9, kFlow = 1.1e-6;
+  return static_cast<double>(ranks) * std::max(ranks - 1, 0) * kMessage + flows * kFlow;
 }
 
 }  // namespace cl::compositor

@@ -27,7 +27,10 @@ namespace cl::compositor {
                                                    const std::function<double(int, int)>& bytes,
                                                    const CostModel& model);
 
-// The messages windowedExchange visits for N ranks (N(N − 1)): what a planner budgets it by.
-[[nodiscard]] double windowedExchangeMessages(int ranks);
+// What windowedExchange takes for N ranks and this many flows among their N(N − 1) messages
+// (messages past the latency alone): what a planner budgets it by (measured on the dev VM on
+// 2026-12-22: 86–158 ns a message with one in 8 a flow at 64–2048 ranks, 540–850 ns with every
+// message a flow on a crossbar, 640–1120 on the fat tree of bench/platforms/fat-tree-edr.xml).
+[[nodiscard]] double windowedExchangeSeconds(int ranks, double flows);
 
 }  // namespace cl::compositor

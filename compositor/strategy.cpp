@@ -11,6 +11,8 @@
 #include <tuple>
 
 #include "compositor/bounds_cost.hpp"
+#include "compositor/exchange_window.hpp"
+#include "compositor/fat_tree.hpp"
 #include "compositor/gather.hpp"
 #include "compositor/run_length.hpp"
 #include "compositor/tags.hpp"
@@ -65,9 +67,38 @@ int planRanks(const Plan& plan) {
   return plan.fold + product;
 }
 
-double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model, int rows) {
+namespace {
+
+// A dense direct send (one round past one window) on a fat tree through its windows: every rank's
+// part of the rows from every other, composited once it is in.
+double windowedDenseSeconds(int ranks, std::size_t bytes, const CostModel& model, int rows) {
+  const double b = static_cast<double>(bytes);
+  std::vector<double> part(static_cast<std::size_t>(ranks), b / ranks);
+  if (rows > 0)
+    for (int j = 0; j < ranks; ++j) {
+      const auto [r0, r1] = partRows(0, rows, ranks, j);
+      part[j] = b / rows * (r1 - r0);
+    }
+  const std::vector<double> end = windowedExchange(
+      std::vector<double>(part.size(), 0.0), [&](int, int j) { return part[j]; }, model);
+  double t = 0.0;
+  for (int j = 0; j < ranks; ++j) t = std::max(t, end[j] + (ranks - 1) * part[j] * model.compute);
+  return allReduceLatency(ranks, model) + t;
+}
+
+bool oneRoundPastAWindow(const Plan& plan) {
+  return plan.fold == 0 && plan.factors.size() == 1 &&
+         plan.factors[0] - 1 > static_cast<int>(Transport::kExchangeWindow);
+}
+
+}  // namespace
+
+double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model, int rows,
+                    Windows windows) {
   const int ranks = planRanks(plan);
   if (!model.torus.empty()) return torusModelSeconds(plan, ranks, bytes, model);
+  if (!model.fatTree.empty() && windows == Windows::kSimulated && oneRoundPastAWindow(plan))
+    return windowedDenseSeconds(ranks, bytes, model, rows);
   const double alpha = model.latency, gamma = model.compute;
   double t = allReduceLatency(ranks, model), b = static_cast<double>(bytes);
   const double rowBytes = rows > 0 ? b / rows : 0.0;
@@ -135,6 +166,15 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
                        " ranks a node (compositor.ranks_per_node) hold fewer than the " +
                        std::to_string(ranks) + " ranks");
   }
+  if (!settings.model.fatTree.empty()) {
+    if (settings.model.fatTree.size() > static_cast<std::size_t>(kMaxFatTreeLevels))
+      throw InputError("compositor.fat_tree: at most " + std::to_string(kMaxFatTreeLevels) +
+                       " levels");
+    const long hosts = fatTreeHosts(settings.model.fatTree);
+    if (hosts < ranks)
+      throw InputError("compositor.fat_tree: " + std::to_string(hosts) +
+                       " hosts hold fewer than the " + std::to_string(ranks) + " ranks");
+  }
   auto radixK = [&] {
     Plan p{Strategy::kRadixK, 0,
            settings.radixFactors.empty() ? smallFactors(ranks) : settings.radixFactors};
@@ -159,7 +199,17 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
   }
   const std::vector<Plan> candidates = autoCandidates(ranks);
   std::vector<double> seconds;
-  for (const Plan& p : candidates) seconds.push_back(modelSeconds(p, bytes, settings.model, rows));
+  for (const Plan& p : candidates)
+    seconds.push_back(modelSeconds(p, bytes, settings.model, rows, Windows::kBytesAlone));
+  // On a fat tree, direct send by its windows where their simulation (every message a flow) fits
+  // the planning's share of the cheapest plan's time.
+  const double cheapest = *std::min_element(seconds.begin(), seconds.end());
+  if (!settings.model.fatTree.empty() &&
+      windowedExchangeSeconds(ranks, static_cast<double>(ranks) * (ranks - 1)) <=
+          kPlanningShare * cheapest)
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (oneRoundPastAWindow(candidates[i]))
+        seconds[i] = modelSeconds(candidates[i], bytes, settings.model, rows);
   return candidates[cheapestIndex(candidates, seconds)];
 }
 
@@ -464,13 +514,18 @@ Plan planFor(const mpi::Communicator& comm, const CompositeSettings& settings, i
   const Region full{0, 0, W, H};
   if (settings.strategy != Strategy::kAuto || P == 1 || !anySparse)
     return planComposite(P, settings, full.area() * pixelBytes, H);
-  const std::array<std::int32_t, 4> mineBox = {active.x, active.y, active.width, active.height};
-  const std::vector<std::int32_t> boxes = comm.allgather(std::span<const std::int32_t>(mineBox));
-  std::vector<Region> inOrder(static_cast<std::size_t>(P));
-  for (int u = 0; u < P; ++u) {
-    const std::int32_t* b = &boxes[4 * static_cast<std::size_t>(rankAt[u])];
-    inOrder[u] = {b[0], b[1], b[2], b[3]};
-  }
+  // The all-gathered boxes go once they are in order (under SMPI every rank's copy is one
+  // process's memory: 16 B × N² at once while the ranks plan).
+  const std::vector<Region> inOrder = [&] {
+    const std::array<std::int32_t, 4> mineBox = {active.x, active.y, active.width, active.height};
+    const std::vector<std::int32_t> boxes = comm.allgather(std::span<const std::int32_t>(mineBox));
+    std::vector<Region> ordered(static_cast<std::size_t>(P));
+    for (int u = 0; u < P; ++u) {
+      const std::int32_t* b = &boxes[4 * static_cast<std::size_t>(rankAt[u])];
+      ordered[u] = {b[0], b[1], b[2], b[3]};
+    }
+    return ordered;
+  }();
   if (settings.model.torus.empty())
     return planByRehearsal(comm, settings, v, rankAt, W, H, pixelBytes, inOrder, tags::kRehearsal);
   return planForActiveBounds(P, settings, W, H, pixelBytes, inOrder);

@@ -51,8 +51,21 @@ struct Plan {
 // the largest, ⌈R/k⌉ of a band's R rows: past as many ranks as rows, direct send's receivers of a
 // row take N − 1 rows in (4 Mpx at 4096 ranks: 1 row of 2 048 for half the ranks, twice the
 // bytes of b/N); 0: bytes split evenly.
+//
+// How a plan of one round past one window of partners (direct send) is priced: its exchange
+// through the transport's sliding windows (compositor/exchange_window.hpp: each of its N(N − 1)
+// messages visited), or by its bytes alone (each rank's sends and receives at β) without them.
+// Dense, the windows are simulated where the model names a fat tree (its uplinks' collisions,
+// compositor/fat_tree.hpp); on a crossbar even loads make them the bytes alone plus latencies. For
+// unequal loads (compositor/bounds_cost.hpp) they are simulated on either (volume footprints at
+// 256 ranks: 3.15 ms by the bytes alone against 4.63 simulated; docs/scale.md, Session 25).
+enum class Windows { kSimulated, kBytesAlone };
 [[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model,
-                                  int rows = 0);
+                                  int rows = 0, Windows windows = Windows::kSimulated);
+
+// The share of the composite's predicted time that `auto`'s planning may spend on pricing its
+// candidates (the windows' simulation, a rehearsal's pieces, a torus's routes).
+inline constexpr double kPlanningShare = 0.05;
 
 // The latency a round's exchange in a group of k puts on a member's path: (k − 1)·α where the
 // group's messages are posted all at once (k − 1 ≤ Transport::kExchangeWindow: the fits of
@@ -87,8 +100,10 @@ inline constexpr double kModelResolution = 0.02;
 
 // The plan for N ranks. kAuto: the cheapest (cheapestIndex) of autoCandidates by the model for
 // dense images of `bytes` (compositor/bounds_cost.hpp's planForActiveBounds for images that are
-// not), priced with the image's `rows` (modelSeconds; 0: bytes split evenly). Throws InputError
-// if radix-k factors don't multiply to N.
+// not), priced with the image's `rows` (modelSeconds; 0: bytes split evenly), on a fat tree direct
+// send by its windows where their simulation fits kPlanningShare of the cheapest plan's time.
+// Throws InputError if radix-k factors don't multiply to N, or a torus or fat tree holds fewer
+// than N.
 [[nodiscard]] Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t bytes,
                                  int rows = 0);
 

@@ -21,7 +21,8 @@
        take (docs/scale.md, Session 24).
      The cost model's alpha and beta for this platform are the zone's props below (scripts/simulate
      passes them to composite_scale, which measures gamma): alpha a route's latency, up to six
-     links, beta the link rate. -->
+     links, beta the link rate, and the tree's shape (model.fat_tree: the cluster's down ports a
+     level) for direct send's exchange on its links (compositor/fat_tree.hpp). -->
 <platform version="4.1">
   <config>
     <prop id="smpi/bw-factor" value="0:1"/>
@@ -31,6 +32,7 @@
   <zone id="fat-tree-edr" routing="Full">
     <prop id="model.latency" value="1.8e-6"/>
     <prop id="model.bandwidth" value="12.5e9"/>
+    <prop id="model.fat_tree" value="18,18,16"/>
     <cluster id="edr" prefix="rank-" suffix="" radical="0-5183" speed="1Gf" bw="12.5GBps" lat="0.3us"
              sharing_policy="SPLITDUPLEX" topology="FAT_TREE" topo_parameters="3;18,18,16;1,18,18;1,1,1"/>
   </zone>

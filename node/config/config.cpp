@@ -337,6 +337,8 @@ Config parseConfig(const std::string& text, const std::string& file,
                                                   compositor::CostModel::kRanksPerNodeRange));
   model.loopbackBandwidth = r.real("compositor.loopback_bandwidth", model.loopbackBandwidth,
                                    compositor::CostModel::kLoopbackBandwidthRange);
+  for (std::int64_t n : r.integers("compositor.fat_tree", {}, compositor::CostModel::kFatTreeRange))
+    model.fatTree.push_back(static_cast<int>(n));
   c.ao = readAo(r);
   c.fog = readFog(r);
 

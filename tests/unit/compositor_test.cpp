@@ -15,6 +15,7 @@
 #include "compositor/bounds_cost.hpp"
 #include "compositor/depth_select.hpp"
 #include "compositor/exchange_window.hpp"
+#include "compositor/fat_tree.hpp"
 #include "compositor/fragment.hpp"
 #include "compositor/operators.hpp"
 #include "compositor/run_length.hpp"
@@ -676,7 +677,84 @@ TEST(ExchangeWindow, EqualLoadsGoAtTheLinkRate) {
     EXPECT_GE(e, 6.3e-3 + 1e-6);
     EXPECT_LE(e, 6.3e-3 + 8e-6 + 1e-12);
   }
-  EXPECT_EQ(windowedExchangeMessages(n), 64.0 * 63.0);
+}
+
+// Routes on a fat tree as bench/dmodk_windows.py (SimGrid's FatTreeZone) routes them.
+TEST(FatTree, RoutesUpByTheDestination) {
+  const std::vector<int> tree{18, 18, 16};
+  const int H = 18 * 18 * 16;
+  EXPECT_EQ(fatTreeHosts(tree), H);
+  EXPECT_EQ(fatTreeLinks(tree), 6L * H);
+  FatTreeRoute r{};
+  // One leaf: the two host links.
+  ASSERT_EQ(fatTreeRoute(tree, 0, 1, r), 2);
+  EXPECT_EQ(r[0], 0);
+  EXPECT_EQ(r[1], H + 1);
+  // One pod, two leaves: up by port 40 mod 18 = 4 of leaf 0, down that switch to leaf 2.
+  ASSERT_EQ(fatTreeRoute(tree, 5, 40, r), 4);
+  EXPECT_EQ(r[0], 5);
+  EXPECT_EQ(r[1], 2 * H + 4);
+  EXPECT_EQ(r[2], 3 * H + 2 * 18 + 4);
+  EXPECT_EQ(r[3], H + 40);
+  // Destinations equal mod 18 take a leaf's same uplink, others another.
+  FatTreeRoute a{}, b{};
+  (void)fatTreeRoute(tree, 0, 36, a);
+  (void)fatTreeRoute(tree, 1, 54, b);
+  EXPECT_EQ(a[1], b[1]);
+  (void)fatTreeRoute(tree, 1, 55, b);
+  EXPECT_NE(a[1], b[1]);
+  // Two pods: six links, the aggregation switch's parent by (d / 18) mod 18.
+  ASSERT_EQ(fatTreeRoute(tree, 0, 324 + 18 * 3 + 7, r), 6);
+  EXPECT_EQ(r[1], 2 * H + 7);
+  EXPECT_EQ(r[2], 4 * H + 7 + 18 * ((324 + 18 * 3 + 7) / 18 % 18));
+}
+
+TEST(ExchangeWindow, FlowsShareAFatTreesUplink) {
+  CostModel m;
+  m.latency = 1e-6, m.bandwidth = 1e9;
+  m.fatTree = {4, 4};  // 4 leaves of 4 hosts
+  // Ranks 0 and 1 (leaf 0) send 1 MB to ranks 4 and 8: both destinations ≡ 0 mod 4, one uplink
+  // of leaf 0 for both — each at β/2 — where 4 and 9 go by two.
+  const int n = 16;
+  const std::vector<double> open(n, 0.0);
+  auto sending = [](int to1) {
+    return [to1](int i, int j) { return (i == 0 && j == 4) || (i == 1 && j == to1) ? 1e6 : 0.0; };
+  };
+  const std::vector<double> shared = windowedExchange(open, sending(8), m);
+  EXPECT_NEAR(shared[0], 1e-6 + 2e-3, 1e-12);
+  EXPECT_NEAR(shared[8], 1e-6 + 2e-3, 1e-12);
+  const std::vector<double> apart = windowedExchange(open, sending(9), m);
+  EXPECT_NEAR(apart[0], 1e-6 + 1e-3, 1e-12);
+  EXPECT_NEAR(apart[9], 1e-6 + 1e-3, 1e-12);
+  // Within one leaf the tree is a crossbar.
+  m.fatTree = {16, 2};
+  const std::vector<double> leaf = windowedExchange(open, sending(8), m);
+  m.fatTree.clear();
+  EXPECT_EQ(leaf, windowedExchange(open, sending(8), m));
+}
+
+TEST(Plans, DenseDirectSendOnAFatTree) {
+  CostModel m;
+  m.latency = 1.8e-6, m.bandwidth = 12.5e9, m.compute = 5e-11;
+  const std::size_t bytes = std::size_t{2667} * 1500 * 12;
+  const int rows = 1500;
+  CostModel tree = m;
+  tree.fatTree = {18, 18, 16};
+  for (int ranks : {16, 128}) {
+    const Plan ds{Strategy::kDirectSend, 0, {ranks}};
+    const double crossbar = modelSeconds(ds, bytes, m, rows);
+    const double windowed = modelSeconds(ds, bytes, tree, rows);
+    const double alone = modelSeconds(ds, bytes, tree, rows, Windows::kBytesAlone);
+    EXPECT_EQ(alone, crossbar);
+    if (ranks == 16) {
+      // One leaf: the windows add their latencies only.
+      EXPECT_GE(windowed, crossbar - 1e-12);
+      EXPECT_LE(windowed, crossbar + 2 * exchangeLatency(ranks, m));
+    } else {
+      // 128 ranks on 8 leaves: the wrapped destinations collide on the leaves' uplinks.
+      EXPECT_GT(windowed, 1.2 * crossbar);
+    }
+  }
 }
 
 TEST(Plans, DirectSendThroughItsWindows) {

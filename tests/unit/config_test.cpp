@@ -212,6 +212,23 @@ TEST(Config, CostModelKeys) {
     EXPECT_NE(std::string(e.what()).find("compositor.torus: 16 nodes"), std::string::npos)
         << e.what();
   }
+  // A fat tree: its shape from the config, and it too must hold the ranks.
+  EXPECT_TRUE(d.compositor.model.fatTree.empty());
+  EXPECT_EQ(
+      parseConfig("[compositor]\nfat_tree = [18, 18, 16]\n", "f.toml").compositor.model.fatTree,
+      (std::vector<int>{18, 18, 16}));
+  EXPECT_NE(errorOf("[compositor]\nfat_tree = [18, 1]\n").find("compositor.fat_tree: element 1"),
+            std::string::npos);
+  compositor::CompositeSettings tree;
+  tree.model.fatTree = {4, 4};
+  EXPECT_NO_THROW((void)compositor::planComposite(16, tree, 1 << 20));
+  try {
+    (void)compositor::planComposite(17, tree, 1 << 20);
+    ADD_FAILURE() << "17 ranks on 16 hosts";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("compositor.fat_tree: 16 hosts"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
