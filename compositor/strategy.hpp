@@ -87,7 +87,8 @@ inline constexpr double kPlanningShare = 0.05;
 
 // The relative difference in predicted time below which kAuto does not take the model's word: the
 // model's errors on the simulated clusters differ between plans by more (docs/scale.md: on the EDR
-// fat tree, dense, binary swap −3 %, radix-k's groups of 8 −15 %, direct send −8 % to −24 %).
+// fat tree, dense, binary swap −3 %, radix-k's groups of 8 −15 %, direct send −7 % to +17 % with
+// the tree's uplinks priced).
 inline constexpr double kModelResolution = 0.02;
 
 // Which of `plans`, priced `seconds` (the same order): among those within kModelResolution of the
