@@ -519,9 +519,7 @@ int main(int argc, char** argv) {
           plain.torus.clear();
           // Dense without compression: the plain model; else the model that follows every rank's
           // active rectangle (and what the encoder does with it).
-          double model = compositor::modelSeconds(plan, bytes, plain, h) * 1e3;
-          double torusModel =
-              cost.torus.empty() ? 0.0 : compositor::modelSeconds(plan, bytes, cost, h) * 1e3;
+          double model = 0.0, torusModel = 0.0;
           if (coverage != Coverage::kDense || compress) {
             auto bounds = [&](const compositor::CostModel& m) {
               return compositor::boundsModelSeconds(plan, w, h, layout().pixelBytes(), rects,
@@ -530,6 +528,10 @@ int main(int argc, char** argv) {
             };
             model = bounds(plain);
             if (!cost.torus.empty()) torusModel = bounds(cost);
+          } else {
+            model = compositor::modelSeconds(plan, bytes, plain, h) * 1e3;
+            if (!cost.torus.empty())
+              torusModel = compositor::modelSeconds(plan, bytes, cost, h) * 1e3;
           }
           if (!cost.torus.empty())
             torusRows.push_back({mp, coverage, strategy == "auto" ? "auto: " + row.plan : row.plan,

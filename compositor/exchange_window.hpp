@@ -2,13 +2,14 @@
 // The time an exchange of every rank with every other takes through the transport's sliding
 // windows (compositor/transport.hpp: the pairwise schedule — at step s = 1 … N − 1 rank r sends
 // to r + s and receives from r − s, mod N — with at most kExchangeWindow receives and as many
-// sends in flight a rank, each send held until its receiver has matched it), on a crossbar: every
-// rank one link each way. A rank posts its next send (receive) when one of its sends (receives)
-// completes; a message moves once both its ends have posted it. Its bytes then go after the
-// model's latency as a flow whose rate is its size's (CostModel::wireSeconds) but at most an
-// equal share of its sender's uplink and of its receiver's downlink among the flows on each, rates
-// recomputed whenever a flow starts or ends there; a message whose bytes take under an eighth of
-// the latency takes the latency alone.
+// sends in flight a rank, each send held until its receiver has matched it), on a crossbar (every
+// rank one link each way) or on the fat tree the model names (CostModel::fatTree: the links of
+// each route, compositor/fat_tree.hpp). A rank posts its next send (receive) when one of its sends
+// (receives) completes; a message moves once both its ends have posted it. Its bytes then go after
+// the model's latency as a flow whose rate is its size's (CostModel::wireSeconds) but at most an
+// equal share of each link on its way among the flows on it, rates recomputed whenever a flow
+// starts or ends there; a message whose bytes take under an eighth of the latency takes the
+// latency alone.
 // Unequal loads are what this is for: a heavy receiver's receives, slow to come, hold its senders'
 // windows, and their later partners wait for them (volume footprints at 256 simulated ranks: the
 // slowest rank 4.30 ms against 4.37 here, every rank's exchange within −2 % to +6 %, where the
