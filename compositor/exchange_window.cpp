@@ -131,7 +131,7 @@ class Exchange {
         link_(std::max(model.bandwidth, model.smallBandwidth)),
         ranks_(start.size()),
         onLink_(static_cast<std::size_t>(model.fatTree.empty() ? 2L * n_
-                                                               : fatTreeLinks(model.fatTree))),
+                                                               : fatTreeLinks(model.fatTree, n_))),
         start_(start),
         opening_(start.size()) {
     std::iota(opening_.begin(), opening_.end(), 0);
@@ -225,7 +225,7 @@ class Exchange {
     if (model_.fatTree.empty()) {
       f.links[0] = d.from, f.links[1] = n_ + d.to, f.linkCount = 2;
     } else {
-      f.linkCount = fatTreeRoute(model_.fatTree, d.from, d.to, f.links);
+      f.linkCount = fatTreeRoute(model_.fatTree, n_, d.from, d.to, f.links);
     }
     for (int k = 0; k < f.linkCount; ++k) onLink_[f.links[k]].add(id);
     rerate(f, t);

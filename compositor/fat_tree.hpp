@@ -20,10 +20,12 @@ using FatTreeRoute = std::array<int, 2 * kMaxFatTreeLevels>;
 // Hosts the tree holds (D₁ ⋯ D_L).
 [[nodiscard]] long fatTreeHosts(const std::vector<int>& down);
 
-// Link ids are below this (2 L × hosts: each level's up and down links).
-[[nodiscard]] long fatTreeLinks(const std::vector<int>& down);
+// The ids of the links among the first `ranks` hosts are below this (each level's up and down
+// links, 2·ranks ids each: 4 L·ranks).
+[[nodiscard]] long fatTreeLinks(const std::vector<int>& down, int ranks);
 
-// The links from host s to host d (s ≠ d, both below fatTreeHosts) into `links`: how many.
-int fatTreeRoute(const std::vector<int>& down, int s, int d, FatTreeRoute& links);
+// The links from host s to host d (s ≠ d, both below `ranks`, at most fatTreeHosts) into
+// `links`: how many.
+int fatTreeRoute(const std::vector<int>& down, int ranks, int s, int d, FatTreeRoute& links);
 
 }  // namespace cl::compositor

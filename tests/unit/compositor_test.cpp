@@ -682,31 +682,45 @@ TEST(ExchangeWindow, EqualLoadsGoAtTheLinkRate) {
 // Routes on a fat tree as bench/dmodk_windows.py (SimGrid's FatTreeZone) routes them.
 TEST(FatTree, RoutesUpByTheDestination) {
   const std::vector<int> tree{18, 18, 16};
-  const int H = 18 * 18 * 16;
-  EXPECT_EQ(fatTreeHosts(tree), H);
-  EXPECT_EQ(fatTreeLinks(tree), 6L * H);
+  const int N = 1024, M = 2 * N;  // the ranks, and a level's block of ids each way
+  EXPECT_EQ(fatTreeHosts(tree), 18 * 18 * 16);
+  EXPECT_EQ(fatTreeLinks(tree, N), 6L * M);
   FatTreeRoute r{};
   // One leaf: the two host links.
-  ASSERT_EQ(fatTreeRoute(tree, 0, 1, r), 2);
+  ASSERT_EQ(fatTreeRoute(tree, N, 0, 1, r), 2);
   EXPECT_EQ(r[0], 0);
-  EXPECT_EQ(r[1], H + 1);
+  EXPECT_EQ(r[1], M + 1);
   // One pod, two leaves: up by port 40 mod 18 = 4 of leaf 0, down that switch to leaf 2.
-  ASSERT_EQ(fatTreeRoute(tree, 5, 40, r), 4);
+  ASSERT_EQ(fatTreeRoute(tree, N, 5, 40, r), 4);
   EXPECT_EQ(r[0], 5);
-  EXPECT_EQ(r[1], 2 * H + 4);
-  EXPECT_EQ(r[2], 3 * H + 2 * 18 + 4);
-  EXPECT_EQ(r[3], H + 40);
+  EXPECT_EQ(r[1], 2 * M + 4);
+  EXPECT_EQ(r[2], 3 * M + 2 * 18 + 4);
+  EXPECT_EQ(r[3], M + 40);
   // Destinations equal mod 18 take a leaf's same uplink, others another.
   FatTreeRoute a{}, b{};
-  (void)fatTreeRoute(tree, 0, 36, a);
-  (void)fatTreeRoute(tree, 1, 54, b);
+  (void)fatTreeRoute(tree, N, 0, 36, a);
+  (void)fatTreeRoute(tree, N, 1, 54, b);
   EXPECT_EQ(a[1], b[1]);
-  (void)fatTreeRoute(tree, 1, 55, b);
+  (void)fatTreeRoute(tree, N, 1, 55, b);
   EXPECT_NE(a[1], b[1]);
   // Two pods: six links, the aggregation switch's parent by (d / 18) mod 18.
-  ASSERT_EQ(fatTreeRoute(tree, 0, 324 + 18 * 3 + 7, r), 6);
-  EXPECT_EQ(r[1], 2 * H + 7);
-  EXPECT_EQ(r[2], 4 * H + 7 + 18 * ((324 + 18 * 3 + 7) / 18 % 18));
+  const int d = 324 + 18 * 3 + 7;
+  ASSERT_EQ(fatTreeRoute(tree, N, 0, d, r), 6);
+  EXPECT_EQ(r[1], 2 * M + 7);
+  EXPECT_EQ(r[2], 4 * M + 7 + 18 * (d / 18 % 18));
+  EXPECT_EQ(r[3], 5 * M + 324 + 7 + 18 * (d / 18 % 18));
+  // Every id of every route among the ranks is below fatTreeLinks, and no two links of a route
+  // are one.
+  for (int s = 0; s < N; s += 7)
+    for (int t = 0; t < N; t += 5) {
+      if (s == t) continue;
+      const int n = fatTreeRoute(tree, N, s, t, r);
+      for (int k = 0; k < n; ++k) {
+        ASSERT_GE(r[k], 0);
+        ASSERT_LT(r[k], fatTreeLinks(tree, N));
+        for (int j = 0; j < k; ++j) ASSERT_NE(r[j], r[k]);
+      }
+    }
 }
 
 TEST(ExchangeWindow, FlowsShareAFatTreesUplink) {
