@@ -30,6 +30,12 @@ ModelBand startBand(const Region& r, int width, int height) {
   const Region a = r.intersected({0, 0, width, height});
   return {0, height, a, static_cast<double>(a.area())};
 }
+std::vector<ModelBand> startBands(std::span<const Region> active, int width, int height) {
+  std::vector<ModelBand> bands;
+  bands.reserve(active.size());
+  for (const Region& r : active) bands.push_back(startBand(r, width, height));
+  return bands;
+}
 
 // The active rectangle of `b` within rows [r0, r1) (frame coordinates).
 Region within(const ModelBand& b, int r0, int r1) {
@@ -233,21 +239,30 @@ int bandOf(int y, int P, int height) {
   return static_cast<int>((n + height - 1) / height) - 1;
 }
 
+// The bands [j0, j1) whose pieces of a rank's band (its rectangle clipped to the frame, `active`)
+// are not empty: those its rows reach compressed, every band raw, none for an empty rectangle
+// compressed (j0 = j1 = P).
+std::pair<int, int> bandsReached(const Region& active, int P, int height, bool compress) {
+  if (!compress) return {0, P};
+  if (active.empty()) return {P, P};
+  return {bandOf(active.y, P, height), bandOf(active.y + active.height - 1, P, height) + 1};
+}
+
 // The one-round plan (direct send, or any plan of one factor) on a crossbar: when each rank is
-// done. Its bytes alone (`windows` false, or all partners in one window): in O(P + height + the
+// done. Its bytes alone (`windows` false): in O(P + height + the
 // bands the rectangles reach) instead of P² pieces — a rank's pieces outside its rectangle's rows
 // are empty and priced by their rows alone, what a rank receives is its band's empty pieces
 // counted plus the pieces of the rectangles that reach it, and what it composites is read from
 // prefix sums of the rectangles' widths a row; the same pieces, sums and clocks as the rounds'
-// loop below (Plans.OneRoundModelEqualsEveryPiece). With `windows`, past one window of partners,
-// the exchange through the transport's sliding windows (compositor/exchange_window.hpp), its
-// windows open once every rank has encoded and the headers' batches have gone (compressed; raw
-// pieces go without headers, a rank's once it is ready), then each rank's compositing.
+// loop below (Plans.OneRoundModelEqualsEveryPiece). With `windows` (the caller's: past one window
+// of partners, windowsSlide), the exchange through the transport's sliding windows
+// (compositor/exchange_window.hpp), its windows open once every rank has encoded and the headers'
+// batches have gone (compressed; raw pieces go without headers, a rank's once it is ready), then
+// each rank's compositing.
 std::vector<double> oneRoundEnds(int width, int height, std::size_t pixelBytes,
                                  const std::vector<ModelBand>& bands, bool compress,
                                  const CostModel& model, bool windows) {
   const int P = static_cast<int>(bands.size());
-  windows = windows && P - 1 > static_cast<int>(Transport::kExchangeWindow);
   const double gamma = model.compute;
   const double encode = encodeCost(model);
   const ModelBand none{0, height, Region{0, 0, 0, 0}, 0.0};
@@ -289,13 +304,7 @@ std::vector<double> oneRoundEnds(int width, int height, std::size_t pixelBytes,
   for (int i = 0; i < P; ++i) {
     const ModelBand& mine = bands[static_cast<std::size_t>(i)];
     double out = 0.0, scanned = 0.0;
-    int j0 = P, j1 = P;  // the bands the rectangle's rows reach
-    if (!mine.active.empty() && compress) {
-      j0 = bandOf(mine.active.y, P, height);
-      j1 = bandOf(mine.active.y + mine.active.height - 1, P, height) + 1;
-    } else if (!compress) {
-      j0 = 0;  // raw rows: every piece is its band's rows
-    }
+    const auto [j0, j1] = bandsReached(mine.active, P, height, compress);
     first[i] = j0, last[i] = j1, offset[i] = sent.size();
     for (int j = j0; j < j1; ++j) {
       if (j == i) {
@@ -452,15 +461,15 @@ double boundsModelSeconds(const Plan& plan, int width, int height, std::size_t p
                           Windows windows) {
   const int P = planRanks(plan);
   CL_CHECK_EQ(static_cast<int>(active.size()), P);
-  std::vector<ModelBand> bands(static_cast<std::size_t>(P));
-  for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
+  std::vector<ModelBand> bands = startBands(active, width, height);
   // Every plan begins with the composite's set-up all-reduce.
   const double setup = allReduceLatency(P, model);
   if (!model.torus.empty())
     return setup + torusSeconds(plan, width, height, pixelBytes, std::move(bands), compress, model);
   if (plan.fold == 0 && plan.factors.size() == 1 && P > 1) {
-    const std::vector<double> ends = oneRoundEnds(width, height, pixelBytes, bands, compress, model,
-                                                  windows == Windows::kSimulated);
+    const std::vector<double> ends =
+        oneRoundEnds(width, height, pixelBytes, bands, compress, model,
+                     windows == Windows::kSimulated && windowsSlide(plan));
     return setup + *std::max_element(ends.begin(), ends.end());
   }
   // Every survivor's clock through the fold and the rounds (roundEnd).
@@ -570,13 +579,10 @@ double boundsModelClock(const mpi::Communicator& comm, const Plan& plan, int v,
   const int P = static_cast<int>(active.size());
   CL_CHECK_EQ(static_cast<int>(rankAt.size()), P);
   CL_CHECK(model.torus.empty());
-  if (windows == Windows::kSimulated && plan.fold == 0 && plan.factors.size() == 1 &&
-      P - 1 > static_cast<int>(Transport::kExchangeWindow)) {
-    std::vector<ModelBand> bands(static_cast<std::size_t>(P));
-    for (int u = 0; u < P; ++u) bands[u] = startBand(active[u], width, height);
-    return allReduceLatency(P, model) +
-           oneRoundEnds(width, height, pixelBytes, bands, compress, model, true)[v];
-  }
+  if (windows == Windows::kSimulated && windowsSlide(plan))
+    return allReduceLatency(P, model) + oneRoundEnds(width, height, pixelBytes,
+                                                     startBands(active, width, height), compress,
+                                                     model, true)[v];
   // The fold: a front composites its back neighbour's image; the back sends it and takes no
   // further part (its clock is below its front's).
   const bool taking = !(v < 2 * plan.fold && v % 2 == 1);
@@ -713,19 +719,15 @@ Rehearsal rehearsalCandidates(int ranks, const CompositeSettings& settings, std:
 Windows rehearsalWindows(const Rehearsal& rehearsal, int width, int height,
                          std::span<const Region> active, bool compress) {
   const int P = static_cast<int>(active.size());
-  const bool windowed =
-      std::any_of(rehearsal.plans.begin(), rehearsal.plans.end(), [&](const Plan& p) {
-        return p.fold == 0 && p.factors.size() == 1 &&
-               p.factors[0] - 1 > static_cast<int>(Transport::kExchangeWindow);
-      });
-  if (!windowed) return Windows::kBytesAlone;
+  if (std::none_of(rehearsal.plans.begin(), rehearsal.plans.end(), windowsSlide))
+    return Windows::kBytesAlone;
   // The pieces that are not empty: every one raw, else the bands each rectangle's rows reach.
   double flows = static_cast<double>(P) * (P - 1);
   if (compress) {
     flows = 0.0;
-    for (const Region& r : active) {
-      const Region a = r.intersected({0, 0, width, height});
-      if (!a.empty()) flows += bandOf(a.y + a.height - 1, P, height) - bandOf(a.y, P, height) + 1;
+    for (const ModelBand& b : startBands(active, width, height)) {
+      const auto [j0, j1] = bandsReached(b.active, P, height, compress);
+      flows += j1 - j0;
     }
   }
   return windowedExchangeSeconds(P, flows) <= rehearsal.left ? Windows::kSimulated

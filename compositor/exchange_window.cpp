@@ -1,8 +1,6 @@
 #include "compositor/exchange_window.hpp"
 
 #include <algorithm>
-#include <array>
-#include <cstdint>
 #include <deque>
 #include <limits>
 #include <numeric>

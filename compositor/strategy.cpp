@@ -86,18 +86,18 @@ double windowedDenseSeconds(int ranks, std::size_t bytes, const CostModel& model
   return allReduceLatency(ranks, model) + t;
 }
 
-bool oneRoundPastAWindow(const Plan& plan) {
+}  // namespace
+
+bool windowsSlide(const Plan& plan) {
   return plan.fold == 0 && plan.factors.size() == 1 &&
          plan.factors[0] - 1 > static_cast<int>(Transport::kExchangeWindow);
 }
-
-}  // namespace
 
 double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model, int rows,
                     Windows windows) {
   const int ranks = planRanks(plan);
   if (!model.torus.empty()) return torusModelSeconds(plan, ranks, bytes, model);
-  if (!model.fatTree.empty() && windows == Windows::kSimulated && oneRoundPastAWindow(plan))
+  if (!model.fatTree.empty() && windows == Windows::kSimulated && windowsSlide(plan))
     return windowedDenseSeconds(ranks, bytes, model, rows);
   const double alpha = model.latency, gamma = model.compute;
   double t = allReduceLatency(ranks, model), b = static_cast<double>(bytes);
@@ -208,7 +208,7 @@ Plan planComposite(int ranks, const CompositeSettings& settings, std::size_t byt
       windowedExchangeSeconds(ranks, static_cast<double>(ranks) * (ranks - 1)) <=
           kPlanningShare * cheapest)
     for (std::size_t i = 0; i < candidates.size(); ++i)
-      if (oneRoundPastAWindow(candidates[i]))
+      if (windowsSlide(candidates[i]))
         seconds[i] = modelSeconds(candidates[i], bytes, settings.model, rows);
   return candidates[cheapestIndex(candidates, seconds)];
 }

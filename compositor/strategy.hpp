@@ -60,6 +60,8 @@ struct Plan {
 // unequal loads (compositor/bounds_cost.hpp) they are simulated on either (volume footprints at
 // 256 ranks: 3.15 ms by the bytes alone against 4.63 simulated; docs/scale.md, Session 25).
 enum class Windows { kSimulated, kBytesAlone };
+// Whether `plan` is one round past one window of partners: the plans Windows applies to.
+[[nodiscard]] bool windowsSlide(const Plan& plan);
 [[nodiscard]] double modelSeconds(const Plan& plan, std::size_t bytes, const CostModel& model,
                                   int rows = 0, Windows windows = Windows::kSimulated);
 
