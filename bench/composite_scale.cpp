@@ -16,6 +16,7 @@
 //                   BYTES)
 //                   [--fat-tree D1,D2..] (the model's fat tree: compositor.fat_tree)
 //                   [--check] [--shared-buffers] [--speed-ratio R] [--label TEXT]
+//                   [--json FILE] (each row also as a JSON line of FILE, for programs)
 //                   [--model-ranks N] (the models alone for N ranks; --model with GAMMA wanted)
 //                   [--rates] (instead: ranks 0 and 1's MPI rates, 64 KB to 64 MB messages)
 //
@@ -74,6 +75,7 @@ struct Options {
   bool sharedBuffers = false;
   bool rates = false;
   std::string label = "-";
+  std::string json;  // --json FILE: the table's rows as JSON lines too
 };
 
 std::vector<std::string> split(const std::string& s, char by) {
@@ -149,6 +151,8 @@ Options parse(int argc, char** argv) {
       o.speedRatio = number(value(), "--speed-ratio");
     } else if (a == "--label") {
       o.label = value();
+    } else if (a == "--json") {
+      o.json = value();
     } else if (a == "--small-messages") {
       const std::vector<std::string> p = split(value(), ',');
       if (p.size() != 2)
@@ -476,6 +480,14 @@ int main(int argc, char** argv) {
     double ms, model, torus;
   };
   std::vector<TorusRow> torusRows;
+  std::FILE* json = nullptr;
+  if (world.rank() == 0 && !o.json.empty()) {
+    json = std::fopen(o.json.c_str(), "w");
+    if (!json) {
+      std::fprintf(stderr, "composite_scale: cannot write %s\n", o.json.c_str());
+      return 3;
+    }
+  }
   for (double mp : o.megapixels)
     for (Coverage coverage : o.coverage)
       for (const std::string& strategy : o.strategies)
@@ -548,6 +560,19 @@ int main(int argc, char** argv) {
               "exchanges, %.2f MB received -->\n",
               row.receivedMax / 1e6, row.slowest, row.slowestExchangeMs, row.slowestReceived / 1e6);
           std::fflush(stdout);
+          if (json) {
+            // The same row for programs (the plan's name has no quote or backslash).
+            std::fprintf(json,
+                         "{\"platform\": \"%s\", \"ranks\": %d, \"megapixels\": %g, "
+                         "\"coverage\": \"%s\", \"strategy\": \"%s\", \"plan\": \"%s\", "
+                         "\"compress\": %s, \"ms\": %.6f, \"sent_max_bytes\": %.0f, "
+                         "\"sent_mean_bytes\": %.1f, \"model_ms\": %.6f, \"check\": %s}\n",
+                         o.label.c_str(), N, mp, coverageName(coverage), strategy.c_str(),
+                         row.plan.c_str(), compress ? "true" : "false", row.ms, row.sentMax,
+                         row.sentMean, model,
+                         row.equal < 0 ? "null" : (row.equal ? "\"equal\"" : "\"differs\""));
+            std::fflush(json);
+          }
         }
   if (world.rank() == 0 && !o.model.torus.empty()) {
     std::printf(
@@ -560,6 +585,7 @@ int main(int argc, char** argv) {
                   r.model, r.ms > 0 ? (r.model / r.ms - 1.0) * 100.0 : 0.0, r.torus,
                   r.ms > 0 ? (r.torus / r.ms - 1.0) * 100.0 : 0.0);
   }
+  if (json) std::fclose(json);
   if (world.rank() == 0)
     for (const auto& [kernel, seconds] : mpi::chargedKernels())
       std::printf("charged kernel %s: %.3g s/pixel, %.3g s/byte\n", kernel.c_str(), seconds,
