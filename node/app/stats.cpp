@@ -96,6 +96,7 @@ nlohmann::ordered_json rankStats(const mpi::Communicator& world, int localRank,
         {"tentative_collisions", frame.volume.tentative},
         {"real_collisions", frame.volume.realCollisions},
         {"dda_steps", frame.volume.ddaSteps},
+        {"resumed_pixels", frame.volume.resumed},
         {"lookups_per_path", frame.volume.paths
                                  ? static_cast<double>(frame.volume.lookups) / frame.volume.paths
                                  : 0.0}}}};

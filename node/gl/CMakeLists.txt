@@ -4,6 +4,7 @@ add_library(clusterlight_gl STATIC
   check.cpp
   egl_context.cpp
   limits.cpp
+  loop_budget.cpp
   program.cpp
   readback.cpp
   shader_source.cpp)

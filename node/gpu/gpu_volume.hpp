@@ -16,10 +16,12 @@ namespace cl {
 
 struct VolumeCounters {
   std::uint64_t lookups = 0, tentative = 0, ddaSteps = 0, paths = 0, realCollisions = 0;
+  // Pixels continued by a resume pass (a batch past the loop budget: volume_pass.hpp).
+  std::uint64_t resumed = 0;
 
   VolumeCounters& operator+=(const VolumeCounters& o) {
     lookups += o.lookups, tentative += o.tentative, ddaSteps += o.ddaSteps, paths += o.paths;
-    realCollisions += o.realCollisions;
+    realCollisions += o.realCollisions, resumed += o.resumed;
     return *this;
   }
 };

@@ -44,7 +44,7 @@ class VolumePass {
   void renderBlocks(const VolumeInputs& in, const decomp::BlockInterleave& plan, int rank,
                     const VolumeProgress& progress);
   [[nodiscard]] GLuint accumulated() const { return accum_.id(); }
-  [[nodiscard]] VolumeCounters counters() const { return volume_.readCounters(); }
+  [[nodiscard]] VolumeCounters counters() const;
   [[nodiscard]] const GpuVolume& volume() const { return volume_; }
   void setSeed(int seed) { volume_.setSeed(seed); }
   [[nodiscard]] int samples() const { return volume_.settings().samples; }
@@ -54,11 +54,19 @@ class VolumePass {
   // batch.
   void trace(const VolumeInputs& in, int width, int height, const VolumeProgress& progress,
              const std::function<void()>& dispatch);
+  void resizeAccumulation(int width, int height);
+  // The pixels the last pass left pending (and zeroes the count); throws if an invocation reached
+  // the driver's loop limit.
+  int takePending();
 
   GpuVolume volume_;
   gl::Program trace_, lightMap_;
   gl::Texture accum_, share_, total_;
   int accumWidth_ = 0, accumHeight_ = 0;
+  // Pending pixels' progress, two lists of them (taken, left), their count and the limit's.
+  gl::Buffer pendingState_, pending_[2], pendingCounts_;
+  int loopBudget_;
+  std::uint64_t resumed_ = 0;  // pixels continued by resume passes, this trace
   int mapSize_, mapSlices_;
 };
 

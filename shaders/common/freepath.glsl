@@ -1,4 +1,5 @@
-// Free-path sampling and transmittance in the traced box (needs volume_params.glsl, random.glsl),
+// Free-path sampling and transmittance in the traced box (needs volume_params.glsl, random.glsl
+// and loop_budget.glsl: every loop ticks nLoop),
 // by VOLUME_SAMPLER:
 //  1 raymarch: fixed steps of vol.emission.w, the density at a jittered point of each (biased);
 //  2 woodcock (thesis 3.1): delta tracking against the box's global majorant σ̄; tentative
@@ -114,6 +115,7 @@ bool tentativeCollision(inout Dda g, inout Span span, vec3 o, vec3 d, float t1, 
   float tExit = min(span.tEnd, t1);
   float segment = span.m * max(tExit - t, 0.0);
   while (tau >= segment) {
+    ++nLoop;
     tau -= segment;
     t = max(t, tExit);
     if (t >= t1 || !ddaNext(g, span, o, d, t)) return false;
@@ -143,6 +145,7 @@ float deltaTrackFrom(vec3 o, vec3 d, float t0, float t1, float tau, inout Rng rn
 #if VOLUME_SAMPLER == 2
   float mbar = vol.boxHi.w, t = t0 + tau / mbar;
   for (;;) {
+    ++nLoop;
     if (t >= t1) return kNoCollision;
     ++nTentative;
     if (next(rng) * mbar < extinctionAt(o + t * d)) return t;
@@ -154,6 +157,7 @@ float deltaTrackFrom(vec3 o, vec3 d, float t0, float t1, float tau, inout Rng rn
   Span span = majorantSpan(g, t0);
   float t = t0;
   for (;;) {
+    ++nLoop;
     if (!tentativeCollision(g, span, o, d, t1, t, tau)) return kNoCollision;
     ++nTentative;
     float u = next(rng) * span.m;
@@ -175,6 +179,7 @@ float majorantDepth(vec3 o, vec3 d, float t0, float t1) {
   Span span = majorantSpan(g, t0);
   float t = t0, depth = 0.0;
   for (;;) {
+    ++nLoop;
     float tExit = min(span.tEnd, t1);
     depth += span.m * max(tExit - t, 0.0);
     t = max(t, tExit);
@@ -195,6 +200,7 @@ float deltaTrack(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   float h = vol.emission.w, jitter = next(rng);
   float target = -log(1.0 - next(rng)), tau = 0.0;
   for (float t = t0; t < t1; t += h) {
+    ++nLoop;
     float len = min(h, t1 - t);
     float sigma = extinctionAt(o + (t + jitter * len) * d);
     if (tau + sigma * len >= target) return t + (target - tau) / sigma;
@@ -257,11 +263,13 @@ vec2 opticalDepths(vec3 o, vec3 d, float t0, float t1, vec2 u) {
   vec2 X = vec2(0.0);
   vec2 k = vec2(0.0);  // the next lattice point of each estimate
   for (;;) {
+    ++nLoop;
     float tExit = min(span.tEnd, t1);
     if (span.m > 0.0) {
       // Both lattices' points in the span in order, one look-up each.
       vec2 s = t0 + (k + u) * h;
       for (float next = min(s.x, s.y); next < tExit; next = min(s.x, s.y)) {
+        ++nLoop;
         float sigma = extinctionAt(o + next * d);
         bvec2 first = bvec2(s.x <= s.y, s.x > s.y);
         X += vec2(first) * sigma;
@@ -286,6 +294,7 @@ vec2 opticalDepths(vec3 o, vec3 d, float t0, float t1, vec2 u) {
 float transmittanceRaymarch(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   float h = vol.emission.w, jitter = next(rng), tau = 0.0;
   for (float t = t0; t < t1; t += h) {
+    ++nLoop;
     float len = min(h, t1 - t);
     tau += extinctionAt(o + (t + jitter * len) * d) * len;
   }
@@ -301,6 +310,7 @@ float transmittanceRatio(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   if (mbar <= 0.0) return 1.0;
   float T = 1.0, t = t0;
   for (;;) {
+    ++nLoop;
     t -= log(1.0 - next(rng)) / mbar;
     if (t >= t1) return T;
     T *= 1.0 - extinctionAt(o + t * d) / mbar;
@@ -312,6 +322,7 @@ float transmittanceRatio(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   Span span = majorantSpan(g, t0);
   float T = 1.0, t = t0, tau = -log(1.0 - next(rng));
   for (;;) {
+    ++nLoop;
     if (!tentativeCollision(g, span, o, d, t1, t, tau)) return T;
     T *= 1.0 - extinctionAt(o + t * d) / span.m;
     if (!rouletteTransmittance(T, rng)) return 0.0;
@@ -329,11 +340,13 @@ float transmittanceResidual(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   Span span = controlSpan(g, t0);
   float T = 1.0, t = t0, k = vol.control.y;
   for (;;) {
+    ++nLoop;
     float tExit = min(span.tEnd, t1);
     T *= exp(-span.lo * max(tExit - t, 0.0));
     float rate = k * span.m;
     if (rate > 0.0) {
       for (float s = t;;) {
+        ++nLoop;
         s -= log(1.0 - next(rng)) / rate;
         if (s >= tExit) break;
         T *= 1.0 - (extinctionAt(o + s * d) - span.lo) / rate;
@@ -353,6 +366,7 @@ float transmittanceUnbiased(vec3 o, vec3 d, float t0, float t1, inout Rng rng) {
   vec2 X = opticalDepths(o, d, t0, t1, vec2(next(rng), next(rng)));
   float term = X.x - X.y, sum = 1.0 + term;  // order 1, always taken
   for (int j = 2; j < 64; ++j) {
+    ++nLoop;
     // Order j with probability q = min(1, |term|), its term divided by q: unbiased, and the
     // expected number of further orders is below Σ |term| (small where the estimates agree).
     // The bound of 63 orders truncates only a series whose terms Π (X₀ − X_i)/i stay ≥ 1 that

@@ -6,6 +6,7 @@
 // alone (2: distance written as 0).
 #include "common/volume_params.glsl"
 #include "common/random.glsl"
+#include "common/loop_budget.glsl"
 #include "common/freepath.glsl"
 
 layout(local_size_x = 64) in;

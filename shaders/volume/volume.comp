@@ -10,10 +10,14 @@
 // forcedFreePath). Brick mode here is volume.brick_scattering = "single": it stops after the
 // first scattering event (multiple scattering in brick mode: forward.comp).
 // Accumulates Σ L.rgb and Σ T (the camera segment's transmittance, CAMERA_TRANSMITTANCE) per pixel.
+// A pixel whose batch does not fit the loop budget (common/loop_budget.glsl) keeps its state — the
+// next sample, the path in flight — and is continued by a resume pass over the pending pixels,
+// bit for bit as if it had not stopped.
 #include "common/frame.glsl"
 #include "common/volume_params.glsl"
 #include "common/random.glsl"
 #include "common/phase.glsl"
+#include "common/loop_budget.glsl"
 #include "common/freepath.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -32,19 +36,42 @@ layout(location = 0) uniform ivec4 region;
 // (j mod columns, j / columns) of `accum`, rows from the top. ranks = 0: the pixels are `region`,
 // stored at their offset in it.
 layout(location = 1) uniform ivec4 blocks;
+// x: 1 a resume pass (one invocation a pending pixel of pendingIn), y: their count.
+layout(location = 2) uniform ivec2 resume;
 
-// The pixel this invocation traces (GL window coordinates) and where its sums are kept.
-bool assignedPixel(out ivec2 pixel, out ivec2 store) {
-  store = ivec2(gl_GlobalInvocationID.xy);
+// The pending pixels' state (by store, row-major over `accum`), the pending pixels a resume pass
+// takes and those still pending after this pass (store x | y << 16), and [0] the count of the
+// latter, [1] invocations that reached the driver's loop limit (an error).
+layout(std430, binding = 19) buffer PendingState { uvec4 pendingState[]; };
+layout(std430, binding = 20) readonly buffer PendingIn { uint pendingIn[]; };
+layout(std430, binding = 21) writeonly buffer PendingOut { uint pendingOut[]; };
+layout(std430, binding = 22) buffer PendingCounts { uint pendingCount[]; };
+
+// The pixel (GL window coordinates) whose sums are kept at `store`; false past the work.
+bool pixelOfStore(ivec2 store, out ivec2 pixel) {
   if (blocks.y == 0) {
     pixel = region.xy + store;
     return all(lessThan(store, region.zw));
   }
-  int j = int(gl_WorkGroupID.y) * blocks.x + int(gl_WorkGroupID.x);
+  ivec2 group = store / 8;
+  int j = group.y * blocks.x + group.x;
   int k = j * blocks.y + blocks.z;
-  ivec2 image = ivec2(k % blocks.x, k / blocks.x) * 8 + ivec2(gl_LocalInvocationID.xy);
+  ivec2 image = ivec2(k % blocks.x, k / blocks.x) * 8 + store % 8;
   pixel = ivec2(image.x, frame.imageSize.y - 1 - image.y);
   return j < blocks.w && all(lessThan(image, frame.imageSize.xy));
+}
+
+// The pixel this invocation traces and where its sums are kept: its own store, or in a resume
+// pass its pending pixel's.
+bool assignedPixel(out ivec2 pixel, out ivec2 store) {
+  if (resume.x == 1) {
+    uint i = gl_WorkGroupID.x * 64u + gl_LocalInvocationIndex;
+    if (i >= uint(resume.y)) return false;
+    store = ivec2(pendingIn[i] & 0xffffu, pendingIn[i] >> 16);
+  } else {
+    store = ivec2(gl_GlobalInvocationID.xy);
+  }
+  return pixelOfStore(store, pixel);
 }
 
 // Whether the sun reaches x past the surfaces (one tap of the shadow map).
@@ -143,9 +170,57 @@ bool bounce(inout Path p, inout Rng rng) {
   return true;
 }
 
+// Where a pixel's batch stands: the next camera-T sample and the next path sample of the batch
+// (offsets in it), the camera segment's majorant depth once the paths have begun, the path in
+// flight (its stream's counter; lo, hi and depth follow from the rest).
+struct Progress {
+  int nextT, nextPath;
+  float cameraDepth;
+  bool inFlight;
+  Path p;
+  uint draws;
+};
+
+int storeIndex(ivec2 store) { return store.y * imageSize(accum).x + store.x; }
+
+void saveProgress(ivec2 store, Progress g) {
+  int i = 4 * storeIndex(store);
+  uint flags = uint(g.nextT) | (uint(g.nextPath) << 8) | (uint(g.p.bounces) << 16) |
+               (g.inFlight ? 0x80000000u : 0u);
+  pendingState[i] = uvec4(floatBitsToUint(g.p.o), floatBitsToUint(g.p.u));
+  pendingState[i + 1] = uvec4(floatBitsToUint(g.p.d), floatBitsToUint(g.cameraDepth));
+  pendingState[i + 2] = uvec4(floatBitsToUint(g.p.throughput), g.draws);
+  pendingState[i + 3] = uvec4(floatBitsToUint(g.p.L), flags);
+}
+
+Progress loadProgress(ivec2 store, vec2 seg) {
+  int i = 4 * storeIndex(store);
+  uvec4 a = pendingState[i], b = pendingState[i + 1], c = pendingState[i + 2];
+  uvec4 d = pendingState[i + 3];
+  Progress g;
+  g.nextT = int(d.w & 0xffu);
+  g.nextPath = int((d.w >> 8) & 0xffu);
+  g.inFlight = (d.w & 0x80000000u) != 0u;
+  g.cameraDepth = uintBitsToFloat(b.w);
+  g.draws = c.w;
+  g.p.o = uintBitsToFloat(a.xyz);
+  g.p.u = uintBitsToFloat(a.w);
+  g.p.d = uintBitsToFloat(b.xyz);
+  g.p.throughput = uintBitsToFloat(c.xyz);
+  g.p.L = uintBitsToFloat(d.xyz);
+  g.p.bounces = int((d.w >> 16) & 0x7fffu);
+  // As bounce() and cameraPath() left them.
+  vec2 span = g.p.bounces == 0 ? seg : clipToBox(g.p.o, g.p.d, 0.0, kNoCollision);
+  g.p.lo = span.x;
+  g.p.hi = span.y;
+  g.p.depth = g.p.bounces == 0 ? g.cameraDepth : kNoCollision;
+  return g;
+}
+
 void main() {
   ivec2 pixel, store;
   if (!assignedPixel(pixel, store)) return;
+  bool resuming = resume.x == 1;
   float depth = texelFetch(viewDepth, pixel, 0).r;
   vec2 ndc = (vec2(pixel) + 0.5) / vec2(frame.imageSize.xy) * 2.0 - 1.0;
   vec3 viewRay = vec3(ndc * frame.cameraParams.xy, -1.0);  // view depth 1
@@ -153,9 +228,19 @@ void main() {
   vec3 dir = normalize(mat3(frame.inverseView) * viewRay);
   float surface = depth > 0.0 ? depth * length(viewRay) : kNoCollision;
   vec2 seg = clipToBox(eye, dir, 0.0, surface);
-  vec4 acc = vol.counts.z == 0 ? vec4(0.0) : imageLoad(accum, store);
+  vec4 acc = vol.counts.z == 0 && !resuming ? vec4(0.0) : imageLoad(accum, store);
   int batch = vol.counts.w;
+  bool pending = false;
   if (seg.y > seg.x) {
+    Progress g;
+    if (resuming) {
+      g = loadProgress(store, seg);
+    } else {
+      g.nextT = g.nextPath = 0;
+      g.inFlight = false;
+      g.cameraDepth = kNoCollision;
+      g.draws = 0u;
+    }
     // Streams per pixel, sample and brick: the bricks' estimates of one pixel are independent,
     // so the expectation of their over-composite is the composite of their expectations. A
     // sample's path and its camera transmittance, if it takes one, have a stream each. The camera
@@ -163,8 +248,9 @@ void main() {
     // its transmittance for the e samples from there (fewer at the end), an unbiased estimate of
     // their sum whatever the batches.
     int every = vol.samples.y;
-    for (int k = 0; k < batch; ++k) {
-      int s = vol.counts.z + k;
+    for (; g.nextT < batch && loopBudgetLeft(); ++g.nextT) {
+      ++nLoop;
+      int s = vol.counts.z + g.nextT;
       if (s % every == 0) {
         Rng c = sampleStream(pixel, s, kCameraStream);
         float stands = float(min(every, vol.samples.x - s));
@@ -173,28 +259,40 @@ void main() {
     }
     // The camera segment's majorant optical depth, once for all its samples (forced collisions).
 #if FORCED_CAMERA
-    float depth = majorantDepth(eye, dir, seg.x, seg.y);
-#else
-    float depth = kNoCollision;
+    if (g.nextT == batch && g.nextPath == 0 && !g.inFlight && loopBudgetLeft())
+      g.cameraDepth = majorantDepth(eye, dir, seg.x, seg.y);
 #endif
     // The batch's paths one after another in one loop of bounces: a path that ends hands its
     // invocation to the next sample at once, so on SIMD hardware the lanes of a group wait for
     // the longest pixel's batch of paths, not for the longest path of every sample.
-    int k = 0, s = vol.counts.z;
     Rng strata = sampleStream(pixel, 0, kStrataStream);
     int rotation = min(int(next(strata) * float(vol.samples.x)), vol.samples.x - 1);
-    Rng r = sampleStream(pixel, s, kPathStream);
-    Path p = cameraPath(eye, dir, seg, depth, s, rotation, r);
-    for (int guard = 0; guard < 100000 * kMaxBatch; ++guard) {
-      if (bounce(p, r)) continue;
-      acc.rgb += p.L;
-      if (++k == batch) break;
-      r = sampleStream(pixel, ++s, kPathStream);
-      p = cameraPath(eye, dir, seg, depth, s, rotation, r);
+    Rng r = sampleStream(pixel, vol.counts.z + g.nextPath, kPathStream);
+    r.index = g.draws;
+    for (int guard = 0; guard < 100000 * kMaxBatch && g.nextT == batch; ++guard) {
+      ++nLoop;
+      if (g.nextPath == batch || !loopBudgetLeft()) break;
+      if (!g.inFlight) {
+        int s = vol.counts.z + g.nextPath;
+        r = sampleStream(pixel, s, kPathStream);
+        g.p = cameraPath(eye, dir, seg, g.cameraDepth, s, rotation, r);
+        g.inFlight = true;
+      }
+      if (bounce(g.p, r)) continue;
+      acc.rgb += g.p.L;
+      g.inFlight = false;
+      ++g.nextPath;
+    }
+    pending = g.nextT < batch || g.nextPath < batch;
+    if (pending) {
+      g.draws = r.index;
+      saveProgress(store, g);
+      pendingOut[atomicAdd(pendingCount[0], 1u)] = uint(store.x) | (uint(store.y) << 16);
     }
   } else {
     acc.a += float(batch);
   }
   imageStore(accum, store, acc);
+  if (loopLimitReached()) atomicAdd(pendingCount[1], 1u);
   flushCounters();
 }
