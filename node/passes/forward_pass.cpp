@@ -6,13 +6,14 @@
 #include "core/check.hpp"
 #include "core/errors.hpp"
 #include "node/gl/check.hpp"
+#include "node/gl/loop_budget.hpp"
 
 namespace cl {
 
 namespace {
 
 // forward.comp's counter words.
-constexpr int kCounterWords = 13;
+constexpr int kCounterWords = 14;
 enum Counter {
   kOutgoing = 0,
   kOverflow = 1,
@@ -22,7 +23,8 @@ enum Counter {
   kSuspended = 9,
   kDeposits = 10,
   kDeep = 11,
-  kRecords = 12
+  kRecords = 12,
+  kLoopLimit = 13
 };
 // Deposit records a dispatch at most: one an item.
 constexpr int kRecordCapacity = ForwardPass::kCapacity / ForwardPass::kOutputLimit;
@@ -66,6 +68,7 @@ ForwardPass::ForwardPass(const GpuVolume& volume, const decomp::KdTree& tree, in
       counterBuffer_(gl::Buffer::create()),
       recordSums_(gl::Buffer::create()),
       recordPixels_(gl::Buffer::create()),
+      loopBudget_(gl::loopBudget()),
       rank_(rank),
       ranks_(tree.brickCount()),
       width_(width),
@@ -112,7 +115,7 @@ void ForwardPass::clear(bool records) {
 }
 
 int ForwardPass::cameraRows(int count) const {
-  // An invocation a pixel, its `count` samples in turn.
+  // Every sample of a row may leave its outputs.
   const std::uint64_t perRow = static_cast<std::uint64_t>(width_) * count * kOutputLimit;
   CL_CHECK_LE(perRow, static_cast<std::uint64_t>(kCapacity));
   return static_cast<int>(kCapacity / perRow);
@@ -121,8 +124,10 @@ int ForwardPass::cameraRows(int count) const {
 void ForwardPass::traceCamera(const VolumeInputs& in, int first, int count, int y0, int rows,
                               PathsByRank& out) {
   CL_CHECK(rows >= 1 && rows <= cameraRows(count) && y0 >= 0 && y0 + rows <= height_);
-  dispatch(program_, in, 0, static_cast<std::uint32_t>(y0), static_cast<std::uint32_t>(rows), first,
-           count, out);
+  dispatch(program_, in,
+           {0, static_cast<std::uint32_t>(y0), static_cast<std::uint32_t>(rows), first,
+            std::min(count, kCameraSamplesPerInvocation), count},
+           out);
 }
 
 void ForwardPass::traceIncoming(const VolumeInputs& in, std::span<const ForwardedPath> paths,
@@ -153,17 +158,18 @@ void ForwardPass::traceIncoming(const VolumeInputs& in, std::span<const Forwarde
     while (end < sorted_.size() && kindOf(sorted_[end]) == kind) ++end;
     for (std::size_t i = begin; i < end; i += chunk) {
       const std::size_t n = std::min(chunk, end - i);
-      dispatch(kindPrograms_[kind], in, 1, static_cast<std::uint32_t>(i),
-               static_cast<std::uint32_t>((n + kPathsPerInvocation - 1) / kPathsPerInvocation),
-               static_cast<int>(i + n), kPathsPerInvocation, out);
+      dispatch(kindPrograms_[kind], in,
+               {1, static_cast<std::uint32_t>(i),
+                static_cast<std::uint32_t>((n + kPathsPerInvocation - 1) / kPathsPerInvocation),
+                static_cast<int>(i + n), kPathsPerInvocation, 0},
+               out);
     }
     begin = end;
   }
 }
 
-void ForwardPass::dispatch(const gl::Program& program, const VolumeInputs& in, int job,
-                           std::uint32_t first, std::uint32_t invocations, int limitX,
-                           int perInvocation, PathsByRank& out) {
+void ForwardPass::dispatch(const gl::Program& program, const VolumeInputs& in, const Job& job,
+                           PathsByRank& out) {
   out.resize(static_cast<std::size_t>(ranks_));
   volume_.bind();
   program.use();
@@ -178,14 +184,19 @@ void ForwardPass::dispatch(const gl::Program& program, const VolumeInputs& in, i
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 17, recordSums_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 18, recordPixels_.id());
   glUniform4i(4, recordMode_ ? 1 : 0, kRecordCapacity, 0, 0);
-  glUniform4i(0, job, static_cast<GLint>(first), static_cast<GLint>(invocations), rank_);
-  glUniform4i(1, limitX, kCapacity, kOutputLimit - 1, perInvocation);
+  glUniform4i(0, job.kind, static_cast<GLint>(job.first), static_cast<GLint>(job.invocations),
+              rank_);
+  glUniform4i(1, job.limitX, kCapacity, kOutputLimit - 1, job.perInvocation);
   glUniform4fv(2, 1, &wholeLo_[0]);
   glUniform4fv(3, 1, &wholeHi_[0]);
-  if (job == 0)
-    glDispatchCompute(static_cast<GLuint>((width_ + 7) / 8), (invocations + 7) / 8, 1);
+  glUniform1i(5, job.batchSamples);
+  gl::setLoopBudget(loopBudget_);
+  if (job.kind == 0)
+    glDispatchCompute(
+        static_cast<GLuint>((width_ + 7) / 8), (job.invocations + 7) / 8,
+        static_cast<GLuint>((job.batchSamples + job.perInvocation - 1) / job.perInvocation));
   else
-    glDispatchCompute(1, (invocations + 63) / 64, 1);
+    glDispatchCompute(1, (job.invocations + 63) / 64, 1);
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
 
   std::uint32_t raw[kCounterWords];
@@ -193,6 +204,12 @@ void ForwardPass::dispatch(const gl::Program& program, const VolumeInputs& in, i
   if (raw[kOverflow] != 0)
     throw InternalError("forwarding: " + std::to_string(raw[kOverflow]) +
                         " paths past the outgoing queue's capacity");
+  if (raw[kLoopLimit] != 0)
+    throw InternalError("forwarding: " + std::to_string(raw[kLoopLimit]) +
+                        " invocations reached the driver's loop limit (a piece of tracing of more "
+                        "than " +
+                        std::to_string(gl::kLlvmpipeLoopLimit / 2) +
+                        " loop iterations: shaders/common/loop_budget.glsl)");
   const std::uint32_t sent = raw[kOutgoing];
   if (sent > 0) {
     std::vector<ForwardedPath> paths(sent);

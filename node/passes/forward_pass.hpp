@@ -84,14 +84,24 @@ class ForwardPass {
   // capacity: a job is dispatched in chunks of capacity / limit items.
   static constexpr int kOutputLimit = 4;
   static constexpr int kCapacity = 1 << 20;
-  // Incoming paths an invocation traces (its counts and deposits added once).
+  // Incoming paths an invocation traces (its counts and deposits added once), and camera samples
+  // of one pixel: an invocation's counts and deposits cost a few atomics, which llvmpipe
+  // serialises, so an invocation takes many (the loop budget stops a long one).
   static constexpr int kPathsPerInvocation = 16;
+  static constexpr int kCameraSamplesPerInvocation = 32;
 
  private:
-  // One dispatch of `invocations` invocations of `job` (0 camera, 1 incoming) from pixel or path
-  // `first`; limitX: the batch's first sample, or the incoming chunk's end.
-  void dispatch(const gl::Program& program, const VolumeInputs& in, int job, std::uint32_t first,
-                std::uint32_t invocations, int limitX, int perInvocation, PathsByRank& out);
+  // One dispatch: `invocations` invocations (camera: rows of pixels, each pixel's batch of
+  // `batchSamples` over invocations of `perInvocation` samples) of job `kind` (0 camera,
+  // 1 incoming) from row or path `first`; limitX: the batch's first sample, or the incoming
+  // chunk's end.
+  struct Job {
+    int kind;
+    std::uint32_t first, invocations;
+    int limitX, perInvocation, batchSamples;
+  };
+  void dispatch(const gl::Program& program, const VolumeInputs& in, const Job& job,
+                PathsByRank& out);
 
   const GpuVolume& volume_;
   // The kernel with all its code (camera jobs), and built for each kind of incoming path (index:
@@ -104,6 +114,7 @@ class ForwardPass {
   std::vector<DepositRecord> records_;
   std::size_t incomingCapacity_ = 0;
   std::vector<ForwardedPath> sorted_;  // the incoming queue as uploaded
+  int loopBudget_;                     // gl::loopBudget() of the context
   int rank_, ranks_, width_, height_;
   glm::vec4 wholeLo_, wholeHi_;
   ForwardCounters counters_;

@@ -9,8 +9,10 @@
 //    at a collision the emission, then next-event estimation (a kind-2 path), Henyey–Greenstein
 //    scattering, Russian roulette from the third bounce, as in tile mode (volume.comp); the sky
 //    where a scattered path leaves the volume's box;
-//  1 the camera segment's transmittance: CAMERA_TRANSMITTANCE in each brick, the product of the
-//    bricks' independent unbiased estimates carried (unbiased), 1 − T deposited where it ends;
+//  1 the camera segment's transmittance (one sample in vol.samples.y, standing for those up to the
+//    next, as in tile mode): CAMERA_TRANSMITTANCE in each brick, the product of the bricks'
+//    independent unbiased estimates carried (unbiased), (1 − T) times the samples it stands for
+//    deposited where it ends;
 //  2 a shadow ray to the sun: its contribution (throughput × sun × phase × the surfaces' shadow
 //    map at the collision) times SHADOW_TRANSMITTANCE in each brick, deposited where it leaves
 //    the volume.
@@ -23,6 +25,7 @@
 #include "common/volume_params.glsl"
 #include "common/random.glsl"
 #include "common/phase.glsl"
+#include "common/loop_budget.glsl"
 #include "common/freepath.glsl"
 
 layout(local_size_x = 8, local_size_y = 8) in;
@@ -46,7 +49,8 @@ layout(std430, binding = 14) writeonly buffer OutgoingRank { uint outgoingRank[]
 layout(std430, binding = 15) buffer Deposits { uint deposit[]; };
 // [0] outgoing paths, [1] outgoing past the capacity (an error), [2..4] launched by kind,
 // [5..7] ended by kind, [8] lost (no brick found beyond this one), [9] suspended, [10] deposits,
-// [11] arrivals in a third brick or later, [12] deposit records.
+// [11] arrivals in a third brick or later, [12] deposit records, [13] invocations that reached
+// the driver's loop limit (loop_budget.glsl: an error).
 layout(std430, binding = 16) buffer ForwardCounters { uint forwardCount[]; };
 // Deposits as records (records.x = 1): an item's sum (L.rgb, 1 − T) and its pixel, for the
 // pixel's owner, in place of the accumulation.
@@ -61,6 +65,8 @@ layout(location = 0) uniform ivec4 job;
 // (paths); z: outputs of one item before its path is suspended (to this rank's next round);
 // w: samples a camera invocation traces, or incoming paths an invocation traces.
 layout(location = 1) uniform ivec4 limits;
+// Camera job: the batch's samples a pixel (its invocations' z takes them limits.w at a time).
+layout(location = 5) uniform int batchSamples;
 // The whole volume's box; w of lo: the distance past a brick's face at which the next brick is
 // looked up.
 layout(location = 2) uniform vec4 wholeLo;
@@ -77,14 +83,16 @@ const bool kTracesPaths = (FORWARD_WORK & 1) != 0, kTracesSegments = (FORWARD_WO
 const bool kTracesShadows = (FORWARD_WORK & 4) != 0, kCameraJobs = (FORWARD_WORK & 8) != 0;
 // Kind 3 travels only between bricks: a camera path that crossed this brick without a collision
 // together with its segment (both leave where the ray does): throughput 1, so `weight` carries
-// the segment's T (x) and its random stream's counter (y, as a float: exact below 2²⁴).
+// the segment's T (x), its random stream's counter (y, as a float: exact below 2²⁴) and the samples
+// it stands for (z).
 const uint kCameraAndSegment = 3u;
 
 struct Path {
   vec3 pos;
   float remaining;  // ray length to the surface the camera sees (kNoCollision: none)
   vec3 dir;
-  vec3 weight;  // throughput (kind 0), T (kind 1, in x), contribution (kind 2)
+  vec3 weight;  // throughput (kind 0), T and the samples it stands for (kind 1, x and z),
+                // contribution (kind 2)
   uint pixel;   // y · width + x, GL rows
   uint sampleIndex;
   uint kind;
@@ -237,8 +245,8 @@ bool insideWhole(vec3 p) {
 
 int brickAt(vec3 p) {
   int n = 0;
-  for (int guard = 0; guard < 64 && nodes[n].axis >= 0; ++guard)
-  {
+  for (int guard = 0; guard < 64 && nodes[n].axis >= 0; ++guard) {
+    ++nLoop;
     KdNode node = nodes[n];
     float c = node.axis == 0 ? p.x : (node.axis == 1 ? p.y : p.z);
     n = c < node.split ? node.left : node.right;
@@ -251,6 +259,7 @@ int brickAt(vec3 p) {
 int nextRank(vec3 q, vec3 d) {
   float nudge = wholeLo.w;
   for (int k = 0; k < 12; ++k, nudge *= 2.0) {
+    ++nLoop;
     vec3 probe = q + nudge * d;
     if (!insideWhole(probe)) return -1;
     int b = brickAt(probe);
@@ -280,7 +289,7 @@ void leave(Path p, float t, bool suspended) {
   }
   if (rank == -2) ++nLost;
   if (p.kind == kTransmittance || p.kind == kCameraAndSegment)
-    depositAt(vec4(0.0, 0.0, 0.0, 1.0 - p.weight.x));
+    depositAt(vec4(0.0, 0.0, 0.0, p.weight.z * (1.0 - p.weight.x)));
   else if (p.kind == kShadow)
     depositAt(vec4(p.weight, 0.0));
   else if (p.bounce > 0u)
@@ -307,7 +316,7 @@ int traceTransmittance(inout Path p, out float exitT) {
   p.draws = rng.index;
   exitT = exitOf(seg);
   if (p.weight.x == 0.0 || (seg.y > seg.x && seg.y >= p.remaining)) {
-    depositAt(vec4(0.0, 0.0, 0.0, 1.0 - p.weight.x));
+    depositAt(vec4(0.0, 0.0, 0.0, p.weight.z * (1.0 - p.weight.x)));
     ended(p);
     return kEnded;
   }
@@ -333,7 +342,8 @@ int traceShadow(inout Path p, out float exitT) {
 int stepPath(inout Path p, inout Rng rng, out Path shadow, out bool hasShadow, out float exitT) {
   hasShadow = false;
   exitT = 0.0;
-  if (outputs >= uint(limits.z)) return kSuspend;  // enough outputs for one item
+  // Enough outputs for one item, or loop iterations for this invocation.
+  if (outputs >= uint(limits.z) || !loopBudgetLeft()) return kSuspend;
   vec2 seg = clipToBox(p.pos, p.dir, 0.0, p.remaining);
   float t = freePath(p.pos, p.dir, seg.x, seg.y, rng);
   p.draws = rng.index;
@@ -385,10 +395,12 @@ void main() {
   float remaining;
   uint index;
   if (camera) {
-    // A pixel's camera samples [limits.x, limits.x + limits.w), the pixels in 8×8 tiles from
-    // row job.y on (job.z rows).
+    // A pixel's camera samples limits.x + [z·limits.w, (z + 1)·limits.w) of the batch's
+    // batchSamples, the pixels in 8×8 tiles from row job.y on (job.z rows).
     ivec2 pixel = ivec2(gl_GlobalInvocationID.x, uint(job.y) + gl_GlobalInvocationID.y);
     if (pixel.x >= frame.imageSize.x || gl_GlobalInvocationID.y >= uint(job.z)) return;
+    uint chunk = gl_GlobalInvocationID.z * uint(limits.w);
+    if (chunk >= uint(batchSamples)) return;
     index = uint(pixel.y * frame.imageSize.x + pixel.x);
     float depth = texelFetch(viewDepth, pixel, 0).r;
     vec2 ndc = (vec2(pixel) + 0.5) / vec2(frame.imageSize.xy) * 2.0 - 1.0;
@@ -406,8 +418,8 @@ void main() {
     entry = eye + t0 * dir;
     if (brickAt(entry + wholeLo.w * dir) != job.w) return;
     remaining = surface < kNoCollision ? surface - t0 : kNoCollision;
-    first = uint(limits.x);
-    items = uint(limits.w);
+    first = uint(limits.x) + chunk;
+    items = min(uint(limits.w), uint(batchSamples) - chunk);
   } else {
     // Incoming paths: limits.w consecutive ones an invocation (8-row columns of invocations),
     // up to the chunk's end limits.x.
@@ -421,19 +433,34 @@ void main() {
   // camera's segment first, then the path's free paths, each collision's shadow ray traced
   // through the brick at once.
   for (uint i = 0u; i < items; ++i) {
+    ++nLoop;
     outputs = 0u;
-    Path path, ray;
+    Path path, ray, whole;
     bool hasPath, hasSegment, hasShadow;
     if (camera) {
-      path = Path(entry, remaining, dir, vec3(1.0), index, first + i, kCamera, 0u, 0u, 0u);
+      // The camera ray is the same at every sample of the pixel: as in tile mode (volume.comp),
+      // samples i·e (e = vol.samples.y) trace its segment, each for the e samples from there
+      // (fewer at the end), whose count it carries in weight.z.
+      uint s = first + i;
+      path = Path(entry, remaining, dir, vec3(1.0), index, s, kCamera, 0u, 0u, 0u);
       ray = path;
       ray.kind = kTransmittance;
-      hasPath = hasSegment = true;
+      ray.weight = vec3(1.0, 0.0, float(min(uint(vol.samples.y), uint(vol.samples.x) - s)));
+      hasPath = true;
+      hasSegment = s % uint(vol.samples.y) == 0u;
       hasShadow = false;
       ++launchedBy[kCamera];
-      ++launchedBy[kTransmittance];
+      if (hasSegment) ++launchedBy[kTransmittance];
+      // The sample as one record: its path, with its segment (T = 1, no draws yet) if it has one,
+      // at the entry.
+      whole = path;
+      if (hasSegment) {
+        whole.kind = kCameraAndSegment;
+        whole.weight = ray.weight;
+      }
     } else {
       Path p = unpackPath(first + i);
+      whole = p;
       if (p.hops >= 2u) ++nDeep;
       bool both = p.kind == kCameraAndSegment;
       hasPath = kTracesPaths && (p.kind == kCamera || both);
@@ -446,6 +473,7 @@ void main() {
         path.weight = vec3(1.0);
         ray.kind = kTransmittance;
         ray.weight = vec3(p.weight.x, 0.0, 0.0);
+        ray.weight = vec3(p.weight.x, 0.0, p.weight.z);
         ray.draws = uint(p.weight.y);
       }
     }
@@ -453,19 +481,27 @@ void main() {
     // output: together as one kind-3 path if the path leaves too, else alone (the step's shadow
     // ray waits for the next iteration). An iteration traces a step of the path or its shadow
     // ray and ends with at most one leave (a path that leaves sent no shadow ray).
+    // An item not begun within the loop budget waits whole for this rank's next round (one
+    // output, nothing traced).
+    bool waits = !loopBudgetLeft();
+    if (waits) hasPath = hasSegment = hasShadow = false;
     Path segment = ray;
     float segmentT = 0.0;
     bool segmentOut = false;
     if (kTracesSegments && hasSegment)
       segmentOut = traceTransmittance(segment, segmentT) == kLeaves;
     Rng rng = streamOf(path);
-    for (int guard = 0; guard < 1000000 && (hasPath || hasShadow || segmentOut); ++guard) {
-      Path leaving = path;
+    for (int guard = 0; guard < 1000000 && (hasPath || hasShadow || segmentOut || waits);
+         ++guard) {
+      ++nLoop;
+      Path leaving = waits ? whole : path;
       float outT = 0.0;
-      bool hasOut = false, suspend = false;
+      bool hasOut = waits, suspend = waits;
+      waits = false;
       // (With the segment out, a step that could be suspended, or a counter the float cannot
       // carry, waits: the two then leave apart.)
-      bool together = !segmentOut || (outputs < uint(limits.z) && segment.draws < 16777216u);
+      bool together = !segmentOut || (outputs < uint(limits.z) && loopBudgetLeft() &&
+                                      segment.draws < 16777216u);
       if (kTracesPaths && hasPath && !hasShadow && together) {
         int status = stepPath(path, rng, ray, hasShadow, outT);
         hasPath = status == kGoesOn;
@@ -474,14 +510,16 @@ void main() {
         leaving = path;
       }
       if (kTracesShadows && hasShadow && !segmentOut) {
-        hasOut = traceShadow(ray, outT) == kLeaves;
+        // Past the loop budget the shadow ray is suspended as it stands.
+        suspend = !loopBudgetLeft();
+        hasOut = suspend || traceShadow(ray, outT) == kLeaves;
         if (hasOut) leaving = ray;
         hasShadow = false;
       }
       if (segmentOut) {
         if (hasOut) {
           leaving.kind = kCameraAndSegment;
-          leaving.weight = vec3(segment.weight.x, float(segment.draws), 0.0);
+          leaving.weight = vec3(segment.weight.x, float(segment.draws), segment.weight.z);
         } else {
           leaving = segment;
           outT = segmentT;
@@ -493,5 +531,6 @@ void main() {
     }
     endItem(path.pixel);
   }
+  if (loopLimitReached()) atomicAdd(forwardCount[13], 1u);
   flushAll();
 }
