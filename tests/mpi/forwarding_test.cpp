@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/check.hpp"
 #include "node/config/config.hpp"
 #include "node/frame/brick_frame.hpp"
 #include "node/frame/bricks.hpp"
@@ -203,15 +204,20 @@ void expectSameImage(const SeedMeans& ref, const SeedMeans& got, const std::stri
   }
 }
 
+// Whether the launch has the ranks every count asks for (the caller skips the test if not).
+bool hasRanks(const mpi::Communicator& world, const std::vector<int>& counts) {
+  return *std::max_element(counts.begin(), counts.end()) <= world.size();
+}
+
 void compareAt(const mpi::Communicator& world, const std::vector<int>& counts,
                const std::vector<std::string>& settings = {}, const std::string& name = "") {
   (void)testing::MpiGlEnvironment::context();
+  CL_CHECK(hasRanks(world, counts));
   const Config config = forwardingConfig(settings);
   const std::vector<compositor::Image> tile = tileRenders(world, config);
   SeedMeans reference;
   if (world.rank() == 0) reference = seedMeans(tile);
   for (int n : counts) {
-    if (n > world.size()) continue;
     const mpi::Communicator comm = testing::firstRanks(world, n);
     if (!comm.valid()) continue;
     const BrickRun run = brickRenders(comm, config);
@@ -225,13 +231,16 @@ void compareAt(const mpi::Communicator& world, const std::vector<int>& counts,
 }
 
 TEST(VolumeForwarding, MultipleScatteringMatchesTileMode) {
-  compareAt(mpi::Communicator::world(), {2, 3, 4, 5});
+  const mpi::Communicator world = mpi::Communicator::world();
+  if (!hasRanks(world, {2, 3, 4, 5})) GTEST_SKIP() << "needs 5 ranks";
+  compareAt(world, {2, 3, 4, 5});
 }
 
 // A volume read from an OpenVDB file: a thin shell with edges one voxel wide where the cloud is
 // (density 6: optical depth about 1.4 through a wall).
 TEST(VolumeForwarding, VdbShellMatchesTileMode) {
   const mpi::Communicator world = mpi::Communicator::world();
+  if (!hasRanks(world, {2, 5})) GTEST_SKIP() << "needs 5 ranks";
   const std::string file = "forwarding_shell_" + std::to_string(world.size()) + ".vdb";
   if (world.rank() == 0)
     writeProceduralVdb(ProceduralVolume::kThinShell,
@@ -242,19 +251,21 @@ TEST(VolumeForwarding, VdbShellMatchesTileMode) {
 }
 
 TEST(VolumeForwarding, MultipleScatteringMatchesTileModeAtEightRanks) {
-  compareAt(mpi::Communicator::world(), {8});
+  const mpi::Communicator world = mpi::Communicator::world();
+  if (!hasRanks(world, {8})) GTEST_SKIP() << "needs 8 ranks";
+  compareAt(world, {8});
 }
 
 // Albedo 1, no sun, a sky of 1 all round (a scattered path sees the sky, not the surfaces): the
 // radiance field is 1 everywhere, so the camera's segment gives L + T = 1 at every pixel.
 TEST(VolumeForwarding, WhiteFurnaceIsOne) {
   const mpi::Communicator world = mpi::Communicator::world();
+  if (!hasRanks(world, {2, 5})) GTEST_SKIP() << "needs 5 ranks";
   (void)testing::MpiGlEnvironment::context();
   const Config config =
       forwardingConfig({"volume.albedo=1.0", "volume.bounces=1024", "sun.color=[0.0, 0.0, 0.0]",
                         "sky.color=[1.0, 1.0, 1.0]"});
   for (int n : {2, 5}) {
-    if (n > world.size()) continue;
     const mpi::Communicator comm = testing::firstRanks(world, n);
     if (!comm.valid()) continue;
     const BrickRun run = brickRenders(comm, config);
