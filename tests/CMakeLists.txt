@@ -49,6 +49,7 @@ add_executable(gl_tests
   gl/egl_test.cpp
   gl/ao_test.cpp
   gl/gbuffer_test.cpp
+  gl/loop_budget_test.cpp
   gl/post_test.cpp
   gl/scatter_test.cpp
   gl/shadow_test.cpp
@@ -299,3 +300,14 @@ clusterlight_cli_test(cli.render_mesh.n2 RANKS 2 EXPECT_EXIT 0 MAX_SECONDS 60
 # tests (labelled where they are discovered), and a few MPI and end-to-end checks.
 set_property(TEST mpi.composite.n2 mpi.gather.n2 mpi.error_policy.n2 mpi.frame_memory.n2
                   mpi.block_interleave.n2 cli.help cli.render_mesh.n2 APPEND PROPERTY LABELS quick)
+
+# --- randomized invariance of the decompositions (tests/stress/stress.cpp): cases drawn from a
+# printed seed, each rendered by the executable in tile mode and in brick mode on 2–9 ranks.
+# scripts/stress runs the same for longer.
+add_executable(stress stress/stress.cpp)
+target_link_libraries(stress PRIVATE clusterlight_app OpenImageIO::OpenImageIO
+                                     nlohmann_json::nlohmann_json clusterlight_warnings)
+add_test(NAME stress
+         COMMAND stress --exe $<TARGET_FILE:clusterlight> --mpirun ${MPIEXEC_EXECUTABLE} --cases 10)
+set_tests_properties(stress PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS "stress"
+                                       ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
