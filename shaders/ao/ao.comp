@@ -157,6 +157,19 @@ float surfaceDepthOnAxisLine(vec2 xy, ivec2 t, float d) {
   return clamp(-z, 0.75 * d, 1.25 * d);
 }
 
+#if AO_METHOD == 5
+// GTAO's slice: the angle from v of a side's horizon of cosine hc (side 0 towards +dir, positive;
+// side 1 negative), clamped to the hemisphere around the projected normal at angle n.
+float gtaoHorizon(int side, float hc, float n) {
+  const float kPi2 = 1.57079632679;
+  return side == 0 ? n + min(acos(hc) - n, kPi2) : n + max(-acos(hc) - n, -kPi2);
+}
+// The slice's cosine-weighted arc between v and angle h (either side).
+float gtaoArc(float h, float n, float cosN, float sinN) {
+  return (cosN + 2.0 * h * sinN - cos(2.0 * h - n)) * 0.25;
+}
+#endif
+
 float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
   const float kTwoPi = 6.28318530718;
   int N = ao.counts.x;
@@ -304,12 +317,16 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
   return fraction;
 #endif
 #elif AO_METHOD == 5
-  // GTAO: S slices of T steps each way; per slice the cosine-weighted visible arc between the
-  // two horizons, clamped to the hemisphere around the normal projected into the slice. A slice's
+  // GTAO: S slices of T steps each way; per slice the cosine-weighted arc between the two
+  // horizons, clamped to the hemisphere around the normal projected into the slice. A slice's
   // unoccluded arc is |n_proj|·(cos n + n·sin n), which is 1 only on average over slice directions
   // (Jimenez et al. divide by nothing and a tilted open plane reads a few % off per pixel): the
   // estimate here is the ratio of the visible to the unoccluded sum over the slices, exactly 1
-  // where nothing rises above the tangent plane and consistent as S grows.
+  // where nothing rises above the tangent plane and consistent as S grows. The estimand is O_ref's,
+  // the fuzzy measure of the first hit: the steps go outwards, and a sample that raises its side's
+  // horizon is the first surface met by the directions between the old horizon and the new, so
+  // that band of the arc counts μ(d) of the sample's distance d (the depth buffer taken as a height
+  // field); above the last horizon μ is 1. With μ a step at R this is the binary visibility.
   const float kPi2 = 1.57079632679;
   ivec2 split = gtaoSplit(N);
   int S = split.x, T = split.y;
@@ -326,8 +343,11 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
     if (pnLength < 1e-6) continue;
     float cosN = clamp(dot(pn, v) / pnLength, -1.0, 1.0);
     float angN = sign(dot(ortho, pn)) * acos(cosN);
-    float low0 = cos(angN + kPi2), low1 = cos(angN - kPi2);
-    float h0cos = low0, h1cos = low1;  // +dir side, −dir side
+    float sinN = sin(angN);
+    // Each side's horizon (the cosine to v: +dir side, −dir side), from the tangent plane up, and
+    // the arc its rises have covered, weighted by μ of the surface that raised it.
+    vec2 hcos = vec2(cos(angN + kPi2), cos(angN - kPi2));
+    vec2 covered = vec2(0.0);
     for (int j = 0; j < T; ++j) {
       float step = max(rpx * (float(j) + jit) / float(T), 1.0);
       for (int side = 0; side < 2; ++side) {
@@ -339,23 +359,25 @@ float obscurance(vec3 x, vec3 n, float R, vec2 rj) {
         // The surface at w itself, on the slice (not at the texel's centre, off it).
         vec3 delta = rayThrough(w) * surfaceDepth(w, t, d) - x;
         float dist = length(delta);
-        // Visibility within R: a sample beyond R does not raise the horizon (hard cut-off, so
-        // the estimate is the cosine-weighted binary visibility within R, a quantity with a
-        // closed form on simple geometry).
+        // Beyond R the first hit is free (μ = 1): it raises nothing.
         if (dist < 1e-6 * R || dist > R) continue;
         float hc = dot(delta / dist, v);
-        if (side == 0)
-          h0cos = max(h0cos, hc);
-        else
-          h1cos = max(h1cos, hc);
+        float old = side == 0 ? hcos.x : hcos.y;
+        if (hc <= old) continue;
+        float band = gtaoArc(gtaoHorizon(side, old, angN), angN, cosN, sinN) -
+                     gtaoArc(gtaoHorizon(side, hc, angN), angN, cosN, sinN);
+        if (side == 0) {
+          hcos.x = hc;
+          covered.x += fuzzyMeasure(dist) * band;
+        } else {
+          hcos.y = hc;
+          covered.y += fuzzyMeasure(dist) * band;
+        }
       }
     }
-    float h0 = angN + min(acos(h0cos) - angN, kPi2);
-    float h1 = angN + max(-acos(h1cos) - angN, -kPi2);
-    float sinN = sin(angN);
-    float arc0 = (cosN + 2.0 * h0 * sinN - cos(2.0 * h0 - angN)) * 0.25;
-    float arc1 = (cosN + 2.0 * h1 * sinN - cos(2.0 * h1 - angN)) * 0.25;
-    visibility += pnLength * (arc0 + arc1);
+    float open = gtaoArc(gtaoHorizon(0, hcos.x, angN), angN, cosN, sinN) +
+                 gtaoArc(gtaoHorizon(1, hcos.y, angN), angN, cosN, sinN);
+    visibility += pnLength * (open + covered.x + covered.y);
     unoccluded += pnLength * (cosN + angN * sinN);
   }
   return unoccluded > 0.0 ? visibility / unoccluded : 1.0;

@@ -210,22 +210,19 @@ EdgeError edgeError(const Config& config, const compositor::Image& image, const 
 }
 
 TEST(Ambient, ConcaveEdgeGivesTheValueItsGeometryFixes) {
-  // 90° concave edge: the point methods estimate the cosine-weighted obscurance (quadrature), the
-  // volumetric ones the free fraction of their sphere (closed form), GTAO the cosine-weighted
-  // binary visibility within R (the quadrature with μ = 0 below R: p → ∞).
+  // 90° concave edge: the point methods and GTAO estimate the cosine-weighted obscurance
+  // (quadrature), the volumetric ones the free fraction of their sphere (closed form).
   // Bound 0.03 on the mean error at N = 256. Measured: uniform 0.0060, importance 0.0034,
   // vao-slope 0.0042; vao 0.024 — its lines run parallel to the view axis while the depth
   // buffer is read along pixel rays, so near the corner a line meets the wall before the floor
   // that its texel shows.
   const double R = 1.0, p = 0.5;
-  const double binary = std::numeric_limits<double>::infinity();
   for (const char* method : {"uniform", "importance", "vao", "vao-slope", "gtao"}) {
     const bool volumetric = std::string(method).rfind("vao", 0) == 0;
-    const bool horizon = std::string(method) == "gtao";
     const Config config = withAo(kConcaveEdge, method, 256, true);
     const compositor::Image image = testing::renderConfig(config);
     const EdgeError e = edgeError(config, image, "ao", [&](double s) {
-      return volumetric ? edgeVolume(s, R) : edgeObscurance(s, R, horizon ? binary : p);
+      return volumetric ? edgeVolume(s, R) : edgeObscurance(s, R, p);
     });
     std::printf("concave edge, %s (N = 256): mean |error| %.4f, bias %+.4f over %d pixels\n",
                 method, e.meanAbs, e.bias, e.pixels);
