@@ -96,7 +96,7 @@ clusterlight_mpi_test(mpi.volume_brick_invariance.n3 3 "VolumeBrickInvariance.*"
 # Brick mode's forwarding against tile mode: sub-communicators of 2–5 ranks in one launch, 8 in
 # another (both oversubscribed on CI's 2 cores).
 clusterlight_mpi_test(mpi.forwarding.n5 5
-  "VolumeForwarding.MultipleScatteringMatchesTileMode:VolumeForwarding.WhiteFurnaceIsOne:VolumeForwarding.PathsCrossThreeBricks:VolumeForwarding.VdbShellMatchesTileMode:VolumeForwarding.OwnerDepositsEqualSummedDeposits"
+  "VolumeForwarding.MultipleScatteringMatchesTileMode:VolumeForwarding.CameraOnASplitPlaneLosesNoPath:VolumeForwarding.WhiteFurnaceIsOne:VolumeForwarding.PathsCrossThreeBricks:VolumeForwarding.VdbShellMatchesTileMode:VolumeForwarding.OwnerDepositsEqualSummedDeposits"
   900)
 clusterlight_mpi_test(mpi.forwarding.n8 8 "VolumeForwarding.MultipleScatteringMatchesTileModeAtEightRanks" 600)
 # These render through GL as well (scripts/sanitize runs them without leak checks).

@@ -93,10 +93,23 @@ vec3 cellControl(ivec3 cell) {
 }
 #endif
 
+// The parameter interval of ray o + t·d inside the box [boxLo, boxHi], within [lo, hi]. Along an
+// axis the ray does not move on, every t lies in the box's slab if o does (faces included: a ray
+// in a brick's face, as from a camera on a split plane) and none if not; the slab test's 0 · ∞
+// would be NaN there.
+vec2 rayBoxSpan(vec3 o, vec3 d, vec3 boxLo, vec3 boxHi, float lo, float hi) {
+  const float kFar = 1e30;
+  vec3 inv = 1.0 / d;
+  vec3 a = (boxLo - o) * inv, b = (boxHi - o) * inv;
+  vec3 near = min(a, b), far = max(a, b);
+  bvec3 still = equal(d, vec3(0.0));
+  bvec3 inSlab = bvec3(step(boxLo, o) * step(o, boxHi));
+  near = mix(near, mix(vec3(kFar), vec3(-kFar), inSlab), still);
+  far = mix(far, mix(vec3(-kFar), vec3(kFar), inSlab), still);
+  return vec2(max(max(max(near.x, near.y), near.z), lo), min(min(min(far.x, far.y), far.z), hi));
+}
+
 // The parameter interval of ray o + t·d (d unit) inside the traced box, within [lo, hi].
 vec2 clipToBox(vec3 o, vec3 d, float lo, float hi) {
-  vec3 inv = 1.0 / d;
-  vec3 a = (vol.boxLo.xyz - o) * inv, b = (vol.boxHi.xyz - o) * inv;
-  vec3 near = min(a, b), far = max(a, b);
-  return vec2(max(max(max(near.x, near.y), near.z), lo), min(min(min(far.x, far.y), far.z), hi));
+  return rayBoxSpan(o, d, vol.boxLo.xyz, vol.boxHi.xyz, lo, hi);
 }

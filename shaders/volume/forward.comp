@@ -409,11 +409,8 @@ void main() {
     dir = normalize(mat3(frame.inverseView) * viewRay);
     float surface = depth > 0.0 ? depth * length(viewRay) : kNoCollision;
     // The ray's span in the whole volume; its owner is the brick where it enters.
-    vec3 inv = 1.0 / dir;
-    vec3 a = (wholeLo.xyz - eye) * inv, b = (wholeHi.xyz - eye) * inv;
-    vec3 near = min(a, b), far = max(a, b);
-    float t0 = max(max(max(near.x, near.y), near.z), 0.0);
-    float t1 = min(min(min(far.x, far.y), far.z), surface);
+    vec2 span = rayBoxSpan(eye, dir, wholeLo.xyz, wholeHi.xyz, 0.0, surface);
+    float t0 = span.x, t1 = span.y;
     if (t1 <= t0) return;
     entry = eye + t0 * dir;
     if (brickAt(entry + wholeLo.w * dir) != job.w) return;

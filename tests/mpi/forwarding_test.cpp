@@ -352,5 +352,39 @@ TEST(VolumeForwarding, PathsCrossThreeBricks) {
   expectSameImage(seedMeans(tile), seedMeans(run.images), "4 slabs");
 }
 
+// A camera on the split plane of two bricks, looking along an axis in that plane: the rays in
+// the plane lie on both bricks' faces (the slab test's 0 · ∞ once made them leave at once and be
+// lost). Every path must end, none be lost.
+TEST(VolumeForwarding, CameraOnASplitPlaneLosesNoPath) {
+  const mpi::Communicator world = mpi::Communicator::world();
+  if (!hasRanks(world, {2})) GTEST_SKIP() << "needs 2 ranks";
+  (void)testing::MpiGlEnvironment::context();
+  const mpi::Communicator comm = testing::firstRanks(world, 2);
+  if (!comm.valid()) return;
+  const Config base = forwardingConfig();
+  Scene scene = buildScene(base);
+  const VolumeExtent extent = volumeExtent(base.volume);
+  scene.bounds.extend(extent.bounds);
+  const decomp::KdTree tree = brickTree(scene, 2, &extent.bounds);
+  const decomp::KdTree::Node& root = tree.nodes().front();
+  ASSERT_GE(root.axis, 0);
+  glm::vec3 eye = 0.5f * (extent.bounds.lo + extent.bounds.hi);
+  eye[root.axis] = root.split;
+  const int along = root.axis == 2 ? 0 : 2;  // an axis in the plane
+  glm::vec3 look = eye;
+  eye[along] = extent.bounds.hi[along] + 4.0f;
+  look[along] = extent.bounds.lo[along];
+  const auto v = [](const glm::vec3& p) {
+    char b[96];
+    std::snprintf(b, sizeof b, "[%.9g, %.9g, %.9g]", p.x, p.y, p.z);
+    return std::string(b);
+  };
+  const Config config = forwardingConfig({"camera.position=" + v(eye), "camera.look_at=" + v(look),
+                                          "image.width=63", "image.height=45"});
+  const BrickRun run = brickRenders(comm, config, &tree, 4);
+  if (comm.rank() != 0) return;
+  expectConservation(run, "camera on the split plane");
+}
+
 }  // namespace
 }  // namespace cl

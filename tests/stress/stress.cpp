@@ -6,7 +6,7 @@
 // mode on one rank and in brick mode on the case's ranks. Each case must:
 //  - exit 0 both ways (no CHECK, no internal error);
 //  - give the same surfaces bit for bit (every channel but the colour, which the volume tints, and
-//    the volume's own);
+//    the volume's own), but where coincident surfaces tie in depth (counted, printed);
 //  - give the same volume: over the cloud's pixels and over each quarter of them, the mean of
 //    brick − tile of volume.R, G, B and T within 4 standard errors (the pixels' estimates are
 //    independent: the error of a region's mean is the spread of its differences over √n); a
@@ -384,6 +384,7 @@ struct Outcome {
   std::vector<std::string> problems;
   double worstZ = 0.0;
   std::size_t cloudPixels = 0;  // pixels the medium covers
+  std::size_t depthTies = 0;    // pixels of coincident surfaces (checkSurfaces)
 };
 
 void fail(Outcome& out, const std::string& what) {
@@ -409,22 +410,41 @@ void checkPaths(const Render& brick, Outcome& out) {
       fail(out, "rank " + std::to_string(r["rank"].get<int>()) + " lost paths");
 }
 
+// Every surface channel bit for bit, except where two surfaces tie in depth: a pixel whose Z is
+// the same float in both renders but whose other channels differ shows coincident faces of
+// different objects (z-fighting), which the draw order resolves on one rank and the depth
+// composite by its rank order in brick mode. Those are counted, not failed.
 void checkSurfaces(const Render& tile, const Render& brick, Outcome& out) {
+  std::vector<const std::vector<float>*> a, b;
+  std::vector<std::string> names;
   for (const auto& [name, plane] : tile.channels) {
     if (isVolumeChannel(name)) continue;
     const auto other = brick.channels.find(name);
     if (other == brick.channels.end()) {
       fail(out, "channel " + name + " missing in brick mode");
+      return;
+    }
+    names.push_back(name);
+    a.push_back(&plane);
+    b.push_back(&other->second);
+  }
+  const std::vector<float>& za = tile.channels.at("Z");
+  const std::vector<float>& zb = brick.channels.at("Z");
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < za.size(); ++i) {
+    std::string first;
+    for (std::size_t c = 0; c < names.size() && first.empty(); ++c)
+      if (std::memcmp(&(*a[c])[i], &(*b[c])[i], sizeof(float)) != 0) first = names[c];
+    if (first.empty()) continue;
+    if (std::memcmp(&za[i], &zb[i], sizeof(float)) == 0 && std::isfinite(za[i])) {
+      ++out.depthTies;
       continue;
     }
-    std::size_t differ = 0, first = 0;
-    for (std::size_t i = 0; i < plane.size(); ++i)
-      if (std::memcmp(&plane[i], &other->second[i], sizeof(float)) != 0 && differ++ == 0) first = i;
-    if (differ)
-      fail(out, name + ": " + std::to_string(differ) + " pixels differ (first at (" +
-                    std::to_string(first % tile.width) + ", " + std::to_string(first / tile.width) +
-                    "): " + num(plane[first]) + " tile, " + num(other->second[first]) + " brick)");
+    if (differ++ < 3)
+      fail(out, first + " differs at (" + std::to_string(i % tile.width) + ", " +
+                    std::to_string(i / tile.width) + ")");
   }
+  if (differ > 3) fail(out, std::to_string(differ) + " pixels differ in all");
 }
 
 Outcome checkCase(const Options& o, const Case& c, const fs::path& dir) {
@@ -562,8 +582,12 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - caseStart).count();
     ++done;
     if (out.ok) {
-      std::printf("  ok: the medium on %zu pixels, largest |z| %.2f, %.1f s\n", out.cloudPixels,
-                  out.worstZ, seconds);
+      std::printf("  ok: the medium on %zu pixels, largest |z| %.2f, %.1f s%s\n", out.cloudPixels,
+                  out.worstZ, seconds,
+                  out.depthTies ? (", " + std::to_string(out.depthTies) +
+                                   " pixels of coincident surfaces tied in depth")
+                                      .c_str()
+                                : "");
     } else {
       ++failed;
       std::printf("  FAILED (%.1f s; seed %llu, case %d: stress --seed %llu --case %d):\n", seconds,
