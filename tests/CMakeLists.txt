@@ -311,3 +311,12 @@ add_test(NAME stress
          COMMAND stress --exe $<TARGET_FILE:clusterlight> --mpirun ${MPIEXEC_EXECUTABLE} --cases 10)
 set_tests_properties(stress PROPERTIES TIMEOUT 900 PROCESSORS 2 LABELS "stress"
                                        ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")
+
+# --- Slurm: scripts/slurm/render.sbatch on a single-node Slurm the test starts itself (slurmctld,
+# slurmd and munged of its own on loopback): sbatch --wait against mpirun bit for bit, and scancel
+# mid-render leaving no rank and no file.
+add_test(NAME slurm.render
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:clusterlight> $<TARGET_FILE:exr_equal>)
+set_tests_properties(slurm.render PROPERTIES TIMEOUT 300 PROCESSORS 2 LABELS "slurm"
+                                             SKIP_RETURN_CODE 77 ENVIRONMENT "${CLUSTERLIGHT_TEST_ENV}")

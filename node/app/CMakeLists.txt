@@ -6,6 +6,7 @@ add_library(clusterlight_app STATIC
   config_file.cpp
   logging.cpp
   output.cpp
+  partial_files.cpp
   progress.cpp
   reference_command.cpp
   render_command.cpp

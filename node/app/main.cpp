@@ -6,10 +6,12 @@
 #include "mpi/environment.hpp"
 #include "mpi/error_policy.hpp"
 #include "node/app/cli.hpp"
+#include "node/app/partial_files.hpp"
 
 int main(int argc, char** argv) {
   cl::retainFreedMemory();
   cl::mpi::Environment environment(argc, argv);
+  cl::removePartialFilesOnSignal();
   const cl::mpi::Communicator world = cl::mpi::Communicator::world();
   try {
     return cl::runCli(world, argc, argv);

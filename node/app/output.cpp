@@ -10,8 +10,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "core/errors.hpp"
+#include "node/app/partial_files.hpp"
 
 namespace cl {
 
@@ -132,6 +134,7 @@ void writeTemporaryText(const std::string& temp, const std::string& path, const 
 
 void writeTextFile(const std::string& path, const std::string& text) {
   const std::string temp = temporaryName(path);
+  const PartialFile partial(temp);
   writeTemporaryText(temp, path, text);
   commit(temp, path);
 }
@@ -142,6 +145,7 @@ void writeOutputs(const compositor::Image& image, const OutputFiles& files,
   // Everything is written under temporary names first; only when all are complete are they
   // renamed into place, so a failure leaves none of them behind.
   std::vector<std::pair<std::string, std::string>> written;  // temp → final
+  std::vector<std::unique_ptr<PartialFile>> partial;         // until they are in place
   auto cleanUp = [&] {
     std::error_code ec;
     for (const auto& [temp, path] : written) fs::remove(temp, ec);
@@ -155,6 +159,7 @@ void writeOutputs(const compositor::Image& image, const OutputFiles& files,
     exrSpec.attribute("compression", "zip");
     for (const auto& [key, value] : attributes) exrSpec.attribute(key, value);
     written.emplace_back(temporaryName(files.exr), files.exr);
+    partial.push_back(std::make_unique<PartialFile>(written.back().first));
     writeWithOiio("openexr", written.back().first, exrSpec, OIIO::TypeDesc::FLOAT,
                   image.data().data(), files.exr);
 
@@ -162,6 +167,7 @@ void writeOutputs(const compositor::Image& image, const OutputFiles& files,
       const auto srgb = display ? srgb8(*display) : toneMapSrgb8(image, 1.0f);
       OIIO::ImageSpec pngSpec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
       written.emplace_back(temporaryName(files.png), files.png);
+      partial.push_back(std::make_unique<PartialFile>(written.back().first));
       writeWithOiio("png", written.back().first, pngSpec, OIIO::TypeDesc::UINT8, srgb.data(),
                     files.png);
     }
