@@ -94,22 +94,32 @@ vec3 cellControl(ivec3 cell) {
 #endif
 
 // The parameter interval of ray o + t·d inside the box [boxLo, boxHi], within [lo, hi]. Along an
-// axis the ray does not move on, every t lies in the box's slab if o does (faces included: a ray
-// in a brick's face, as from a camera on a split plane) and none if not; the slab test's 0 · ∞
-// would be NaN there.
-vec2 rayBoxSpan(vec3 o, vec3 d, vec3 boxLo, vec3 boxHi, float lo, float hi) {
+// axis the ray does not move on — |d| under 10⁻⁶: a camera ray in a split plane, whose direction
+// the view matrix's rounding tilts by 10⁻⁸, moves less than a float's spacing across any brick —
+// every t lies in the slab if `stillInside`, else if o lies in it, faces included (the slab test's
+// 0 · ∞ would be NaN for o on a face, and a tilt of 10⁻⁸ would leave a brick that the kd-tree's
+// lookup, blind to it, never leaves).
+vec2 rayBoxSpan(vec3 o, vec3 d, vec3 boxLo, vec3 boxHi, float lo, float hi, bool stillInside) {
   const float kFar = 1e30;
   vec3 inv = 1.0 / d;
   vec3 a = (boxLo - o) * inv, b = (boxHi - o) * inv;
   vec3 near = min(a, b), far = max(a, b);
-  bvec3 still = equal(d, vec3(0.0));
+  bvec3 still = lessThan(abs(d), vec3(1e-6));
   bvec3 inSlab = bvec3(step(boxLo, o) * step(o, boxHi));
+  if (stillInside) inSlab = bvec3(true);
   near = mix(near, mix(vec3(kFar), vec3(-kFar), inSlab), still);
   far = mix(far, mix(vec3(-kFar), vec3(kFar), inSlab), still);
   return vec2(max(max(max(near.x, near.y), near.z), lo), min(min(min(far.x, far.y), far.z), hi));
 }
 
+#ifndef ROUTED_PATHS
+// 1 (forward.comp): every path traced here was routed to this brick by the kd-tree, so along an
+// axis it does not move on it stays in the brick's slab — a ray in a split plane, from a camera on
+// it, whatever the traced box's rounding of the plane says.
+#define ROUTED_PATHS 0
+#endif
+
 // The parameter interval of ray o + t·d (d unit) inside the traced box, within [lo, hi].
 vec2 clipToBox(vec3 o, vec3 d, float lo, float hi) {
-  return rayBoxSpan(o, d, vol.boxLo.xyz, vol.boxHi.xyz, lo, hi);
+  return rayBoxSpan(o, d, vol.boxLo.xyz, vol.boxHi.xyz, lo, hi, ROUTED_PATHS != 0);
 }

@@ -21,6 +21,7 @@
 // Job 0 makes the camera paths of a batch of samples for every pixel whose ray enters the volume
 // in this brick (the composited depth clips them); job 1 traces an incoming queue. Deposits are
 // added in 64-bit fixed point (2⁻²⁴), so their sum is exact and does not depend on the order.
+#define ROUTED_PATHS 1
 #include "common/frame.glsl"
 #include "common/volume_params.glsl"
 #include "common/random.glsl"
@@ -409,7 +410,7 @@ void main() {
     dir = normalize(mat3(frame.inverseView) * viewRay);
     float surface = depth > 0.0 ? depth * length(viewRay) : kNoCollision;
     // The ray's span in the whole volume; its owner is the brick where it enters.
-    vec2 span = rayBoxSpan(eye, dir, wholeLo.xyz, wholeHi.xyz, 0.0, surface);
+    vec2 span = rayBoxSpan(eye, dir, wholeLo.xyz, wholeHi.xyz, 0.0, surface, false);
     float t0 = span.x, t1 = span.y;
     if (t1 <= t0) return;
     entry = eye + t0 * dir;

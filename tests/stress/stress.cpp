@@ -206,10 +206,9 @@ Case drawCase(std::mt19937_64& rng, const Options& o, int index, const fs::path&
     what << "default objects, VDB " << (k == 0 ? "cloud" : k == 1 ? "shell" : "ramp");
   } else if (scene == 2) {
     for (int a = 0; a < 3; ++a) {
-      v.lo[a] = -3.0 + 2.0 * u(rng);
+      v.lo[a] = a == 1 ? 0.2 * u(rng) : -3.0 + 2.0 * u(rng);  // above the floor
       v.hi[a] = v.lo[a] + 2.0 + 4.0 * u(rng);
     }
-    v.lo[1] = 0.2 * u(rng);
     const std::string type = kinds[pick(4)];
     c.config = (dir / ("case" + std::to_string(index) + ".toml")).string();
     std::ofstream(c.config) << boxesConfig(rng, v, type);
