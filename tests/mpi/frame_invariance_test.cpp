@@ -148,13 +148,14 @@ TEST(TileInvariance, DefaultSceneIsBitIdenticalOnEveryRankCount) {
                       reference, frame.image);
     }
     if (world.rank() == 0) {
-      // The image has substance: sky, surfaces, and occluded corners in the ao channel.
+      // The image has substance: sky, surfaces, and occluded corners in the ao channel (O below
+      // 0.9: the fuzzy measure weighs an occluder near R at nearly 1).
       int sky = 0, surface = 0, occluded = 0, cloud = 0;
       const int ao = reference.channelIndex("ao"), t = reference.channelIndex("volume.T");
       for (int y = 0; y < reference.height(); ++y)
         for (int x = 0; x < reference.width(); ++x) {
           (std::isinf(reference.at(x, y, 4)) ? sky : surface)++;
-          occluded += reference.at(x, y, ao) < 0.8f;
+          occluded += reference.at(x, y, ao) < 0.9f;
           cloud += reference.at(x, y, t) < 0.9f;
         }
       EXPECT_GT(sky, 1000);
