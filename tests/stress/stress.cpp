@@ -17,7 +17,10 @@
 //
 //   stress --exe build/clusterlight [--mpirun mpirun] [--seed S] [--cases N | --minutes M]
 //          [--work DIR] [--samples-pixels P] [--case K]
+//   stress --exe build/clusterlight --ranks N [--config FILE] --set KEY=VALUE...
 //
+// The second form checks one case given by hand (the embedded default scene, or FILE, with the
+// overrides) the same way, on N ranks in brick mode.
 // --samples-pixels: the most pixel samples a case renders (image area × samples; larger images
 // take fewer samples); --case K: only case K of the seed's sequence (reproduction).
 #include <OpenImageIO/imageio.h>
@@ -54,6 +57,10 @@ struct Options {
   int cases = 12, onlyCase = -1;
   double minutes = 0.0;
   double samplesPixels = 1.5e6;
+  // A case given by hand: its ranks (0: none given), config file and overrides.
+  int givenRanks = 0;
+  std::string givenConfig;
+  std::vector<std::string> givenSets;
 };
 
 // One drawn case: the config file (empty: the embedded default), the --set overrides, the rank
@@ -64,6 +71,7 @@ struct Case {
   std::vector<std::string> sets;
   int ranks = 2;
   std::string what;
+  int seed = -1;  // brick mode's volume.seed (tile mode's 1000 more); -1: from the index
 };
 
 std::string quoted(const std::string& s) {
@@ -450,8 +458,9 @@ Outcome checkCase(const Options& o, const Case& c, const fs::path& dir) {
   Outcome out;
   out.cloudPixels = 0;
   const std::string stem = (dir / ("case" + std::to_string(c.index))).string();
-  const Render tile = run(o, c, "tiles", 1, 1000 + c.index, stem + ".tile");
-  const Render brick = run(o, c, "bricks", c.ranks, 2000 + c.index, stem + ".brick");
+  const int seed = c.seed >= 0 ? c.seed : 2000 + c.index;
+  const Render tile = run(o, c, "tiles", 1, seed + 1000, stem + ".tile");
+  const Render brick = run(o, c, "bricks", c.ranks, seed, stem + ".brick");
   for (const Render* r : {&tile, &brick})
     if (r->status != 0) {
       fail(out, "exit status " + std::to_string(r->status) + ":\n" + r->log);
@@ -473,10 +482,10 @@ Outcome checkCase(const Options& o, const Case& c, const fs::path& dir) {
       if (std::abs(z) <= kZ) continue;
       if (moreTiles.empty())
         for (int k = 1; k <= 4; ++k) {
-          moreTiles.push_back(run(o, c, "tiles", 1, 1000 + c.index + 100000 * k,
-                                  stem + ".tile" + std::to_string(k)));
-          moreBricks.push_back(run(o, c, "bricks", c.ranks, 2000 + c.index + 100000 * k,
-                                   stem + ".brick" + std::to_string(k)));
+          moreTiles.push_back(
+              run(o, c, "tiles", 1, seed + 1000 + 100000 * k, stem + ".tile" + std::to_string(k)));
+          moreBricks.push_back(
+              run(o, c, "bricks", c.ranks, seed + 100000 * k, stem + ".brick" + std::to_string(k)));
           if (moreTiles.back().status != 0 || moreBricks.back().status != 0) {
             fail(out,
                  "a confirmation render failed:\n" + moreTiles.back().log + moreBricks.back().log);
@@ -531,6 +540,12 @@ Options parse(int argc, char** argv) {
       o.work = value();
     } else if (a == "--samples-pixels") {
       o.samplesPixels = std::stod(value());
+    } else if (a == "--ranks") {
+      o.givenRanks = std::stoi(value());
+    } else if (a == "--config") {
+      o.givenConfig = fs::absolute(value()).string();
+    } else if (a == "--set") {
+      o.givenSets.push_back(value());
     } else {
       std::fprintf(stderr, "stress: unknown argument %s (see tests/stress/stress.cpp)\n",
                    a.c_str());
@@ -559,6 +574,24 @@ int main(int argc, char** argv) {
                             : (std::to_string(o.cases) + " cases").c_str(),
               dir.c_str());
   std::fflush(stdout);
+  if (o.givenRanks > 0) {
+    Case c;
+    c.config = o.givenConfig;
+    for (const std::string& set : o.givenSets)
+      if (set.rfind("volume.seed=", 0) == 0)
+        c.seed = std::stoi(set.substr(12));
+      else
+        c.sets.push_back(set);
+    c.ranks = o.givenRanks;
+    std::printf("given case, %d ranks:", c.ranks);
+    for (const std::string& set : c.sets) std::printf(" %s", set.c_str());
+    std::printf("\n");
+    const Outcome out = checkCase(o, c, dir);
+    std::printf(out.ok ? "  ok: the medium on %zu pixels, largest |z| %.2f\n" : "  FAILED:\n",
+                out.cloudPixels, out.worstZ);
+    for (const std::string& p : out.problems) std::printf("  - %s\n", p.c_str());
+    return out.ok ? 0 : 1;
+  }
   std::mt19937_64 rng(o.seed);
   const auto start = std::chrono::steady_clock::now();
   auto elapsedMinutes = [&] {
