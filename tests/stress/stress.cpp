@@ -568,12 +568,6 @@ int main(int argc, char** argv) {
       o.work.empty() ? fs::temp_directory_path() / ("clusterlight-stress-" + std::to_string(o.seed))
                      : fs::path(o.work);
   fs::create_directories(dir);
-  std::printf("stress: seed %llu (%s), %s; work in %s\n", static_cast<unsigned long long>(o.seed),
-              o.seeded ? "given" : "drawn",
-              o.minutes > 0 ? (num(o.minutes) + " minutes").c_str()
-                            : (std::to_string(o.cases) + " cases").c_str(),
-              dir.c_str());
-  std::fflush(stdout);
   if (o.givenRanks > 0) {
     Case c;
     c.config = o.givenConfig;
@@ -592,6 +586,12 @@ int main(int argc, char** argv) {
     for (const std::string& p : out.problems) std::printf("  - %s\n", p.c_str());
     return out.ok ? 0 : 1;
   }
+  std::printf("stress: seed %llu (%s), %s; work in %s\n", static_cast<unsigned long long>(o.seed),
+              o.seeded ? "given" : "drawn",
+              o.minutes > 0 ? (num(o.minutes) + " minutes").c_str()
+                            : (std::to_string(o.cases) + " cases").c_str(),
+              dir.c_str());
+  std::fflush(stdout);
   std::mt19937_64 rng(o.seed);
   const auto start = std::chrono::steady_clock::now();
   auto elapsedMinutes = [&] {
