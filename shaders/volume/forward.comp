@@ -430,68 +430,76 @@ void main() {
   // both sides of a divergent branch, so a loop holds only what each iteration needs): the
   // camera's segment first, then the path's free paths, each collision's shadow ray traced
   // through the brick at once.
-  for (uint i = 0u; i < items; ++i) {
+  // One loop for all the invocation's items: a lane whose item has ended takes its next one at
+  // once, so the lanes of a vector wait for the longest chain of items, not for each item's
+  // longest path (as volume.comp's batch of samples).
+  uint i = 0u;
+  bool fresh = true;  // the item in hand is to be set up
+  Path path, ray, whole, segment;
+  bool hasPath = false, hasShadow = false, segmentOut = false, waits = false;
+  float segmentT = 0.0;
+  Rng rng;
+  for (int guard = 0; guard < 1 << 30 && i < items; ++guard) {
     ++nLoop;
-    outputs = 0u;
-    Path path, ray, whole;
-    bool hasPath, hasSegment, hasShadow;
-    if (camera) {
-      // The camera ray is the same at every sample of the pixel: as in tile mode (volume.comp),
-      // samples i·e (e = vol.samples.y) trace its segment, each for the e samples from there
-      // (fewer at the end), whose count it carries in weight.z.
-      uint s = first + i;
-      path = Path(entry, remaining, dir, vec3(1.0), index, s, kCamera, 0u, 0u, 0u);
-      ray = path;
-      ray.kind = kTransmittance;
-      ray.weight = vec3(1.0, 0.0, float(min(uint(vol.samples.y), uint(vol.samples.x) - s)));
-      hasPath = true;
-      hasSegment = s % uint(vol.samples.y) == 0u;
-      hasShadow = false;
-      ++launchedBy[kCamera];
-      if (hasSegment) ++launchedBy[kTransmittance];
-      // The sample as one record: its path, with its segment (T = 1, no draws yet) if it has one,
-      // at the entry.
-      whole = path;
-      if (hasSegment) {
-        whole.kind = kCameraAndSegment;
-        whole.weight = ray.weight;
-      }
-    } else {
-      Path p = unpackPath(first + i);
-      whole = p;
-      if (p.hops >= 2u) ++nDeep;
-      bool both = p.kind == kCameraAndSegment;
-      hasPath = kTracesPaths && (p.kind == kCamera || both);
-      hasSegment = kTracesSegments && (p.kind == kTransmittance || both);
-      hasShadow = kTracesShadows && p.kind == kShadow;
-      path = p;
-      ray = p;
-      if (both) {
-        path.kind = kCamera;
-        path.weight = vec3(1.0);
+    if (fresh) {
+      fresh = false;
+      outputs = 0u;
+      bool hasSegment;
+      if (camera) {
+        // The camera ray is the same at every sample of the pixel: as in tile mode
+        // (volume.comp), samples i·e (e = vol.samples.y) trace its segment, each for the e
+        // samples from there (fewer at the end), whose count it carries in weight.z.
+        uint s = first + i;
+        path = Path(entry, remaining, dir, vec3(1.0), index, s, kCamera, 0u, 0u, 0u);
+        ray = path;
         ray.kind = kTransmittance;
-        ray.weight = vec3(p.weight.x, 0.0, 0.0);
-        ray.weight = vec3(p.weight.x, 0.0, p.weight.z);
-        ray.draws = uint(p.weight.y);
+        ray.weight = vec3(1.0, 0.0, float(min(uint(vol.samples.y), uint(vol.samples.x) - s)));
+        hasPath = true;
+        hasSegment = s % uint(vol.samples.y) == 0u;
+        hasShadow = false;
+        ++launchedBy[kCamera];
+        if (hasSegment) ++launchedBy[kTransmittance];
+        // The sample as one record: its path, with its segment (T = 1, no draws yet) if it has
+        // one, at the entry.
+        whole = path;
+        if (hasSegment) {
+          whole.kind = kCameraAndSegment;
+          whole.weight = ray.weight;
+        }
+      } else {
+        Path p = unpackPath(first + i);
+        whole = p;
+        if (p.hops >= 2u) ++nDeep;
+        bool both = p.kind == kCameraAndSegment;
+        hasPath = kTracesPaths && (p.kind == kCamera || both);
+        hasSegment = kTracesSegments && (p.kind == kTransmittance || both);
+        hasShadow = kTracesShadows && p.kind == kShadow;
+        path = p;
+        ray = p;
+        if (both) {
+          path.kind = kCamera;
+          path.weight = vec3(1.0);
+          ray.kind = kTransmittance;
+          ray.weight = vec3(p.weight.x, 0.0, p.weight.z);
+          ray.draws = uint(p.weight.y);
+        }
       }
+      // The segment, traced first; if it leaves the brick, it goes with the path's first step's
+      // output: together as one kind-3 path if the path leaves too, else alone (the step's
+      // shadow ray waits for the next iteration). An iteration traces a step of the path or its
+      // shadow ray and ends with at most one leave (a path that leaves sent no shadow ray). An
+      // item not begun within the loop budget waits whole for this rank's next round (one
+      // output, nothing traced).
+      waits = !loopBudgetLeft();
+      if (waits) hasPath = hasSegment = hasShadow = false;
+      segment = ray;
+      segmentT = 0.0;
+      segmentOut = false;
+      if (kTracesSegments && hasSegment)
+        segmentOut = traceTransmittance(segment, segmentT) == kLeaves;
+      rng = streamOf(path);
     }
-    // The segment, traced first; if it leaves the brick, it goes with the path's first step's
-    // output: together as one kind-3 path if the path leaves too, else alone (the step's shadow
-    // ray waits for the next iteration). An iteration traces a step of the path or its shadow
-    // ray and ends with at most one leave (a path that leaves sent no shadow ray).
-    // An item not begun within the loop budget waits whole for this rank's next round (one
-    // output, nothing traced).
-    bool waits = !loopBudgetLeft();
-    if (waits) hasPath = hasSegment = hasShadow = false;
-    Path segment = ray;
-    float segmentT = 0.0;
-    bool segmentOut = false;
-    if (kTracesSegments && hasSegment)
-      segmentOut = traceTransmittance(segment, segmentT) == kLeaves;
-    Rng rng = streamOf(path);
-    for (int guard = 0; guard < 1000000 && (hasPath || hasShadow || segmentOut || waits);
-         ++guard) {
-      ++nLoop;
+    if (hasPath || hasShadow || segmentOut || waits) {
       Path leaving = waits ? whole : path;
       float outT = 0.0;
       bool hasOut = waits, suspend = waits;
@@ -527,7 +535,11 @@ void main() {
       }
       if (hasOut) leave(leaving, outT, suspend);
     }
-    endItem(path.pixel);
+    if (!(hasPath || hasShadow || segmentOut || waits)) {
+      endItem(path.pixel);
+      ++i;
+      fresh = true;
+    }
   }
   if (loopLimitReached()) atomicAdd(forwardCount[13], 1u);
   flushAll();
