@@ -24,6 +24,10 @@ layout(location = 2) out vec4 outAlbedo;
 void main() {
   vec3 n = normalize(vNormal);
   outDepth = vec4(vViewDepth);
+  // The depth test on the view depth itself (scaled by a power of two: exact), not on window z,
+  // whose float loses the view depth's low bits far from the near plane: so one rank keeps the
+  // nearer of two fragments 10⁻⁵ apart exactly as brick mode's depth composite does.
+  gl_FragDepth = vViewDepth * frame.cameraParams.z;
   if (backLayer == 1) {
     if (dot(n, frame.inverseView[3].xyz - vWorld) >= 0.0) discard;
     return;

@@ -22,7 +22,10 @@ void setCameraConstants(FrameConstants& c, const CameraSettings& camera, int wid
   c.view = cam.view;
   c.viewProjection = cam.projection * cam.view;
   c.inverseView = cam.inverseView;
-  c.cameraParams = glm::vec4(cam.tanHalfFovY * cam.aspect, cam.tanHalfFovY, 0.0f, 0.0f);
+  // z: the G-buffer's depth test compares view depth scaled by a power of two at most 1/far
+  // (exact, so it orders fragments as the depth composite does: shaders/gbuffer.frag).
+  const float depthScale = std::exp2(-std::ceil(std::log2(std::max(camera.farPlane, 1e-30f))));
+  c.cameraParams = glm::vec4(cam.tanHalfFovY * cam.aspect, cam.tanHalfFovY, depthScale, 0.0f);
 }
 
 FrameConstants makeConstants(const Config& config, const Bounds& bounds) {

@@ -7,7 +7,7 @@ layout(std140, binding = 0) uniform FrameBlock {
   vec4 sunDirection;   // xyz: unit vector towards the sun
   vec4 sunIrradiance;  // rgb: irradiance at normal incidence
   vec4 skyRadiance;    // rgb: constant ambient radiance of the sky
-  vec4 cameraParams;   // x: tan(fovY/2)·aspect, y: tan(fovY/2)
+  vec4 cameraParams;   // x: tan(fovY/2)·aspect, y: tan(fovY/2), z: 2^−k ≤ 1/far (G-buffer depth)
   vec4 shadowParams;   // x: depth bias (light depth units), y: normal offset (world), z: 1/size
   ivec4 imageSize;     // xy: full image size in pixels
 }
